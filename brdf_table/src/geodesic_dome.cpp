@@ -1,0 +1,107 @@
+#include "folio/geodesic_dome.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace folio {
+
+double spherical_triangle_solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const double numerator = std::fabs(dot(a, cross(b, c)));
+    const double denominator = 1.0 + dot(a, b) + dot(b, c) + dot(c, a);
+    return 2.0 * std::atan2(numerator, denominator);
+}
+
+GeodesicDome::GeodesicDome(int depth) {
+    // Icosahedron: the 12 vertices (0, +-1, +-g), (+-1, +-g, 0), (+-g, 0, +-1), g the golden ratio.
+    const double g = (1.0 + std::sqrt(5.0)) / 2.0;
+    const std::array<Vec3, 12> p = {
+        Vec3{-1, g, 0}, Vec3{1, g, 0}, Vec3{-1, -g, 0}, Vec3{1, -g, 0},
+        Vec3{0, -1, g}, Vec3{0, 1, g}, Vec3{0, -1, -g}, Vec3{0, 1, -g},
+        Vec3{g, 0, -1}, Vec3{g, 0, 1}, Vec3{-g, 0, -1}, Vec3{-g, 0, 1}};
+    static constexpr int kFaces[20][3] = {
+        {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    for (const auto& f : kFaces) {
+        Node n;
+        n.v = {normalize(p[f[0]]), normalize(p[f[1]]), normalize(p[f[2]])};
+        // Orient counter-clockwise seen from outside.
+        if (dot(cross(n.v[1] - n.v[0], n.v[2] - n.v[0]), n.v[0]) < 0) std::swap(n.v[1], n.v[2]);
+        n.leaf_index = static_cast<int32_t>(m_leaves.size());
+        m_leaves.push_back(static_cast<int32_t>(m_nodes.size()));
+        m_nodes.push_back(n);
+    }
+    for (int d = 0; d < depth; ++d) {
+        const std::vector<int32_t> current = m_leaves;
+        for (int32_t node : current) split(node);
+    }
+}
+
+void GeodesicDome::split(int32_t node_index) {
+    const Node parent = m_nodes[node_index];
+    if (parent.children[0] >= 0) return;
+    const Vec3 a = parent.v[0], b = parent.v[1], c = parent.v[2];
+    const Vec3 ab = normalize(a + b), bc = normalize(b + c), ca = normalize(c + a);
+    const std::array<std::array<Vec3, 3>, 4> kids = {
+        std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
+        std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{ab, bc, ca}};
+    // The parent's leaf slot goes to its first child; the others are appended.
+    const int32_t parent_leaf = parent.leaf_index;
+    for (int k = 0; k < 4; ++k) {
+        Node child;
+        child.v = kids[k];
+        child.depth = static_cast<uint8_t>(parent.depth + 1);
+        const int32_t child_index = static_cast<int32_t>(m_nodes.size());
+        if (k == 0) {
+            child.leaf_index = parent_leaf;
+            m_leaves[parent_leaf] = child_index;
+        } else {
+            child.leaf_index = static_cast<int32_t>(m_leaves.size());
+            m_leaves.push_back(child_index);
+        }
+        m_nodes.push_back(child);
+        m_nodes[node_index].children[k] = child_index;
+    }
+    m_nodes[node_index].leaf_index = -1;
+}
+
+bool GeodesicDome::contains(const Node& n, const Vec3& w) const {
+    // Inside the spherical triangle: on the inner side of the three great circles.
+    constexpr double kTolerance = -1e-12;
+    return dot(cross(n.v[0], n.v[1]), w) >= kTolerance && dot(cross(n.v[1], n.v[2]), w) >= kTolerance &&
+           dot(cross(n.v[2], n.v[0]), w) >= kTolerance;
+}
+
+int32_t GeodesicDome::locate(const Vec3& w) const {
+    // Root face: the one whose three edge planes hold w best (robust on shared edges).
+    int32_t node = 0;
+    double best = -1e300;
+    for (int32_t i = 0; i < 20; ++i) {
+        const Node& n = m_nodes[i];
+        const double margin = std::min({dot(cross(n.v[0], n.v[1]), w), dot(cross(n.v[1], n.v[2]), w),
+                                        dot(cross(n.v[2], n.v[0]), w)});
+        if (margin > best) { best = margin; node = i; }
+        if (margin >= 0) break;
+    }
+    while (m_nodes[node].children[0] >= 0) {
+        const Node& n = m_nodes[node];
+        int32_t next = n.children[3];  // the middle child when no corner child holds w
+        for (int k = 0; k < 3; ++k) {
+            if (contains(m_nodes[n.children[k]], w)) { next = n.children[k]; break; }
+        }
+        node = next;
+    }
+    return m_nodes[node].leaf_index;
+}
+
+double GeodesicDome::solid_angle(int32_t leaf_index) const {
+    const Node& n = leaf(leaf_index);
+    return spherical_triangle_solid_angle(n.v[0], n.v[1], n.v[2]);
+}
+
+Vec3 GeodesicDome::centre(int32_t leaf_index) const {
+    const Node& n = leaf(leaf_index);
+    return normalize(n.v[0] + n.v[1] + n.v[2]);
+}
+
+}  // namespace folio

@@ -1,0 +1,28 @@
+# folio_sim: optics, materials, microstructure builders, transport, capture, theory.
+add_library(folio_sim STATIC
+  src/optics/fresnel.cpp
+  src/optics/mueller.cpp
+  src/optics/polarization.cpp
+  src/material/spectrum.cpp
+  src/material/material.cpp
+  src/theory/scallan_borch.cpp
+  src/theory/stack_of_plates.cpp
+  src/theory/kubelka_munk.cpp
+  src/model/json_reader.cpp
+  src/model/model_spec.cpp
+  src/geometry/sample_scene.cpp
+  src/geometry/scene_builder.cpp
+  src/geometry/component_registry.cpp
+  src/geometry/layers.cpp
+  src/geometry/formation.cpp
+  src/geometry/halfspace.cpp
+  src/transport/path_tracer.cpp
+  src/capture/tally.cpp
+  src/run/simulate.cpp)
+target_include_directories(folio_sim PUBLIC include)
+target_link_libraries(folio_sim PUBLIC folio_table embree nlohmann_json::nlohmann_json Threads::Threads
+                      folio_sanitize PRIVATE folio_warnings)
+
+add_executable(folio-sim tools/folio_sim_main.cpp)
+target_compile_definitions(folio-sim PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(folio-sim PRIVATE folio_sim CLI11::CLI11 folio_warnings)

@@ -1,0 +1,42 @@
+#pragma once
+// A component of the sample (CONTRACT.md, sample.components): parsed from its JSON object,
+// then built into the scene on top of what lies below. New microstructures are new files that
+// implement this interface and one line in component_registry.cpp.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "folio/geometry/scene_builder.h"
+#include "folio/material/material.h"
+#include "folio/model/json_reader.h"
+
+namespace folio {
+
+class Component {
+public:
+    virtual ~Component() = default;
+    virtual const char* type() const = 0;
+    /// Adds the component's surfaces with its bottom at z_base_um; returns its top (um).
+    /// `seed` makes any randomness of the construction reproducible.
+    virtual double build(SceneBuilder& scene, double z_base_um, uint64_t seed) = 0;
+    /// What the construction realised (e.g. a histogram), for the report. Valid after build().
+    virtual Json realised() const { return Json::object(); }
+    /// True when the component only works as the bottom of the stack (a halfspace).
+    virtual bool must_be_lowest() const { return false; }
+};
+
+/// What a component's parser may check against: the model's materials ("air" is built in).
+struct ComponentContext {
+    const std::map<std::string, Material>& materials;
+    /// Checks that a material exists; throws naming reader's key otherwise.
+    void require_material(JsonReader& reader, const std::string& key, const std::string& name) const;
+};
+
+using ComponentParser = std::function<std::unique_ptr<Component>(JsonReader&, const ComponentContext&)>;
+
+/// Parses one entry of sample.components by its "type".
+std::unique_ptr<Component> parse_component(JsonReader& reader, const ComponentContext& context);
+
+}  // namespace folio

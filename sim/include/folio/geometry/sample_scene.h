@@ -1,0 +1,79 @@
+#pragma once
+// The sample tile as an Embree scene: periodic in x and y over [0, tile_x] x [0, tile_y] (um),
+// stacked from the floor z = 0 up to z_top. Every surface knows the medium on each side, so a
+// ray always knows which medium it is in. The floor is analytic (not in the BVH): backing
+// "black" absorbs, "white" is an ideal Lambertian reflector in optical contact with what lies
+// on it, and otherwise the floor is the interface to `floor_medium` (air, or a halfspace's
+// substrate) below.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "folio/material/material.h"
+#include "folio/vec3.h"
+
+namespace folio {
+
+enum class Backing { None, Black, White };
+
+/// A ray-surface hit resolved in double precision.
+struct SurfaceHit {
+    double t = 0;         ///< distance along the unit direction (um)
+    Vec3 normal;          ///< unit geometric normal, pointing into the `front` medium
+    int32_t front = 0;    ///< medium on the side the normal points to
+    int32_t back = 0;     ///< medium on the other side
+};
+
+/// A set of surfaces registered as one Embree geometry. Resolves Embree's single-precision hit
+/// into an exact double-precision one (primitives re-intersect analytically).
+class SurfaceSet {
+public:
+    virtual ~SurfaceSet() = default;
+    /// Refines the hit of primitive prim_id at Embree distance t_float on the ray (o, d).
+    virtual SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const = 0;
+};
+
+/// Which surface orientations a scene holds (drives what transport can leave out).
+struct SurfaceOrientations {
+    bool horizontal = false;  ///< normals along +-z
+    bool vertical = false;    ///< normals in the x-y plane
+    bool oblique = false;     ///< anything else (curved surfaces included)
+};
+
+class SampleScene {
+public:
+    SampleScene(const SampleScene&) = delete;
+    SampleScene& operator=(const SampleScene&) = delete;
+    ~SampleScene();
+
+    /// Closest hit on the ray o + t d with t in (0, t_max]; false when nothing is hit.
+    bool intersect(const Vec3& o, const Vec3& d, double t_max, SurfaceHit& hit) const;
+
+    double tile_x_um() const { return m_tile_x; }
+    double tile_y_um() const { return m_tile_y; }
+    double z_top_um() const { return m_z_top; }
+    Backing backing() const { return m_backing; }
+    int32_t floor_medium() const { return m_floor_medium; }
+    const std::vector<Medium>& media() const { return m_media; }
+    const Medium& medium(int32_t index) const { return m_media[index]; }
+    /// Scale-aware self-intersection offset (um): a few float ulps of the scene's extent.
+    double offset_um() const { return m_offset; }
+    const SurfaceOrientations& orientations() const { return m_orientations; }
+    size_t primitive_count() const { return m_primitives; }
+
+private:
+    friend class SceneBuilder;
+    SampleScene() = default;
+
+    void* m_device = nullptr;  // RTCDevice
+    void* m_scene = nullptr;   // RTCScene
+    std::vector<std::unique_ptr<SurfaceSet>> m_sets;  // indexed by Embree geometry id
+    std::vector<Medium> m_media;
+    double m_tile_x = 0, m_tile_y = 0, m_z_top = 0, m_offset = 0;
+    Backing m_backing = Backing::None;
+    int32_t m_floor_medium = 0;
+    SurfaceOrientations m_orientations;
+    size_t m_primitives = 0;
+};
+
+}  // namespace folio

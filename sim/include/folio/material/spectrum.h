@@ -1,0 +1,25 @@
+#pragma once
+// A quantity that is constant or tabulated against wavelength (nm), linearly interpolated and
+// refused outside its table (CONTRACT.md, materials).
+#include <string>
+#include <vector>
+
+namespace folio {
+
+class Spectrum {
+public:
+    Spectrum() = default;
+    explicit Spectrum(double constant) : m_values{constant} {}
+    /// A table; nm strictly increasing, one value per wavelength. `where` names it in errors.
+    Spectrum(std::vector<double> nm, std::vector<double> values, const std::string& where);
+
+    bool is_constant() const { return m_nm.empty(); }
+    /// Value at wavelength_nm; throws folio::Error naming `where` outside the table's range.
+    double at(double wavelength_nm, const std::string& where) const;
+    double min_value() const;
+
+private:
+    std::vector<double> m_nm, m_values;
+};
+
+}  // namespace folio

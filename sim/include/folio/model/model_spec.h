@@ -1,0 +1,56 @@
+#pragma once
+// A model file (*.model.json, CONTRACT.md): light, incidences, rays, materials, the sample's
+// components from the bottom up, and the capture settings. Parsing validates everything.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "folio/geometry/component.h"
+#include "folio/geometry/sample_scene.h"
+#include "folio/material/material.h"
+#include "folio/optics/polarization.h"
+
+namespace folio {
+
+struct Incidence {
+    double theta_deg = 0;
+    double phi_deg = 0;
+};
+
+struct CaptureSpec {
+    bool transmission = false;
+    int max_depth = 5;
+    double target_rel_error = 0.05;
+};
+
+struct ModelSpec {
+    std::string file;  ///< where it came from, for error messages
+    std::string name;
+    std::vector<double> wavelengths_nm;
+    Polarization polarization = Polarization::Unpolarized;
+    std::vector<double> theta_deg{0.0}, phi_deg{0.0};
+    int64_t rays_per_incidence = 100000;
+    uint64_t seed = 1;
+    std::map<std::string, Material> materials;
+    double tile_x_um = 100, tile_y_um = 100;
+    Backing backing = Backing::None;
+    std::vector<std::shared_ptr<Component>> components;
+    CaptureSpec capture;
+
+    /// Every (theta, phi) pair, theta varying fastest within each phi.
+    std::vector<Incidence> incidences() const;
+    bool isotropic() const { return phi_deg.size() == 1; }
+};
+
+/// The largest ray count per incidence a model or --rays may ask for.
+inline constexpr int64_t kMaxRaysPerIncidence = 10'000'000'000;
+inline constexpr size_t kMaxWavelengths = 64;
+
+ModelSpec load_model(const std::string& path);
+ModelSpec parse_model(const Json& document, const std::string& file);
+
+const char* to_string(Backing b);
+
+}  // namespace folio

@@ -1,0 +1,56 @@
+#pragma once
+// Runs a model: builds its sample once, traces rays_per_incidence rays per incidence over all
+// threads, and reports reflectance, transmittance and absorptance with standard errors.
+// The same seed gives the same estimates whatever the thread count: rays come in fixed chunks,
+// each with its own random stream, and chunks are summed in order.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "folio/capture/tally.h"
+#include "folio/geodesic_dome.h"
+#include "folio/model/model_spec.h"
+
+namespace folio {
+
+struct SimOptions {
+    int64_t rays = 0;        ///< rays per incidence; 0 keeps the model's rays_per_incidence
+    int64_t seed = -1;       ///< -1 keeps the model's seed
+    int threads = 0;         ///< 0: all hardware threads
+    bool force_stokes = false;      ///< never leave the Stokes vector out (tests of what is left out)
+    bool force_all_wavelengths = false;  ///< trace wavelengths together even if dispersive (tests only)
+    int dome_depth = -1;     ///< geodesic dome depth for exit directions; -1 from capture.max_depth (<= 4)
+    TransportLimits limits;
+    /// Called now and then with (rays done, rays in all); from the calling thread.
+    std::function<void(int64_t, int64_t)> progress;
+};
+
+struct IncidenceResult {
+    Incidence incidence;
+    PolarizationMode mode = PolarizationMode::Stokes;
+    std::vector<Estimate> reflectance, transmittance, absorptance, lost;
+    IncidenceTally tally;
+};
+
+struct Report {
+    std::string model_name;
+    std::vector<double> wavelengths_nm;
+    int64_t rays = 0, segments = 0;
+    double seconds = 0, build_seconds = 0;
+    int threads = 1;
+    uint64_t seed = 0;
+    bool dispersive = false;
+    size_t primitives = 0;
+    double z_top_um = 0;
+    Json components = Json::array();  ///< what each component realised
+    std::vector<IncidenceResult> incidences;
+    std::shared_ptr<GeodesicDome> dome;
+
+    Json to_json() const;
+};
+
+Report simulate(const ModelSpec& model, const SimOptions& options = {});
+
+}  // namespace folio

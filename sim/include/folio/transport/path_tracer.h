@@ -1,0 +1,56 @@
+#pragma once
+// Monte Carlo transport of one ray through the sample (DESIGN.md, "Transport"): per-wavelength
+// weights, a Stokes vector only when polarisation matters, Fresnel branching by probability,
+// Bouguer-Beer attenuation, Russian roulette with weight compensation, periodic tile walls, and
+// safety caps whose terminated energy is reported as lost.
+#include <array>
+#include <cstdint>
+
+#include "folio/geometry/sample_scene.h"
+#include "folio/model/model_spec.h"
+#include "folio/optics/mueller.h"
+#include "folio/transport/rng.h"
+
+namespace folio {
+
+/// How polarisation is carried. Scalar modes are exact only where s and p never mix.
+enum class PolarizationMode {
+    Stokes,        ///< full Stokes vector, Mueller matrices rotated into each plane of incidence
+    ScalarS,       ///< s light on a scene where it stays s
+    ScalarP,       ///< p light on a scene where it stays p
+    ScalarSP,      ///< unpolarised as s and p traced separately (alternate rays)
+    ScalarNormal,  ///< normal incidence where every interaction is at normal incidence (Rs = Rp)
+};
+const char* to_string(PolarizationMode m);
+
+struct TransportLimits {
+    int64_t max_segments = 2'000'000;  ///< per path; then the remaining weight is lost
+    int64_t max_wraps = 200'000;       ///< crossings of the tile's side walls per path
+    double roulette_threshold = 0.05;  ///< below this weight a path plays Russian roulette
+};
+
+/// Everything a path needs that does not change from ray to ray of one incidence.
+struct PathSetup {
+    Vec3 wi;                    ///< towards the light (unit, local frame)
+    Vec3 s_axis;                ///< s polarisation axis of the incident light
+    optics::Stokes incident_stokes = optics::kUnpolarized;
+    PolarizationMode mode = PolarizationMode::Stokes;
+    int wavelengths = 1;        ///< number of wavelengths in the model
+    bool dispersive = false;    ///< refractive indices vary with wavelength: one wavelength per ray
+    TransportLimits limits;
+};
+
+enum class ExitKind { Top, Bottom, Absorbed, Lost };
+
+struct PathOutcome {
+    ExitKind kind = ExitKind::Absorbed;
+    Vec3 direction;                        ///< exit direction (Top, Bottom)
+    int first_wavelength = 0, wavelength_count = 0;  ///< the wavelengths the weights belong to
+    std::array<double, kMaxWavelengths> weight{};    ///< energy per wavelength (exit or lost)
+    int64_t segments = 0;                  ///< ray-scene queries
+};
+
+/// Traces ray number ray_index (selects s or p in ScalarSP, the wavelength when dispersive).
+void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng, PathOutcome& out);
+
+}  // namespace folio

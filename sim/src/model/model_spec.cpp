@@ -1,0 +1,138 @@
+#include "folio/model/model_spec.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "folio/error.h"
+
+namespace folio {
+
+std::vector<Incidence> ModelSpec::incidences() const {
+    std::vector<Incidence> out;
+    for (double phi : phi_deg)
+        for (double theta : theta_deg) out.push_back({theta, phi});
+    return out;
+}
+
+const char* to_string(Backing b) {
+    switch (b) {
+        case Backing::Black: return "black";
+        case Backing::White: return "white";
+        default: return "none";
+    }
+}
+
+namespace {
+
+// A spectral quantity: a number, or {"nm": [...], "<value_key>": [...]}.
+Spectrum parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key, bool positive_only) {
+    const Json& j = r.raw(key);
+    if (j.is_number()) {
+        const double v = r.number(key);
+        if (positive_only ? !(v > 0) : v < 0)
+            r.fail(key, std::string("expected a number ") + (positive_only ? "> 0" : ">= 0") + ", got " + j.dump());
+        return Spectrum(v);
+    }
+    if (!j.is_object()) r.fail(key, "expected a number or a spectral table {\"nm\": [...], \"" + value_key + "\": [...]}");
+    JsonReader table = r.object(key);
+    std::vector<double> nm = table.numbers("nm", 1);
+    std::vector<double> values = table.numbers(value_key, 1);
+    table.finish();
+    for (double v : values)
+        if (positive_only ? !(v > 0) : v < 0)
+            r.fail(key, std::string("spectral values must be ") + (positive_only ? "> 0" : ">= 0"));
+    return Spectrum(std::move(nm), std::move(values), r.where(key));
+}
+
+Material parse_material(JsonReader& r, const std::string& name) {
+    Material m;
+    m.name = name;
+    m.ior = parse_spectrum(r, "ior", "n", /*positive_only=*/true);
+    if (r.has("k") && r.has("absorption_per_um"))
+        r.fail("k", "give either k or absorption_per_um, not both (absorption_per_um = 4 pi k / lambda)");
+    if (r.has("k")) m.k = parse_spectrum(r, "k", "k", false);
+    if (r.has("absorption_per_um")) m.absorption_per_um = parse_spectrum(r, "absorption_per_um", "a", false);
+    r.finish();
+    return m;
+}
+
+}  // namespace
+
+ModelSpec parse_model(const Json& document, const std::string& file) {
+    JsonReader top(document, file, "");
+    ModelSpec m;
+    m.file = file;
+    m.name = top.string("name", "model");
+
+    JsonReader light = top.object("light");
+    m.wavelengths_nm = light.numbers("wavelengths_nm", 1);
+    if (m.wavelengths_nm.size() > kMaxWavelengths)
+        light.fail("wavelengths_nm", "at most " + std::to_string(kMaxWavelengths) + " wavelengths");
+    for (double nm : m.wavelengths_nm)
+        if (!(nm >= 100 && nm <= 100000)) light.fail("wavelengths_nm", "wavelengths must lie in [100, 100000] nm");
+    m.polarization = parse_polarization(light.string("polarization", "unpolarized"), light.where("polarization"));
+    light.finish();
+
+    JsonReader incidence = top.object("incidence");
+    m.theta_deg = incidence.numbers("theta_deg", 1);
+    for (double t : m.theta_deg)
+        if (!(t >= 0 && t < 90)) {
+            std::ostringstream os;
+            os << "incidence angles must lie in [0, 90) degrees, got " << t;
+            incidence.fail("theta_deg", os.str());
+        }
+    m.phi_deg = incidence.has("phi_deg") ? incidence.numbers("phi_deg", 1) : std::vector<double>{0.0};
+    for (double p : m.phi_deg)
+        if (!(p >= 0 && p < 360)) incidence.fail("phi_deg", "azimuths must lie in [0, 360) degrees");
+    incidence.finish();
+
+    m.rays_per_incidence = top.integer("rays_per_incidence", 1, kMaxRaysPerIncidence, m.rays_per_incidence);
+    m.seed = static_cast<uint64_t>(top.integer("seed", 0, int64_t(1) << 53, 1));
+
+    if (top.has("materials")) {
+        JsonReader mats = top.object("materials");
+        for (auto it = mats.json().begin(); it != mats.json().end(); ++it) {
+            if (it.key() == "air") mats.fail("air", "\"air\" is built in (ior 1) and cannot be redefined");
+            JsonReader one = mats.object(it.key());
+            m.materials[it.key()] = parse_material(one, it.key());
+        }
+        mats.finish();
+    }
+
+    JsonReader sample = top.object("sample");
+    const std::vector<double> tile = sample.numbers("tile_um", 2);
+    if (tile.size() != 2 || !(tile[0] > 0) || !(tile[1] > 0)) sample.fail("tile_um", "expected two sizes > 0 (um)");
+    m.tile_x_um = tile[0];
+    m.tile_y_um = tile[1];
+    const std::string backing = sample.string("backing", "none");
+    if (backing == "none") m.backing = Backing::None;
+    else if (backing == "black") m.backing = Backing::Black;
+    else if (backing == "white") m.backing = Backing::White;
+    else sample.fail("backing", "expected \"none\", \"black\" or \"white\", got \"" + backing + "\"");
+    const ComponentContext context{m.materials};
+    std::vector<JsonReader> components = sample.objects("components");
+    for (size_t i = 0; i < components.size(); ++i) {
+        std::shared_ptr<Component> c = parse_component(components[i], context);
+        if (c->must_be_lowest()) {
+            if (i != 0) components[i].fail("type", std::string(c->type()) + " must be the first (lowest) component");
+            if (m.backing != Backing::None)
+                components[i].fail("type", std::string(c->type()) + " replaces the backing: use backing \"none\"");
+        }
+        m.components.push_back(std::move(c));
+    }
+    sample.finish();
+
+    if (top.has("capture")) {
+        JsonReader capture = top.object("capture");
+        m.capture.transmission = capture.boolean("transmission", false);
+        m.capture.max_depth = static_cast<int>(capture.integer("max_depth", 0, 10, m.capture.max_depth));
+        m.capture.target_rel_error = capture.positive("target_rel_error", m.capture.target_rel_error);
+        capture.finish();
+    }
+    top.finish();
+    return m;
+}
+
+ModelSpec load_model(const std::string& path) { return parse_model(parse_json_file(path), path); }
+
+}  // namespace folio

@@ -1,0 +1,318 @@
+#include "folio/transport/path_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "folio/conventions.h"
+#include "folio/optics/fresnel.h"
+
+namespace folio {
+
+const char* to_string(PolarizationMode m) {
+    switch (m) {
+        case PolarizationMode::Stokes: return "stokes";
+        case PolarizationMode::ScalarS: return "scalar-s";
+        case PolarizationMode::ScalarP: return "scalar-p";
+        case PolarizationMode::ScalarSP: return "scalar-s-and-p";
+        default: return "scalar-normal";
+    }
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The per-wavelength energy a path carries: intensities, or Stokes vectors when kStokes.
+template <bool kStokes>
+struct Carrier {
+    int first = 0, count = 1;
+    std::array<double, kMaxWavelengths> w{};
+    std::array<optics::Stokes, kStokes ? kMaxWavelengths : 1> s{};
+    Vec3 e_ref;  // Stokes reference axis (s), perpendicular to the direction
+
+    double intensity(int i) const { return kStokes ? s[i][0] : w[i]; }
+    double max_intensity() const {
+        double m = 0;
+        for (int i = 0; i < count; ++i) m = std::max(m, intensity(i));
+        return m;
+    }
+    double total() const {
+        double t = 0;
+        for (int i = 0; i < count; ++i) t += intensity(i);
+        return t;
+    }
+    void scale(int i, double f) {
+        if constexpr (kStokes) {
+            for (double& c : s[i]) c *= f;
+        } else {
+            w[i] *= f;
+        }
+    }
+    void scale_all(double f) {
+        for (int i = 0; i < count; ++i) scale(i, f);
+    }
+    void copy_to(PathOutcome& out, double factor) const {
+        out.first_wavelength = first;
+        out.wavelength_count = count;
+        for (int i = 0; i < count; ++i) out.weight[i] = intensity(i) * factor;
+    }
+};
+
+/// Orthonormal completion: a unit vector perpendicular to d, as close to `hint` as possible.
+Vec3 perpendicular_axis(const Vec3& d, const Vec3& hint) {
+    Vec3 a = hint - d * dot(hint, d);
+    const double l = length(a);
+    if (l > 1e-9) return a / l;
+    return Basis(d).s;
+}
+
+/// Cosine-weighted direction in the upper hemisphere (Malley's method).
+Vec3 cosine_hemisphere(Rng& rng) {
+    const double u1 = rng.uniform(), u2 = rng.uniform();
+    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
+    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
+}
+
+template <bool kStokes>
+class Tracer {
+public:
+    Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng) : m_scene(scene), m_setup(setup), m_rng(rng) {}
+
+    void run(int64_t ray_index, PathOutcome& out) {
+        Carrier<kStokes> c;
+        if (m_setup.dispersive) {
+            c.first = static_cast<int>(ray_index % m_setup.wavelengths);
+            c.count = 1;
+            m_energy_factor = static_cast<double>(m_setup.wavelengths);
+        } else {
+            c.first = 0;
+            c.count = m_setup.wavelengths;
+            m_energy_factor = 1.0;
+        }
+        if (m_setup.mode == PolarizationMode::ScalarSP)
+            m_channel = (ray_index % 2 == 0) ? PolarizationMode::ScalarS : PolarizationMode::ScalarP;
+        else
+            m_channel = m_setup.mode;
+        for (int i = 0; i < c.count; ++i) {
+            c.w[i] = 1.0;
+            if constexpr (kStokes) c.s[i] = m_setup.incident_stokes;
+        }
+        Vec3 d = -m_setup.wi;
+        c.e_ref = perpendicular_axis(d, m_setup.s_axis);
+        const double W = m_scene.tile_x_um(), H = m_scene.tile_y_um();
+        const double offset = m_scene.offset_um();
+        Vec3 p{m_rng.uniform() * W, m_rng.uniform() * H, m_scene.z_top_um() + 4 * offset};
+        int32_t medium = SceneBuilder::kAir;
+        int64_t wraps = 0;
+        out = PathOutcome();
+
+        for (;;) {
+            if (out.segments >= m_setup.limits.max_segments || wraps > m_setup.limits.max_wraps) {
+                out.kind = ExitKind::Lost;
+                c.copy_to(out, m_energy_factor);
+                return;
+            }
+            if (d.z > 0 && p.z >= m_scene.z_top_um() && medium == SceneBuilder::kAir) {
+                out.kind = ExitKind::Top;
+                out.direction = d;
+                c.copy_to(out, m_energy_factor);
+                return;
+            }
+            // Distances to the tile's side walls and to the floor.
+            const double tx = d.x > 0 ? (W - p.x) / d.x : d.x < 0 ? -p.x / d.x : kInf;
+            const double ty = d.y > 0 ? (H - p.y) / d.y : d.y < 0 ? -p.y / d.y : kInf;
+            const double t_wall = std::max(0.0, std::min(tx, ty));
+            const double t_floor = d.z < 0 ? std::max(0.0, p.z / -d.z) : kInf;
+            double t_limit = std::min(t_wall, t_floor);
+            if (d.z > 0 && medium == SceneBuilder::kAir && p.z < m_scene.z_top_um())
+                t_limit = std::min(t_limit, (m_scene.z_top_um() - p.z) / d.z + offset);
+            SurfaceHit hit;
+            ++out.segments;
+            const bool got = m_scene.intersect(p, d, t_limit, hit);
+            const double t = got ? hit.t : t_limit;
+            if (!std::isfinite(t)) {  // horizontal ray with no wall ahead: cannot leave
+                out.kind = ExitKind::Lost;
+                c.copy_to(out, m_energy_factor);
+                return;
+            }
+            attenuate(c, medium, t);
+            p = p + d * t;
+            if (got) {
+                interface(c, p, d, medium, hit.normal, hit.front, hit.back, offset);
+            } else if (t == t_floor && t_floor <= t_wall) {
+                if (!floor(c, p, d, medium, offset, out)) return;
+            } else if (t == t_wall) {
+                ++wraps;
+                wrap(p, d, tx, ty, t_wall, W, H);
+            }  // else: reached the top plane; the escape test above takes it
+            if (!roulette(c)) {
+                out.kind = ExitKind::Absorbed;
+                return;
+            }
+        }
+    }
+
+private:
+    void attenuate(Carrier<kStokes>& c, int32_t medium, double t) const {
+        const Medium& m = m_scene.medium(medium);
+        if (!m.absorbing || t <= 0) return;
+        // Bouguer-Beer: I = I0 exp(-alpha d).
+        for (int i = 0; i < c.count; ++i) c.scale(i, std::exp(-m.absorption_per_um[c.first + i] * t));
+    }
+
+    static void wrap(Vec3& p, const Vec3& d, double tx, double ty, double t_wall, double W, double H) {
+        if (tx == t_wall) p.x = d.x > 0 ? 0.0 : W;
+        if (ty == t_wall) p.y = d.y > 0 ? 0.0 : H;
+        // Keep the other coordinate inside the tile against rounding.
+        if (p.x < 0 || p.x > W) p.x -= W * std::floor(p.x / W);
+        if (p.y < 0 || p.y > H) p.y -= H * std::floor(p.y / H);
+    }
+
+    bool roulette(Carrier<kStokes>& c) {
+        const double m = c.max_intensity();
+        if (!(m > 0)) return false;
+        if (m >= m_setup.limits.roulette_threshold) return true;
+        const double survive = m / m_setup.limits.roulette_threshold;
+        if (m_rng.uniform() >= survive) return false;
+        c.scale_all(1.0 / survive);
+        return true;
+    }
+
+    /// Fresnel interaction at an interface with unit normal `normal` (front medium on its side).
+    /// Returns true when the ray was transmitted (it is then in the other medium).
+    bool interface(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& normal, int32_t front,
+                   int32_t back, double offset) {
+        const double dn = dot(d, normal);
+        const Vec3 nf = dn < 0 ? normal : -normal;  // faces the incoming ray
+        const int32_t m1 = dn < 0 ? front : back;
+        const int32_t m2 = dn < 0 ? back : front;
+        return fresnel(c, p, d, medium, nf, m1, m2, offset);
+    }
+
+    bool fresnel(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& nf, int32_t m1, int32_t m2,
+                 double offset) {
+        const Medium& a = m_scene.medium(m1);
+        const Medium& b = m_scene.medium(m2);
+        if (Medium::index_matched(a, b)) {  // no interface for the light
+            medium = m2;
+            p = p - nf * offset;
+            return true;
+        }
+        const double cos_i = std::min(1.0, -dot(d, nf));
+        const double eta1 = a.eta[c.first].real(), eta2 = b.eta[c.first].real();
+        const double cos_t = optics::snell_cos_t(cos_i, eta1, eta2);
+
+        std::array<double, kMaxWavelengths> R{};
+        double p_reflect;
+        std::array<optics::FresnelMueller, kStokes ? kMaxWavelengths : 1> mr{}, mt{};
+        Vec3 e_s = c.e_ref;
+        if constexpr (kStokes) {
+            const Vec3 sx = cross(d, nf);
+            const double l = length(sx);
+            if (l > 1e-12) e_s = sx / l;
+            double c2 = 1, s2 = 0;
+            optics::rotation_double_angle(c.e_ref, e_s, d, c2, s2);
+            double total = 0, reflected = 0;
+            for (int i = 0; i < c.count; ++i) {
+                const int l_i = c.first + i;
+                const optics::FresnelAmplitudes amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
+                const optics::FresnelIntensities f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
+                mr[i] = optics::reflection_mueller(amp);
+                mt[i] = optics::transmission_mueller(amp, f);
+                c.s[i] = optics::rotate_stokes(c.s[i], c2, s2);
+                total += c.s[i][0];
+                reflected += mr[i].intensity(c.s[i]);
+            }
+            p_reflect = total > 0 ? reflected / total : 1.0;
+        } else {
+            double total = 0, reflected = 0;
+            for (int i = 0; i < c.count; ++i) {
+                const int l_i = c.first + i;
+                const optics::FresnelIntensities f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
+                R[i] = m_channel == PolarizationMode::ScalarS   ? f.Rs
+                       : m_channel == PolarizationMode::ScalarP ? f.Rp
+                                                                : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
+                total += c.w[i];
+                reflected += c.w[i] * R[i];
+            }
+            p_reflect = total > 0 ? reflected / total : 1.0;
+        }
+        if (cos_t < 0) p_reflect = 1.0;  // total internal reflection
+        p_reflect = std::clamp(p_reflect, 0.0, 1.0);
+
+        const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && m_rng.uniform() < p_reflect);
+        const double prob = reflect ? p_reflect : 1.0 - p_reflect;
+        for (int i = 0; i < c.count; ++i) {
+            if constexpr (kStokes) {
+                const optics::Stokes s = (reflect ? mr[i] : mt[i]).apply(c.s[i]);
+                for (int k = 0; k < 4; ++k) c.s[i][k] = s[k] / prob;
+            } else {
+                c.w[i] *= (reflect ? R[i] : 1.0 - R[i]) / prob;
+            }
+        }
+        if (reflect) {
+            d = normalize(d + nf * (2 * cos_i));
+            p = p + nf * offset;
+        } else {
+            // Snell in vector form: t = eta d + (eta cos_i - cos_t) n, eta = n1 / n2.
+            const double eta = eta1 / eta2;
+            d = normalize(d * eta + nf * (eta * cos_i - cos_t));
+            p = p - nf * offset;
+            medium = m2;
+        }
+        if constexpr (kStokes) c.e_ref = perpendicular_axis(d, e_s);
+        return !reflect;
+    }
+
+    /// The analytic floor at z = 0. Returns false when the path ended there.
+    bool floor(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, double offset, PathOutcome& out) {
+        p.z = 0;
+        switch (m_scene.backing()) {
+            case Backing::Black:
+                out.kind = ExitKind::Absorbed;
+                return false;
+            case Backing::White: {
+                // Ideal Lambertian reflector of albedo 1: cosine-distributed, depolarised.
+                d = cosine_hemisphere(m_rng);
+                p.z = offset;
+                if constexpr (kStokes) {
+                    for (int i = 0; i < c.count; ++i) c.s[i] = {c.s[i][0], 0, 0, 0};
+                    c.e_ref = perpendicular_axis(d, c.e_ref);
+                }
+                return true;
+            }
+            default: {
+                const Vec3 up{0, 0, 1};
+                if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset)) {
+                    out.kind = ExitKind::Bottom;
+                    out.direction = d;
+                    c.copy_to(out, m_energy_factor);
+                    return false;
+                }
+                p.z = std::max(p.z, offset);
+                return true;
+            }
+        }
+    }
+
+    const SampleScene& m_scene;
+    const PathSetup& m_setup;
+    Rng& m_rng;
+    PolarizationMode m_channel = PolarizationMode::Stokes;
+    double m_energy_factor = 1.0;
+};
+
+}  // namespace
+
+void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng, PathOutcome& out) {
+    if (setup.mode == PolarizationMode::Stokes) {
+        Tracer<true> tracer(scene, setup, rng);
+        tracer.run(ray_index, out);
+    } else {
+        Tracer<false> tracer(scene, setup, rng);
+        tracer.run(ray_index, out);
+    }
+}
+
+}  // namespace folio

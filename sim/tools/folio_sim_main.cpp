@@ -1,0 +1,179 @@
+// folio-sim: the virtual goniospectrophotometer's command line (CONTRACT.md, "folio-sim").
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "folio/error.h"
+#include "folio/model/model_spec.h"
+#include "folio/run/simulate.h"
+#include "folio/theory/stack_of_plates.h"
+
+#ifndef FOLIO_VERSION
+#define FOLIO_VERSION "0"
+#endif
+
+namespace {
+
+void progress_bar(int64_t done, int64_t all, double seconds) {
+    const int width = 40;
+    const double f = all > 0 ? static_cast<double>(done) / static_cast<double>(all) : 1.0;
+    const int filled = static_cast<int>(f * width);
+    std::fprintf(stderr, "\rfolio-sim: [%s%s] %5.1f%% %8.1f s", std::string(filled, '=').c_str(),
+                 std::string(width - filled, ' ').c_str(), 100.0 * f, seconds);
+    std::fflush(stderr);
+}
+
+void print_summary(const folio::Report& r, std::ostream& os) {
+    os << "model " << r.model_name << ": " << r.rays << " rays, " << r.segments << " segments in " << r.seconds
+       << " s (" << (r.seconds > 0 ? static_cast<double>(r.rays) / r.seconds : 0) << " rays/s, " << r.threads
+       << " threads)\n";
+    char line[256];
+    for (const folio::IncidenceResult& inc : r.incidences) {
+        for (size_t l = 0; l < r.wavelengths_nm.size(); ++l) {
+            std::snprintf(line, sizeof line,
+                          "  theta %5.1f phi %5.1f  %6.1f nm  R %.5f +- %.5f  T %.5f +- %.5f  A %.5f  lost %.1e  [%s]\n",
+                          inc.incidence.theta_deg, inc.incidence.phi_deg, r.wavelengths_nm[l],
+                          inc.reflectance[l].mean, inc.reflectance[l].stderr_, inc.transmittance[l].mean,
+                          inc.transmittance[l].stderr_, inc.absorptance[l].mean, inc.lost[l].mean,
+                          folio::to_string(inc.mode));
+            os << line;
+        }
+    }
+}
+
+int run_command(const std::string& model_path, const std::string& report_path, int64_t rays, int64_t seed,
+                int threads, bool quiet, bool print_json) {
+    const folio::ModelSpec model = folio::load_model(model_path);
+    if (rays > folio::kMaxRaysPerIncidence)
+        throw folio::Error(model_path + ": --rays " + std::to_string(rays) + " is above the limit of " +
+                           std::to_string(folio::kMaxRaysPerIncidence) + " rays per incidence");
+    folio::SimOptions options;
+    options.rays = rays;
+    options.seed = seed;
+    options.threads = threads;
+    const auto start = std::chrono::steady_clock::now();
+    if (!quiet) {
+        options.progress = [start](int64_t done, int64_t all) {
+            progress_bar(done, all, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        };
+    }
+    const folio::Report report = folio::simulate(model, options);
+    if (!quiet) {
+        progress_bar(1, 1, report.seconds);
+        std::fprintf(stderr, "\n");
+    }
+    const folio::Json j = report.to_json();
+    if (!report_path.empty()) {
+        const std::string tmp = report_path + ".tmp";
+        {
+            std::ofstream out(tmp);
+            if (!out) throw folio::Error(report_path + ": cannot write the report");
+            out << j.dump(2) << "\n";
+            if (!out) throw folio::Error(report_path + ": write failed");
+        }
+        if (std::rename(tmp.c_str(), report_path.c_str()) != 0)
+            throw folio::Error(report_path + ": cannot move the report into place");
+    }
+    if (print_json) std::cout << j.dump(2) << "\n";
+    else if (!quiet) print_summary(report, std::cout);
+    return 0;
+}
+
+struct TheoryArgs {
+    int64_t layers = 1;
+    double ior = 1.56, thickness_um = 5, absorption_per_um = 0, theta_deg = 0, mean_layers = 0;
+    std::string polarization = "unpolarized", formation;
+    bool json = false;
+};
+
+int theory_sb(const TheoryArgs& a) {
+    if (!(a.ior > 0)) throw folio::Error("theory sb: --ior must be > 0");
+    if (!(a.theta_deg >= 0 && a.theta_deg < 90)) throw folio::Error("theory sb: --theta-deg must lie in [0, 90)");
+    if (!(a.thickness_um >= 0) || !(a.absorption_per_um >= 0))
+        throw folio::Error("theory sb: --thickness-um and --absorption-per-um must be >= 0");
+    folio::theory::SheetSpec sheet;
+    sheet.layers = a.layers;
+    sheet.ior = a.ior;
+    sheet.thickness_um = a.thickness_um;
+    sheet.absorption_per_um = a.absorption_per_um;
+    sheet.theta_deg = a.theta_deg;
+    const folio::Polarization pol = folio::parse_polarization(a.polarization, "theory sb: --polarization");
+    folio::theory::LayerRT rt;
+    if (!a.formation.empty()) {
+        if (a.formation != "poisson") throw folio::Error("theory sb: --formation must be \"poisson\" (Eq. 6)");
+        if (!(a.mean_layers >= 0)) throw folio::Error("theory sb: --mean-layers must be >= 0");
+        rt = folio::theory::poisson_sheet(sheet, a.mean_layers, pol);
+    } else {
+        rt = folio::theory::stack_of_plates(sheet, pol);
+    }
+    if (a.json) {
+        std::cout << folio::Json{{"reflectance", rt.reflectance}, {"transmittance", rt.transmittance},
+                                 {"absorptance", rt.absorptance}}.dump()
+                  << "\n";
+    } else {
+        std::cout << "R " << rt.reflectance << "  T " << rt.transmittance << "  A " << rt.absorptance << "\n";
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"folio-sim: Monte Carlo simulation of light in a paper microstructure"};
+    app.set_version_flag("--version", std::string("folio-sim ") + FOLIO_VERSION);
+    app.require_subcommand(1);
+
+    std::string model_path, report_path;
+    int64_t rays = 0, seed = -1;
+    int threads = 0;
+    bool quiet = false, print_json = false;
+    CLI::App* run = app.add_subcommand("run", "simulate a model file and report R, T, A with standard errors");
+    run->add_option("model", model_path, "model file (*.model.json)")->required();
+    run->add_option("--report", report_path, "write the JSON report here");
+    run->add_option("--rays", rays, "rays per incidence (overrides rays_per_incidence)")->check(CLI::PositiveNumber);
+    run->add_option("--seed", seed, "random seed (overrides the model's)")->check(CLI::NonNegativeNumber);
+    run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+    run->add_flag("--quiet", quiet, "no progress bar or summary");
+    run->add_flag("--json", print_json, "print the report as JSON on stdout");
+
+    CLI::App* theory = app.add_subcommand("theory", "closed-form predictions");
+    theory->require_subcommand(1);
+    TheoryArgs ta;
+    CLI::App* sb = theory->add_subcommand("sb", "Scallan-Borch / stack of plates for flat cell-wall layers in air");
+    sb->add_option("--layers", ta.layers, "number of layers")->check(CLI::NonNegativeNumber);
+    sb->add_option("--ior", ta.ior, "refractive index of the cell wall");
+    sb->add_option("--thickness-um", ta.thickness_um, "layer thickness (um)");
+    sb->add_option("--absorption-per-um", ta.absorption_per_um, "Bouguer-Beer absorption coefficient (1/um)");
+    sb->add_option("--theta-deg", ta.theta_deg, "incidence angle (deg)");
+    sb->add_option("--polarization", ta.polarization, "s, p or unpolarized");
+    sb->add_option("--formation", ta.formation, "poisson: Eq. 6 with --mean-layers");
+    sb->add_option("--mean-layers", ta.mean_layers, "mean layer count for --formation");
+    sb->add_flag("--json", ta.json, "print {\"reflectance\", \"transmittance\"} as JSON");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    try {
+        if (run->parsed()) return run_command(model_path, report_path, rays, seed, threads, quiet, print_json);
+        if (sb->parsed()) return theory_sb(ta);
+    } catch (const folio::Error& e) {
+        std::cerr << "folio-sim: error: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "folio-sim: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

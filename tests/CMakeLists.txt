@@ -1,0 +1,28 @@
+# Unit tests (label unit) run in the Release and the sanitizer builds; validation tests compare
+# Monte Carlo against theory (label validation); slow ones are labelled slow.
+include(GoogleTest)
+
+add_executable(folio_unit_tests
+  brdf_table/geodesic_dome_test.cpp
+  sim/fresnel_test.cpp
+  sim/mueller_test.cpp
+  sim/scallan_borch_test.cpp
+  sim/kubelka_munk_test.cpp
+  sim/spectrum_test.cpp
+  sim/model_spec_test.cpp
+  sim/transport_unit_test.cpp)
+target_link_libraries(folio_unit_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
+target_include_directories(folio_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(folio_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(folio_validation_tests
+  sim/validation_layers_test.cpp)
+target_link_libraries(folio_validation_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
+target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(folio_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+
+add_test(NAME cli.folio_sim_errors
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_errors_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.folio_sim_errors PROPERTIES LABELS unit)

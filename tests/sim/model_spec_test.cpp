@@ -1,0 +1,131 @@
+// Bad input gives a clear error that names the file, the key and what was expected.
+#include "folio/model/model_spec.h"
+
+#include <gtest/gtest.h>
+
+#include "folio/error.h"
+#include "folio/run/simulate.h"
+#include "support/models.h"
+
+namespace folio {
+namespace {
+
+std::string error_of(const Json& j) {
+    try {
+        const ModelSpec m = parse_model(j, "bad.model.json");
+        SimOptions o;
+        o.rays = 10;
+        o.threads = 1;
+        simulate(m, o);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+void expect_error(const Json& j, const std::string& fragment) {
+    const std::string e = error_of(j);
+    EXPECT_NE(e.find(fragment), std::string::npos) << "got: '" << e << "', expected to contain: '" << fragment << "'";
+    EXPECT_EQ(e.rfind("bad.model.json", 0), 0u) << e;
+}
+
+Json good() { return test::layers_json({}); }
+
+TEST(ModelSpec, TheExampleModelParses) {
+    const ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/scallan-borch-10.model.json");
+    EXPECT_EQ(m.wavelengths_nm.size(), 1u);
+    EXPECT_EQ(m.components.size(), 1u);
+}
+
+TEST(ModelSpec, MalformedJsonNamesLineAndColumn) {
+    try {
+        parse_json_text("{\n  \"name\": \"x\",\n  \"light\": { \"wavelengths_nm\": [670,] }\n}", "m.json");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("m.json:3:", 0), 0u) << e.what();
+        EXPECT_NE(std::string(e.what()).find("malformed JSON"), std::string::npos);
+    }
+}
+
+TEST(ModelSpec, UnknownMissingAndWrongKeys) {
+    Json j = good();
+    j["rays_per_incidance"] = 5;
+    expect_error(j, "rays_per_incidance: unknown key");
+    j = good();
+    j["sample"]["components"][0]["thikness_um"] = 5;
+    expect_error(j, "sample.components[0].thikness_um: unknown key");
+    j = good();
+    j.erase("light");
+    expect_error(j, "light: missing required key");
+    j = good();
+    j["sample"]["components"][0]["count"] = "ten";
+    expect_error(j, "sample.components[0].count: expected an integer, got a string");
+    j = good();
+    j["sample"]["components"][0]["type"] = "lasagne";
+    expect_error(j, "unknown component type 'lasagne'");
+    j = good();
+    j["sample"]["components"][0]["material"] = "unobtainium";
+    expect_error(j, "no material named 'unobtainium'");
+}
+
+TEST(ModelSpec, PhysicallyImpossibleValues) {
+    Json j = good();
+    j["sample"]["components"][0]["thickness_um"] = -5;
+    expect_error(j, "thickness_um: expected a number > 0, got -5");
+    j = good();
+    j["sample"]["tile_um"] = {100, 0};
+    expect_error(j, "sample.tile_um");
+    j = good();
+    j["materials"]["cellulose"]["ior"] = 0;
+    expect_error(j, "materials.cellulose.ior: expected a number > 0");
+    j = good();
+    j["materials"]["cellulose"]["ior"] = -1.5;
+    expect_error(j, "materials.cellulose.ior");
+    j = good();
+    j["incidence"]["theta_deg"] = {0, 90};
+    expect_error(j, "incidence.theta_deg: incidence angles must lie in [0, 90) degrees, got 90");
+    j = good();
+    j["incidence"]["theta_deg"] = {-1};
+    expect_error(j, "incidence.theta_deg");
+    j = good();
+    j["rays_per_incidence"] = 1e15;
+    expect_error(j, "rays_per_incidence: expected an integer in [1, 10000000000]");
+    j = good();
+    j["rays_per_incidence"] = 0;
+    expect_error(j, "rays_per_incidence");
+    j = good();
+    j["light"]["polarization"] = "circular";
+    expect_error(j, "light.polarization: polarization 'circular' is not one of");
+    j = good();
+    j["materials"]["cellulose"]["k"] = 0.1;
+    expect_error(j, "give either k or absorption_per_um");
+    j = good();
+    j["sample"]["backing"] = "grey";
+    expect_error(j, "sample.backing: expected \"none\", \"black\" or \"white\"");
+}
+
+TEST(ModelSpec, WavelengthOutsideAMaterialTable) {
+    Json j = good();
+    j["materials"]["cellulose"]["ior"] = {{"nm", {400, 600}}, {"n", {1.57, 1.55}}};
+    expect_error(j, "materials.cellulose.ior: wavelength 670 nm is outside the table's range [400, 600] nm");
+}
+
+TEST(ModelSpec, FormationCellsMustTileThePeriodicSample) {
+    Json j = good();
+    j["sample"]["components"] = Json::array({{{"type", "formation"}, {"mean_layers", 5}, {"distribution", "poisson"},
+                                              {"cell_um", 30}, {"material", "cellulose"}, {"thickness_um", 5},
+                                              {"gap_um", 5}}});
+    expect_error(j, "cell_um 30 must divide the tile's x size 100 um");
+    j["sample"]["components"][0]["distribution"] = "gaussian";
+    j["sample"]["components"][0]["cell_um"] = 50;
+    expect_error(j, "sample.components[0].sigma: missing required key");
+}
+
+TEST(ModelSpec, HalfspaceMustBeLowest) {
+    Json j = good();
+    j["sample"]["components"].push_back({{"type", "halfspace"}, {"material", "cellulose"}});
+    expect_error(j, "halfspace must be the first (lowest) component");
+}
+
+}  // namespace
+}  // namespace folio
