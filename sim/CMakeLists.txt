@@ -8,6 +8,7 @@ add_library(folio_sim STATIC
   src/theory/scallan_borch.cpp
   src/theory/stack_of_plates.cpp
   src/theory/kubelka_munk.cpp
+  src/theory/lambertian_backing.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp
   src/geometry/sample_scene.cpp
