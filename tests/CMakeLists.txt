@@ -27,3 +27,11 @@ gtest_discover_tests(folio_validation_tests PROPERTIES LABELS validation DISCOVE
 add_test(NAME cli.folio_sim_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_errors_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_sim_errors PROPERTIES LABELS unit)
+
+if(FOLIO_WITH_BENCHMARKS)
+  add_executable(folio_bench bench/transport_bench.cpp)
+  target_link_libraries(folio_bench PRIVATE folio_sim benchmark::benchmark folio_warnings)
+  # A short run keeps the benchmark program itself tested (label slow).
+  add_test(NAME bench.smoke COMMAND folio_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench.smoke PROPERTIES LABELS slow)
+endif()

@@ -60,6 +60,8 @@ public:
     double offset_um() const { return m_offset; }
     const SurfaceOrientations& orientations() const { return m_orientations; }
     size_t primitive_count() const { return m_primitives; }
+    /// The Embree scene (RTCScene) itself, for measurements against bare traversal.
+    void* embree_scene() const { return m_scene; }
 
 private:
     friend class SceneBuilder;

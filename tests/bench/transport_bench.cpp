@@ -1,0 +1,104 @@
+// Simulator speed measured against Embree's bare closest-hit rate on the same scene, in one run
+// (absolute times on shared machines are noise; the ratios are the figures).
+//   ./build/release/bin/folio_bench --benchmark_counters_tabular=true
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+
+#include "folio/geometry/scene_builder.h"
+#include "folio/run/simulate.h"
+#include "folio/transport/rng.h"
+
+namespace {
+
+using namespace folio;
+
+ModelSpec layered_sheet(int layers) {
+    Json j = Json::parse(R"({
+      "name": "bench", "light": {"wavelengths_nm": [670], "polarization": "unpolarized"},
+      "incidence": {"theta_deg": [45]}, "rays_per_incidence": 20000, "seed": 1,
+      "materials": {"cellulose": {"ior": 1.56, "absorption_per_um": 0.002}},
+      "sample": {"tile_um": [100, 100], "components": [
+        {"type": "layers", "count": 10, "material": "cellulose", "thickness_um": 5, "gap_um": 5}]}})");
+    j["sample"]["components"][0]["count"] = layers;
+    return parse_model(j, "bench");
+}
+
+std::unique_ptr<SampleScene> build(const ModelSpec& m) {
+    SceneBuilder b(m.materials, m.wavelengths_nm, m.tile_x_um, m.tile_y_um, m.backing, m.file);
+    double z = 0;
+    for (const auto& c : m.components) z = c->build(b, z, 1);
+    return b.commit(z);
+}
+
+double g_bare_queries_per_second = 0;
+double g_one_thread_seconds = 0;
+
+// Embree alone: closest hits of rays with origins spread through the sheet and isotropic
+// directions, the same distribution of work the transport asks of it.
+void BM_BareClosestHit(benchmark::State& state) {
+    const ModelSpec m = layered_sheet(static_cast<int>(state.range(0)));
+    const auto scene = build(m);
+    RTCScene rtc = static_cast<RTCScene>(scene->embree_scene());
+    Rng rng(1);
+    int64_t queries = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (auto _ : state) {
+        for (int k = 0; k < 1024; ++k) {
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            RTCRayHit rh{};
+            rh.ray.org_x = static_cast<float>(rng.uniform() * 100);
+            rh.ray.org_y = static_cast<float>(rng.uniform() * 100);
+            rh.ray.org_z = static_cast<float>(rng.uniform() * scene->z_top_um());
+            const double z = 2 * rng.uniform() - 1, phi = 6.283185307179586 * rng.uniform();
+            const double s = std::sqrt(1 - z * z);
+            rh.ray.dir_x = static_cast<float>(s * std::cos(phi));
+            rh.ray.dir_y = static_cast<float>(s * std::sin(phi));
+            rh.ray.dir_z = static_cast<float>(z);
+            rh.ray.tnear = 0;
+            rh.ray.tfar = 1e30f;
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(rtc, &ctx, &rh);
+            benchmark::DoNotOptimize(rh.hit.geomID);
+        }
+        queries += 1024;
+    }
+    state.counters["queries_per_s"] = benchmark::Counter(static_cast<double>(queries), benchmark::Counter::kIsRate);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    g_bare_queries_per_second = static_cast<double>(queries) / elapsed;
+}
+
+// The whole simulator: Fresnel branching, walls, roulette, tallies (per thread count).
+void BM_TransportLayeredSheet(benchmark::State& state) {
+    const ModelSpec m = layered_sheet(10);
+    SimOptions o;
+    o.threads = static_cast<int>(state.range(0));
+    o.dome_depth = 3;
+    int64_t segments = 0, rays = 0;
+    double seconds = 0;
+    for (auto _ : state) {
+        const Report r = simulate(m, o);
+        segments += r.segments;
+        rays += r.rays;
+        seconds += r.seconds;
+    }
+    const double segments_per_s = static_cast<double>(segments) / seconds;
+    state.counters["segments_per_s"] = segments_per_s;
+    state.counters["rays_per_s"] = static_cast<double>(rays) / seconds;
+    if (g_bare_queries_per_second > 0)
+        state.counters["ratio_to_bare_1thread"] = segments_per_s / static_cast<double>(o.threads) / g_bare_queries_per_second;
+    const double per_run = seconds / static_cast<double>(state.iterations());
+    if (o.threads == 1) g_one_thread_seconds = per_run;
+    else if (g_one_thread_seconds > 0) state.counters["speedup_vs_1_thread"] = g_one_thread_seconds / per_run;
+}
+
+}  // namespace
+
+BENCHMARK(BM_BareClosestHit)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TransportLayeredSheet)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
