@@ -1,5 +1,16 @@
 # folio_table: the .gbrdf contract between simulator and renderers. Standard library only.
 add_library(folio_table STATIC
-  src/geodesic_dome.cpp)
+  src/crc32.cpp
+  src/frame.cpp
+  src/geodesic_dome.cpp
+  src/spherical_polygon.cpp
+  src/gbrdf_format.cpp
+  src/brdf_table.cpp
+  src/table_builder.cpp
+  src/table_merge.cpp)
 target_include_directories(folio_table PUBLIC include)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_sanitize)
+
+add_executable(folio-table tools/folio_table_main.cpp)
+target_compile_definitions(folio-table PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
+target_link_libraries(folio-table PRIVATE folio_table CLI11::CLI11 nlohmann_json::nlohmann_json folio_warnings)

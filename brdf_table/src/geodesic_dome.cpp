@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "folio/error.h"
+
 namespace folio {
 
 double spherical_triangle_solid_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -22,9 +24,19 @@ GeodesicDome::GeodesicDome(int depth) {
         {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
         {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
         {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    // Turn the icosahedron so that the centre of face 0 is the pole (0, 0, 1), and by central
+    // symmetry a face centre the south pole too: a specular peak at the pole then lies inside
+    // one facet (the middle child at every level) instead of on an edge.
+    const Vec3 c = normalize(normalize(p[0]) + normalize(p[11]) + normalize(p[5]));
+    const Vec3 z{0, 0, 1};
+    const Vec3 axis = normalize(cross(c, z));
+    const double cos_a = dot(c, z), sin_a = length(cross(c, z));
+    const auto turn = [&](const Vec3& v) {  // Rodrigues: v cos + (k x v) sin + k (k.v)(1 - cos)
+        return normalize(v * cos_a + cross(axis, v) * sin_a + axis * (dot(axis, v) * (1 - cos_a)));
+    };
     for (const auto& f : kFaces) {
         Node n;
-        n.v = {normalize(p[f[0]]), normalize(p[f[1]]), normalize(p[f[2]])};
+        n.v = {turn(normalize(p[f[0]])), turn(normalize(p[f[1]])), turn(normalize(p[f[2]]))};
         // Orient counter-clockwise seen from outside.
         if (dot(cross(n.v[1] - n.v[0], n.v[2] - n.v[0]), n.v[0]) < 0) std::swap(n.v[1], n.v[2]);
         n.leaf_index = static_cast<int32_t>(m_leaves.size());
@@ -35,6 +47,7 @@ GeodesicDome::GeodesicDome(int depth) {
         const std::vector<int32_t> current = m_leaves;
         for (int32_t node : current) split(node);
     }
+    renumber_leaves_depth_first();
 }
 
 void GeodesicDome::split(int32_t node_index) {
@@ -92,6 +105,64 @@ int32_t GeodesicDome::locate(const Vec3& w) const {
         node = next;
     }
     return m_nodes[node].leaf_index;
+}
+
+std::vector<bool> GeodesicDome::split_bits() const {
+    std::vector<bool> bits;
+    std::vector<int32_t> stack;
+    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    while (!stack.empty()) {
+        const int32_t n = stack.back();
+        stack.pop_back();
+        const bool split = m_nodes[n].children[0] >= 0;
+        bits.push_back(split);
+        if (split)
+            for (int k = 3; k >= 0; --k) stack.push_back(m_nodes[n].children[k]);
+    }
+    return bits;
+}
+
+GeodesicDome GeodesicDome::from_split_bits(const std::vector<bool>& bits, int max_depth, const std::string& where) {
+    GeodesicDome dome(0);
+    size_t next = 0;
+    std::vector<int32_t> stack;
+    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    while (!stack.empty()) {
+        const int32_t n = stack.back();
+        stack.pop_back();
+        if (next >= bits.size()) throw Error(where + ": the subdivision tree ends early");
+        if (bits[next++]) {
+            if (dome.m_nodes[n].depth >= max_depth)
+                throw Error(where + ": the subdivision tree is deeper than its stated max_depth " + std::to_string(max_depth));
+            dome.split(n);
+            for (int k = 3; k >= 0; --k) stack.push_back(dome.m_nodes[n].children[k]);
+        }
+    }
+    if (next != bits.size()) throw Error(where + ": the subdivision tree has " + std::to_string(bits.size() - next) + " bits too many");
+    dome.renumber_leaves_depth_first();
+    return dome;
+}
+
+void GeodesicDome::renumber_leaves_depth_first() {
+    m_leaves.clear();
+    std::vector<int32_t> stack;
+    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    while (!stack.empty()) {
+        const int32_t n = stack.back();
+        stack.pop_back();
+        if (m_nodes[n].children[0] >= 0) {
+            for (int k = 3; k >= 0; --k) stack.push_back(m_nodes[n].children[k]);
+        } else {
+            m_nodes[n].leaf_index = static_cast<int32_t>(m_leaves.size());
+            m_leaves.push_back(n);
+        }
+    }
+}
+
+int GeodesicDome::max_leaf_depth() const {
+    int d = 0;
+    for (int32_t n : m_leaves) d = std::max(d, static_cast<int>(m_nodes[n].depth));
+    return d;
 }
 
 double GeodesicDome::solid_angle(int32_t leaf_index) const {

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "folio/error.h"
+#include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
 #include "folio/run/simulate.h"
 #include "folio/theory/stack_of_plates.h"
@@ -27,6 +28,10 @@ void progress_bar(int64_t done, int64_t all, double seconds) {
 }
 
 void print_summary(const folio::Report& r, std::ostream& os) {
+    if (r.table)
+        os << "table: " << r.table->reflection.dome.leaf_count() << " leaves (depth <= "
+           << r.table->reflection.dome.max_leaf_depth() << "), " << r.table->reflection.entries()
+           << " tagged entries; pilot " << r.pilot_rays_per_incidence << " rays per incidence\n";
     os << "model " << r.model_name << ": " << r.rays << " rays, " << r.segments << " segments in " << r.seconds
        << " s (" << (r.seconds > 0 ? static_cast<double>(r.rays) / r.seconds : 0) << " rays/s, " << r.threads
        << " threads)\n";
@@ -44,8 +49,8 @@ void print_summary(const folio::Report& r, std::ostream& os) {
     }
 }
 
-int run_command(const std::string& model_path, const std::string& report_path, int64_t rays, int64_t seed,
-                int threads, bool quiet, bool print_json) {
+int run_command(const std::string& model_path, const std::string& table_path, const std::string& report_path,
+                int64_t rays, int64_t seed, int threads, bool quiet, bool print_json) {
     const folio::ModelSpec model = folio::load_model(model_path);
     if (rays > folio::kMaxRaysPerIncidence)
         throw folio::Error(model_path + ": --rays " + std::to_string(rays) + " is above the limit of " +
@@ -54,6 +59,7 @@ int run_command(const std::string& model_path, const std::string& report_path, i
     options.rays = rays;
     options.seed = seed;
     options.threads = threads;
+    options.capture_table = !table_path.empty();
     const auto start = std::chrono::steady_clock::now();
     if (!quiet) {
         options.progress = [start](int64_t done, int64_t all) {
@@ -65,7 +71,9 @@ int run_command(const std::string& model_path, const std::string& report_path, i
         progress_bar(1, 1, report.seconds);
         std::fprintf(stderr, "\n");
     }
-    const folio::Json j = report.to_json();
+    if (report.table) folio::write_gbrdf(*report.table, table_path);
+    folio::Json j = report.to_json();
+    if (report.table) j["table"]["file"] = table_path;
     if (!report_path.empty()) {
         const std::string tmp = report_path + ".tmp";
         {
@@ -126,12 +134,13 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("folio-sim ") + FOLIO_VERSION);
     app.require_subcommand(1);
 
-    std::string model_path, report_path;
+    std::string model_path, report_path, table_path;
     int64_t rays = 0, seed = -1;
     int threads = 0;
     bool quiet = false, print_json = false;
     CLI::App* run = app.add_subcommand("run", "simulate a model file and report R, T, A with standard errors");
     run->add_option("model", model_path, "model file (*.model.json)")->required();
+    run->add_option("-o,--output", table_path, "capture the BRDF table and write it here (.gbrdf)");
     run->add_option("--report", report_path, "write the JSON report here");
     run->add_option("--rays", rays, "rays per incidence (overrides rays_per_incidence)")->check(CLI::PositiveNumber);
     run->add_option("--seed", seed, "random seed (overrides the model's)")->check(CLI::NonNegativeNumber);
@@ -166,7 +175,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     try {
-        if (run->parsed()) return run_command(model_path, report_path, rays, seed, threads, quiet, print_json);
+        if (run->parsed()) return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
         if (sb->parsed()) return theory_sb(ta);
     } catch (const folio::Error& e) {
         std::cerr << "folio-sim: error: " << e.what() << "\n";

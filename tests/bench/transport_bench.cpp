@@ -78,7 +78,7 @@ void BM_TransportLayeredSheet(benchmark::State& state) {
     const ModelSpec m = layered_sheet(10);
     SimOptions o;
     o.threads = static_cast<int>(state.range(0));
-    o.dome_depth = 3;
+    o.capture_table = false;
     int64_t segments = 0, rays = 0;
     double seconds = 0;
     for (auto _ : state) {

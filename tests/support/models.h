@@ -47,7 +47,6 @@ inline Report run(const Json& j, int64_t rays, int64_t seed = 7, int threads = 2
     o.seed = seed;
     o.threads = threads;
     o.force_stokes = force_stokes;
-    o.dome_depth = 0;
     return simulate(model_from(j), o);
 }
 

@@ -4,6 +4,7 @@
 // facet collects the rays that leave through its range of directions.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "folio/vec3.h"
@@ -26,6 +27,16 @@ public:
 
     /// Splits leaf node `node` into its four children (midpoints projected onto the sphere).
     void split(int32_t node);
+
+    /// The tree as one split bit per node in depth-first pre-order over the 20 roots
+    /// (1 = split into four children, visited in order).
+    std::vector<bool> split_bits() const;
+    /// Rebuilds a tree from split_bits(); throws folio::Error (naming `where`) when the bits
+    /// do not describe a tree of depth <= max_depth or leave bits over.
+    static GeodesicDome from_split_bits(const std::vector<bool>& bits, int max_depth, const std::string& where);
+    /// Numbers the leaves in depth-first order (the order of the file format).
+    void renumber_leaves_depth_first();
+    int max_leaf_depth() const;
 
     /// Index (into leaves()) of the leaf facet containing the unit direction w.
     int32_t locate(const Vec3& w) const;

@@ -13,14 +13,14 @@ Estimate estimate(double sum, double sum_sq, int64_t n) {
     return e;
 }
 
-IncidenceTally::IncidenceTally(int wavelengths, const GeodesicDome* dome, bool transmission_dome)
-    : m_wavelengths(wavelengths), m_dome(dome), m_transmission_dome(transmission_dome) {
+IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bottom)
+    : m_wavelengths(wavelengths), m_top(top), m_bottom(bottom) {
     for (auto* v : {&m_r, &m_r2, &m_t, &m_t2, &m_l, &m_l2, &m_a, &m_a2}) v->assign(wavelengths, 0.0);
-    if (dome) {
-        const size_t n = static_cast<size_t>(dome->leaf_count()) * wavelengths;
-        m_dome_top.assign(n, 0.0);
-        m_dome_top_sq.assign(n, 0.0);
-        if (transmission_dome) m_dome_bottom.assign(n, 0.0);
+    for (auto [capture, tally] : {std::pair{&m_top, &m_dome_top}, std::pair{&m_bottom, &m_dome_bottom}}) {
+        if (!capture->dome) continue;
+        const size_t n = static_cast<size_t>(capture->dome->leaf_count()) * wavelengths;
+        tally->sum.assign(n, 0.0);
+        tally->sum_sq.assign(n, 0.0);
     }
 }
 
@@ -48,13 +48,14 @@ void IncidenceTally::add(const PathOutcome& o) {
         m_a[l] += absorbed;
         m_a2[l] += absorbed * absorbed;
     }
-    if (m_dome && (o.kind == ExitKind::Top || (o.kind == ExitKind::Bottom && m_transmission_dome))) {
-        const int32_t leaf = m_dome->locate(o.direction);
-        auto& target = o.kind == ExitKind::Top ? m_dome_top : m_dome_bottom;
+    const DomeCapture* capture = o.kind == ExitKind::Top ? &m_top : o.kind == ExitKind::Bottom ? &m_bottom : nullptr;
+    if (capture && capture->dome) {
+        DomeTally& t = o.kind == ExitKind::Top ? m_dome_top : m_dome_bottom;
+        const int32_t leaf = capture->dome->locate(capture->frame.to_frame(o.direction));
         for (int i = 0; i < o.wavelength_count; ++i) {
             const size_t k = static_cast<size_t>(leaf) * m_wavelengths + o.first_wavelength + i;
-            target[k] += o.weight[i];
-            if (o.kind == ExitKind::Top) m_dome_top_sq[k] += o.weight[i] * o.weight[i];
+            t.sum[k] += o.weight[i];
+            t.sum_sq[k] += o.weight[i] * o.weight[i];
         }
     }
 }
@@ -69,9 +70,10 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     add(m_t, other.m_t); add(m_t2, other.m_t2);
     add(m_l, other.m_l); add(m_l2, other.m_l2);
     add(m_a, other.m_a); add(m_a2, other.m_a2);
-    add(m_dome_top, other.m_dome_top);
-    add(m_dome_top_sq, other.m_dome_top_sq);
-    add(m_dome_bottom, other.m_dome_bottom);
+    add(m_dome_top.sum, other.m_dome_top.sum);
+    add(m_dome_top.sum_sq, other.m_dome_top.sum_sq);
+    add(m_dome_bottom.sum, other.m_dome_bottom.sum);
+    add(m_dome_bottom.sum_sq, other.m_dome_bottom.sum_sq);
 }
 
 Estimate IncidenceTally::reflectance(int l) const { return estimate(m_r[l], m_r2[l], m_rays); }

@@ -10,6 +10,7 @@
 
 #include "folio/conventions.h"
 #include "folio/geometry/scene_builder.h"
+#include "folio/table_builder.h"
 
 namespace folio {
 
@@ -18,9 +19,7 @@ namespace {
 constexpr int64_t kChunkRays = 4096;
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Leave out what the scene does not need (DESIGN.md): a scalar weight is exact where s and p
 /// light never mix -- every interface parallel to the sheet, or normal incidence on a scene
@@ -45,6 +44,57 @@ bool is_dispersive(const SampleScene& scene) {
             if (e.real() != m.eta.front().real()) return true;
     return false;
 }
+
+/// Runs work(chunk) for chunks 0..count-1 on `threads` threads and hands the results to
+/// merge(chunk, result) strictly in chunk order, so sums do not depend on the thread count.
+template <class Result, class Work, class Merge>
+void run_ordered(int threads, int64_t count, Work work, Merge merge, const std::function<void(int64_t)>& progress) {
+    std::atomic<int64_t> next{0};
+    std::mutex mutex;
+    std::condition_variable cv;
+    std::map<int64_t, Result> pending;
+    int64_t merged = 0;
+    std::exception_ptr failure;
+    const auto worker = [&]() {
+        try {
+            for (;;) {
+                const int64_t chunk = next.fetch_add(1);
+                if (chunk >= count) break;
+                Result r = work(chunk);
+                std::lock_guard<std::mutex> lock(mutex);
+                pending.emplace(chunk, std::move(r));
+                while (!pending.empty() && pending.begin()->first == merged) {
+                    merge(merged, pending.begin()->second);
+                    pending.erase(pending.begin());
+                    ++merged;
+                }
+                cv.notify_all();
+            }
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(mutex);
+            if (!failure) failure = std::current_exception();
+            next = count;
+            cv.notify_all();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+    {
+        std::unique_lock<std::mutex> lock(mutex);
+        while (merged < count && !failure) {
+            cv.wait_for(lock, std::chrono::milliseconds(200));
+            if (progress) progress(merged);
+        }
+    }
+    for (std::thread& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+}
+
+struct PilotExit {
+    Vec3 direction;
+    double weight;
+    bool transmitted;
+};
 
 }  // namespace
 
@@ -74,13 +124,9 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
     report.dispersive = is_dispersive(*scene) && !options.force_all_wavelengths;
     report.build_seconds = seconds_since(t0);
 
-    const int dome_depth = options.dome_depth >= 0 ? options.dome_depth : std::min(model.capture.max_depth, 4);
-    report.dome = std::make_shared<GeodesicDome>(dome_depth);
     const int nl = static_cast<int>(model.wavelengths_nm.size());
-
     const std::vector<Incidence> incidences = model.incidences();
-    const int64_t chunks_per_incidence = (rays + kChunkRays - 1) / kChunkRays;
-    const int64_t total_chunks = chunks_per_incidence * static_cast<int64_t>(incidences.size());
+    const int64_t incidence_count = static_cast<int64_t>(incidences.size());
 
     std::vector<PathSetup> setups;
     for (const Incidence& inc : incidences) {
@@ -96,71 +142,96 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         s.dispersive = report.dispersive;
         s.limits = options.limits;
         setups.push_back(s);
+    }
+
+    // Table capture: a pilot pass decides where the shared dome subdivides.
+    std::optional<TableBuilder> table;
+    const int64_t pilot_rays = std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
+    const int64_t pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
+    const int64_t main_chunks = (rays + kChunkRays - 1) / kChunkRays;
+    const int64_t all_rays = (options.capture_table ? pilot_rays + rays : rays) * incidence_count;
+    if (options.capture_table) {
+        const Clock::time_point tp = Clock::now();
+        std::vector<std::pair<double, double>> incs;
+        for (const Incidence& inc : incidences) incs.emplace_back(inc.theta_deg, inc.phi_deg);
+        CaptureSettings settings;
+        settings.max_depth = model.capture.max_depth;
+        settings.target_rel_error = model.capture.target_rel_error;
+        settings.transmission = model.capture.transmission;
+        table.emplace(model.wavelengths_nm, incs, settings);
+        run_ordered<std::vector<PilotExit>>(
+            report.threads, pilot_chunks * incidence_count,
+            [&](int64_t chunk) {
+                const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
+                const int64_t first = (chunk % pilot_chunks) * kChunkRays;
+                const int64_t count = std::min(kChunkRays, pilot_rays - first);
+                Rng rng(report.seed, splitmix64((1ull << 62) ^ (static_cast<uint64_t>(inc) << 32) ^ static_cast<uint64_t>(chunk % pilot_chunks)));
+                std::vector<PilotExit> exits;
+                PathOutcome o;
+                for (int64_t k = 0; k < count; ++k) {
+                    trace_path(*scene, setups[inc], first + k, rng, o);
+                    if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
+                    double w = 0;
+                    for (int i = 0; i < o.wavelength_count; ++i) w += o.weight[i];
+                    exits.push_back({o.direction, w / nl, o.kind == ExitKind::Bottom});
+                }
+                return exits;
+            },
+            [&](int64_t chunk, std::vector<PilotExit>& exits) {
+                const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
+                for (const PilotExit& e : exits) table->add_pilot(inc, e.transmitted, e.direction, e.weight);
+            },
+            [&](int64_t merged) {
+                if (options.progress) options.progress(std::min(merged * kChunkRays, pilot_rays * incidence_count), all_rays);
+            });
+        report.pilot_rays_per_incidence = pilot_rays;
+        report.pilot_seconds = seconds_since(tp);
+        const Clock::time_point tr = Clock::now();
+        table->set_ray_counts(static_cast<uint64_t>(pilot_rays), static_cast<uint64_t>(rays));
+        table->refine();
+        report.refine_seconds = seconds_since(tr);
+    }
+
+    const auto make_tally = [&](size_t inc) {
+        if (!table) return IncidenceTally(nl);
+        DomeCapture top{&table->dome(false), table->frame(inc, false)};
+        DomeCapture bottom;
+        if (model.capture.transmission) bottom = {&table->dome(true), table->frame(inc, true)};
+        return IncidenceTally(nl, top, bottom);
+    };
+    for (size_t i = 0; i < incidences.size(); ++i) {
         IncidenceResult r;
-        r.incidence = inc;
-        r.mode = s.mode;
-        r.tally = IncidenceTally(nl, report.dome.get(), model.capture.transmission);
+        r.incidence = incidences[i];
+        r.mode = setups[i].mode;
+        r.tally = make_tally(i);
         report.incidences.push_back(std::move(r));
     }
-
-    // Chunks are handed out in order; finished chunks are merged strictly in chunk order.
-    std::atomic<int64_t> next_chunk{0};
-    std::mutex mutex;
-    std::condition_variable done_cv;
-    std::map<int64_t, IncidenceTally> pending;
-    int64_t next_merge = 0, rays_done = 0;
-    std::exception_ptr failure;
-
-    const auto worker = [&]() {
-        try {
-            for (;;) {
-                const int64_t chunk = next_chunk.fetch_add(1);
-                if (chunk >= total_chunks) break;
-                const size_t inc = static_cast<size_t>(chunk / chunks_per_incidence);
-                const int64_t in_inc = chunk % chunks_per_incidence;
-                const int64_t first = in_inc * kChunkRays;
-                const int64_t count = std::min(kChunkRays, rays - first);
-                IncidenceTally tally(nl, report.dome.get(), model.capture.transmission);
-                Rng rng(report.seed, splitmix64(static_cast<uint64_t>(inc) * 0x100000001B3ull + static_cast<uint64_t>(in_inc)));
-                PathOutcome outcome;
-                for (int64_t k = 0; k < count; ++k) {
-                    trace_path(*scene, setups[inc], first + k, rng, outcome);
-                    tally.add(outcome);
-                }
-                std::lock_guard<std::mutex> lock(mutex);
-                pending.emplace(chunk, std::move(tally));
-                while (!pending.empty() && pending.begin()->first == next_merge) {
-                    const size_t target = static_cast<size_t>(next_merge / chunks_per_incidence);
-                    report.incidences[target].tally.merge(pending.begin()->second);
-                    rays_done += pending.begin()->second.rays();
-                    pending.erase(pending.begin());
-                    ++next_merge;
-                }
-                done_cv.notify_all();
+    const int64_t done_before = options.capture_table ? pilot_rays * incidence_count : 0;
+    run_ordered<IncidenceTally>(
+        report.threads, main_chunks * incidence_count,
+        [&](int64_t chunk) {
+            const size_t inc = static_cast<size_t>(chunk / main_chunks);
+            const int64_t in_inc = chunk % main_chunks;
+            const int64_t first = in_inc * kChunkRays;
+            const int64_t count = std::min(kChunkRays, rays - first);
+            IncidenceTally tally = make_tally(inc);
+            Rng rng(report.seed, splitmix64(static_cast<uint64_t>(inc) * 0x100000001B3ull + static_cast<uint64_t>(in_inc)));
+            PathOutcome outcome;
+            for (int64_t k = 0; k < count; ++k) {
+                trace_path(*scene, setups[inc], first + k, rng, outcome);
+                tally.add(outcome);
             }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (!failure) failure = std::current_exception();
-            next_chunk = total_chunks;
-            done_cv.notify_all();
-        }
-    };
-    const Clock::time_point trace_start = Clock::now();
-    std::vector<std::thread> pool;
-    for (int t = 0; t < report.threads; ++t) pool.emplace_back(worker);
-    {
-        std::unique_lock<std::mutex> lock(mutex);
-        const int64_t all = rays * static_cast<int64_t>(incidences.size());
-        while (next_merge < total_chunks && !failure) {
-            done_cv.wait_for(lock, std::chrono::milliseconds(200));
-            if (options.progress) options.progress(rays_done, all);
-        }
-    }
-    for (std::thread& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-    (void)trace_start;
+            return tally;
+        },
+        [&](int64_t chunk, IncidenceTally& tally) {
+            report.incidences[static_cast<size_t>(chunk / main_chunks)].tally.merge(tally);
+        },
+        [&](int64_t merged) {
+            if (options.progress) options.progress(done_before + std::min(merged * kChunkRays, rays * incidence_count), all_rays);
+        });
 
-    for (IncidenceResult& r : report.incidences) {
+    for (size_t i = 0; i < report.incidences.size(); ++i) {
+        IncidenceResult& r = report.incidences[i];
         for (int l = 0; l < nl; ++l) {
             r.reflectance.push_back(r.tally.reflectance(l));
             r.transmittance.push_back(r.tally.transmittance(l));
@@ -169,6 +240,22 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         }
         report.rays += r.tally.rays();
         report.segments += r.tally.segments();
+        if (table) {
+            std::vector<double> a, ae, t, te;
+            for (int l = 0; l < nl; ++l) {
+                a.push_back(r.reflectance[l].mean);
+                ae.push_back(r.reflectance[l].stderr_);
+                t.push_back(r.transmittance[l].mean);
+                te.push_back(r.transmittance[l].stderr_);
+            }
+            table->set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
+                              model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te);
+        }
+    }
+    if (table) {
+        const int pol = model.polarization == Polarization::S ? 1 : model.polarization == Polarization::P ? 2 : 0;
+        report.table = table->finish(model.name, report.seed, pol, model.isotropic());
+        report.dropped_energy = table->dropped_energy();
     }
     report.seconds = seconds_since(t0);
     return report;
@@ -191,6 +278,19 @@ Json Report::to_json() const {
     j["transport"] = {{"dispersive", dispersive},
                       {"note", dispersive ? "refractive indices vary with wavelength: each ray carries one wavelength"
                                           : "all wavelengths share each path"}};
+    if (table) {
+        j["table"] = {{"pilot_rays_per_incidence", pilot_rays_per_incidence},
+                      {"pilot_seconds", pilot_seconds},
+                      {"refine_seconds", refine_seconds},
+                      {"reflection_leaves", table->reflection.dome.leaf_count()},
+                      {"reflection_entries", table->reflection.entries()},
+                      {"max_leaf_depth", table->reflection.dome.max_leaf_depth()},
+                      {"dropped_energy", dropped_energy}};
+        if (table->has_transmission) {
+            j["table"]["transmission_leaves"] = table->transmission.dome.leaf_count();
+            j["table"]["transmission_entries"] = table->transmission.entries();
+        }
+    }
     Json list = Json::array();
     for (const IncidenceResult& r : incidences) {
         Json e;

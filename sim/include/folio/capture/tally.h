@@ -1,11 +1,13 @@
 #pragma once
 // Accumulators of one incidence: sums and sums of squares of each ray's contribution per
-// wavelength, so every estimate has its Monte Carlo standard error, and the exit directions on
-// a geodesic dome (fixed depth here; brdf_table refines it adaptively).
+// wavelength, so every estimate has its Monte Carlo standard error, and -- when a table is
+// captured -- the exits tallied on the shared dome in the incidence's specular-aligned frame.
 #include <cstdint>
 #include <vector>
 
+#include "folio/frame.h"
 #include "folio/geodesic_dome.h"
+#include "folio/table_builder.h"
 #include "folio/transport/path_tracer.h"
 
 namespace folio {
@@ -17,11 +19,16 @@ struct Estimate {
 };
 Estimate estimate(double sum, double sum_sq, int64_t n);
 
+/// A dome to tally exits on, and the frame the exit directions are turned into first.
+struct DomeCapture {
+    const GeodesicDome* dome = nullptr;
+    SpecularFrame frame;
+};
+
 class IncidenceTally {
 public:
     IncidenceTally() = default;
-    /// dome may be null (no directional capture).
-    IncidenceTally(int wavelengths, const GeodesicDome* dome, bool transmission_dome);
+    IncidenceTally(int wavelengths, DomeCapture top = {}, DomeCapture bottom = {});
 
     void add(const PathOutcome& outcome);
     /// Adds another tally of the same incidence (rays of later chunks).
@@ -33,22 +40,17 @@ public:
     Estimate transmittance(int wavelength) const;
     Estimate absorptance(int wavelength) const;
     Estimate lost(int wavelength) const;
-
-    /// Energy per leaf facet and wavelength that left through the top (or bottom) dome,
-    /// as a fraction of the incident energy: index leaf * wavelengths + wavelength.
-    const std::vector<double>& dome_top() const { return m_dome_top; }
-    const std::vector<double>& dome_top_sq() const { return m_dome_top_sq; }
-    const std::vector<double>& dome_bottom() const { return m_dome_bottom; }
+    const DomeTally& dome_top() const { return m_dome_top; }
+    const DomeTally& dome_bottom() const { return m_dome_bottom; }
     int wavelengths() const { return m_wavelengths; }
 
 private:
     int m_wavelengths = 0;
-    const GeodesicDome* m_dome = nullptr;
-    bool m_transmission_dome = false;
+    DomeCapture m_top, m_bottom;
     int64_t m_rays = 0, m_segments = 0;
     // Per wavelength: reflected, transmitted, lost, absorbed sums and squares.
     std::vector<double> m_r, m_r2, m_t, m_t2, m_l, m_l2, m_a, m_a2;
-    std::vector<double> m_dome_top, m_dome_top_sq, m_dome_bottom;
+    DomeTally m_dome_top, m_dome_bottom;
 };
 
 }  // namespace folio

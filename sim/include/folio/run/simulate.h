@@ -6,11 +6,12 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "folio/capture/tally.h"
-#include "folio/geodesic_dome.h"
+#include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
 
 namespace folio {
@@ -21,7 +22,7 @@ struct SimOptions {
     int threads = 0;         ///< 0: all hardware threads
     bool force_stokes = false;      ///< never leave the Stokes vector out (tests of what is left out)
     bool force_all_wavelengths = false;  ///< trace wavelengths together even if dispersive (tests only)
-    int dome_depth = -1;     ///< geodesic dome depth for exit directions; -1 from capture.max_depth (<= 4)
+    bool capture_table = false;  ///< pilot pass, adaptive dome and the tagged table (Report::table)
     TransportLimits limits;
     /// Called now and then with (rays done, rays in all); from the calling thread.
     std::function<void(int64_t, int64_t)> progress;
@@ -46,7 +47,12 @@ struct Report {
     double z_top_um = 0;
     Json components = Json::array();  ///< what each component realised
     std::vector<IncidenceResult> incidences;
-    std::shared_ptr<GeodesicDome> dome;
+
+    /// The captured table (capture_table): its data, the pilot's size and what the capture cost.
+    std::optional<TableData> table;
+    int64_t pilot_rays_per_incidence = 0;
+    double pilot_seconds = 0, refine_seconds = 0;
+    double dropped_energy = 0;
 
     Json to_json() const;
 };

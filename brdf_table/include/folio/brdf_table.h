@@ -1,0 +1,79 @@
+#pragma once
+// Lookup and importance sampling of a .gbrdf table (DESIGN.md, "BRDF table").
+//
+// f(wi, wo) blends the four nearest sampled incidences -- the corners of wi's (theta, phi) cell,
+// bilinear weights; for an isotropic table the bracketing thetas, linear weights (the other two
+// of the four nearest get weight 0), so the weights are non-negative, sum to 1, make f exact at
+// sampled incidences and continuous in wi, with phi periodic (no seam at 0/360). Each
+// neighbour k is looked up in the leaf holding M_q(wo), M_q the specular-aligned frame of the
+// query's own incidence (frame.h), so specular peaks line up instead of smearing.
+//
+// sample_f picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of k,
+// averaged over wavelengths), a leaf by its share of E_k, and a direction uniformly inside the
+// leaf's spherical triangle, mapped back by M_q^-1. The pdf is the exact mixture
+//   pdf(wo) = sum_k P_k (E_kL / E_k) / Omega(L),  L the leaf of M_q(wo);
+// directions that land below the sheet are returned as failures, so pdf integrates to <= 1.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "folio/bxdf.h"
+#include "folio/frame.h"
+#include "folio/gbrdf_format.h"
+
+namespace folio {
+
+class BrdfTable final : public BxDF {
+public:
+    explicit BrdfTable(TableData data, const std::string& where = "table");
+    static BrdfTable load(const std::string& path);
+
+    const TableData& data() const { return m_data; }
+    int wavelength_count() const override { return static_cast<int>(m_data.wavelength_count()); }
+
+    void f(const Vec3& wi, const Vec3& wo, double* out) const override;
+    bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
+    double pdf(const Vec3& wi, const Vec3& wo) const override;
+
+    /// Standard error of f per wavelength (the same blend of the neighbours' errors, in
+    /// quadrature).
+    void f_stderr(const Vec3& wi, const Vec3& wo, double* out) const;
+    /// Transmission (BTDF, 1/sr, no cosine) for wo below the sheet; 0 without a transmission dome.
+    void f_transmission(const Vec3& wi, const Vec3& wo, double* out) const;
+
+    struct Neighbour {
+        uint16_t incidence = 0;
+        double weight = 0;
+    };
+    /// The (up to) four incidences blended for wi and their weights; returns how many.
+    int neighbours(const Vec3& wi, Neighbour out[4]) const;
+
+    /// Integral of f cos over the hemisphere for a sampled incidence, from the table itself.
+    double table_albedo(uint16_t incidence, int wavelength) const;
+    /// Projected solid angle (sr) of a reflection leaf in the frame of an incidence.
+    double projected_solid_angle(uint16_t incidence, int32_t leaf) const;
+
+private:
+    struct Query {
+        SpecularFrame frame;  // M_q
+        double rotate_phi = 0;  // isotropic tables: query azimuth turned onto the stored one
+        Neighbour n[4];
+        int count = 0;
+    };
+    Query query(const Vec3& wi) const;
+    Vec3 to_frame(const Query& q, const Vec3& wo) const;
+    Vec3 from_frame(const Query& q, const Vec3& v) const;
+
+    TableData m_data;
+    std::vector<double> m_thetas, m_phis;       // distinct sampled values (radians), sorted
+    std::vector<int32_t> m_grid;                // incidence index of (theta i, phi j): i * phis + j
+    std::vector<SpecularFrame> m_frames;        // reflection frame per incidence
+    std::vector<double> m_entry_energy;         // per reflection entry: mean_l f * Omega_p
+    std::vector<double> m_entry_omega_p;        // per reflection entry: projected solid angle
+    std::vector<double> m_incidence_energy;     // per incidence: sum of entry energies
+    std::vector<std::vector<uint32_t>> m_cdf_entries;  // per incidence: its entries, leaf order
+    std::vector<std::vector<double>> m_cdf;            // per incidence: cumulative energies
+    std::vector<double> m_leaf_solid_angle;
+};
+
+}  // namespace folio

@@ -1,0 +1,86 @@
+#pragma once
+// Builds a tagged-incidence table from Monte Carlo exits (Schramm & Meyer, "Computer Graphics
+// Reflection Modeling"): a pilot pass decides where the one shared dome subdivides, the main
+// pass tallies every exit into the leaf holding its direction in the specular-aligned frame of
+// its incidence, and finish() turns tallies into BRDF values with standard errors.
+//
+// Refinement: from a uniform base depth, a leaf splits when, for some incidence k,
+//  - its four children differ by more than noise: chi^2 = sum_c (E_c - E Op_c/Op)^2 / (Q Op_c/Op)
+//    exceeds 3 + 3 sqrt(6) (3 sigma above chi^2 with 3 degrees of freedom), with E, Q the sums of
+//    pilot weights and squared weights and Op the projected solid angles in k's frame,
+//  - the children's BRDF differs from the leaf's by more than capture.target_rel_error, and
+//  - the main pass will put at least 4 / target_rel_error^2 rays into it (so each child can be
+//    known to the target),
+// until capture.max_depth.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "folio/frame.h"
+#include "folio/gbrdf_format.h"
+
+namespace folio {
+
+struct CaptureSettings {
+    int max_depth = 5;
+    int base_depth = 2;
+    double target_rel_error = 0.05;
+    bool transmission = false;
+};
+
+/// Tallies of one incidence on one dome: sums and sums of squares per leaf and wavelength.
+struct DomeTally {
+    std::vector<double> sum, sum_sq;  ///< leaf * W + wavelength
+};
+
+class TableBuilder {
+public:
+    TableBuilder(std::vector<double> wavelengths_nm, std::vector<std::pair<double, double>> incidences_deg,
+                 CaptureSettings settings);
+
+    size_t incidence_count() const { return m_incidences.size(); }
+    const SpecularFrame& frame(size_t incidence, bool transmitted) const {
+        return transmitted ? m_transmission_frames[incidence] : m_reflection_frames[incidence];
+    }
+
+    /// A pilot exit: sheet-frame direction and its weight (mean over wavelengths).
+    void add_pilot(size_t incidence, bool transmitted, const Vec3& w_sheet, double weight);
+    /// Rays traced per incidence in the pilot and to come in the main pass.
+    void set_ray_counts(uint64_t pilot_rays, uint64_t main_rays);
+    /// Builds the subdivision trees from the pilot exits (deterministic).
+    void refine();
+
+    const GeodesicDome& dome(bool transmitted) const { return transmitted ? m_transmission_dome : m_reflection_dome; }
+
+    /// The main pass's tallies of one incidence and its albedo / transmittance estimates.
+    void set_result(size_t incidence, uint64_t rays, const DomeTally& reflection, const DomeTally* transmission,
+                    const std::vector<double>& albedo, const std::vector<double>& albedo_stderr,
+                    const std::vector<double>& transmittance, const std::vector<double>& transmittance_stderr);
+
+    /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
+    /// counted in dropped_energy().
+    TableData finish(const std::string& name, uint64_t seed, int polarization, bool isotropic) const;
+    double dropped_energy() const { return m_dropped; }
+
+private:
+    struct Pilot {
+        Vec3 v;          // direction in the incidence's frame
+        double weight;
+        uint32_t incidence;
+    };
+    void refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, bool transmitted);
+    TaggedDome make_dome(bool transmitted) const;
+
+    std::vector<double> m_wavelengths;
+    std::vector<std::pair<double, double>> m_incidences;
+    CaptureSettings m_settings;
+    std::vector<SpecularFrame> m_reflection_frames, m_transmission_frames;
+    std::vector<Pilot> m_pilot_reflection, m_pilot_transmission;
+    uint64_t m_pilot_rays = 1, m_main_rays = 1;
+    GeodesicDome m_reflection_dome{0}, m_transmission_dome{0};
+    std::vector<TableIncidence> m_results;
+    std::vector<DomeTally> m_reflection_tallies, m_transmission_tallies;
+    mutable double m_dropped = 0;
+};
+
+}  // namespace folio

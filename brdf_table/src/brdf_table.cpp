@@ -1,0 +1,263 @@
+#include "folio/brdf_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "folio/error.h"
+#include "folio/spherical_polygon.h"
+
+namespace folio {
+
+namespace {
+
+Vec3 rotate_z(const Vec3& w, double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
+}
+
+double mean_over_wavelengths(const double* v, size_t W) {
+    double s = 0;
+    for (size_t l = 0; l < W; ++l) s += v[l];
+    return s / static_cast<double>(W);
+}
+
+}  // namespace
+
+BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::move(data)) {
+    const size_t W = m_data.wavelength_count();
+    const size_t I = m_data.incidences.size();
+    // The incidences must form a (theta x phi) grid.
+    for (const TableIncidence& inc : m_data.incidences) {
+        const double t = radians(inc.theta_deg), p = radians(inc.phi_deg);
+        if (std::find(m_thetas.begin(), m_thetas.end(), t) == m_thetas.end()) m_thetas.push_back(t);
+        if (std::find(m_phis.begin(), m_phis.end(), p) == m_phis.end()) m_phis.push_back(p);
+        m_frames.push_back(SpecularFrame::reflection(t, p));
+    }
+    std::sort(m_thetas.begin(), m_thetas.end());
+    std::sort(m_phis.begin(), m_phis.end());
+    m_grid.assign(m_thetas.size() * m_phis.size(), -1);
+    for (size_t k = 0; k < I; ++k) {
+        const size_t i = static_cast<size_t>(std::lower_bound(m_thetas.begin(), m_thetas.end(), radians(m_data.incidences[k].theta_deg)) - m_thetas.begin());
+        const size_t j = static_cast<size_t>(std::lower_bound(m_phis.begin(), m_phis.end(), radians(m_data.incidences[k].phi_deg)) - m_phis.begin());
+        if (m_grid[i * m_phis.size() + j] >= 0) throw Error(where + ": incidence " + std::to_string(k) + " appears twice");
+        m_grid[i * m_phis.size() + j] = static_cast<int32_t>(k);
+    }
+    if (std::count(m_grid.begin(), m_grid.end(), -1) != 0)
+        throw Error(where + ": the incidences do not form a theta x phi grid");
+    if (m_data.isotropic != (m_phis.size() == 1))
+        throw Error(where + ": a table is isotropic exactly when it has one phi");
+
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaves = d.dome.leaf_count();
+    m_leaf_solid_angle.resize(static_cast<size_t>(leaves));
+    m_entry_energy.assign(d.entries(), 0.0);
+    m_entry_omega_p.assign(d.entries(), 0.0);
+    m_incidence_energy.assign(I, 0.0);
+    m_cdf_entries.assign(I, {});
+    m_cdf.assign(I, {});
+    for (int32_t l = 0; l < leaves; ++l) {
+        m_leaf_solid_angle[l] = d.dome.solid_angle(l);
+        const auto& v = d.dome.leaf(l).v;
+        for (uint32_t e = d.leaf_begin[l]; e < d.leaf_begin[l + 1]; ++e) {
+            const uint16_t k = d.tag[e];
+            const double omega_p = projected_solid_angle_above(v[0], v[1], v[2], m_frames[k].normal());
+            m_entry_omega_p[e] = omega_p;
+            m_entry_energy[e] = mean_over_wavelengths(&d.value[e * W], W) * omega_p;
+            m_incidence_energy[k] += m_entry_energy[e];
+            m_cdf_entries[k].push_back(e);
+            m_cdf[k].push_back(m_incidence_energy[k]);
+        }
+    }
+}
+
+BrdfTable BrdfTable::load(const std::string& path) { return BrdfTable(read_gbrdf(path), path); }
+
+BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
+    Query q;
+    const double theta = std::min(theta_of(wi), 0.5 * kPi);
+    double phi = phi_of(wi);
+    if (m_data.isotropic) {
+        q.rotate_phi = m_phis[0] - phi;
+        phi = m_phis[0];
+    }
+    q.frame = SpecularFrame::reflection(theta, phi);
+    // Bracket theta (clamped to the sampled range).
+    size_t i0 = 0, i1 = 0;
+    double t = 0;
+    if (theta >= m_thetas.back()) {
+        i0 = i1 = m_thetas.size() - 1;
+    } else if (theta > m_thetas.front()) {
+        i1 = static_cast<size_t>(std::upper_bound(m_thetas.begin(), m_thetas.end(), theta) - m_thetas.begin());
+        i0 = i1 - 1;
+        t = (theta - m_thetas[i0]) / (m_thetas[i1] - m_thetas[i0]);
+    }
+    // Bracket phi, periodic over [0, 2 pi).
+    size_t j0 = 0, j1 = 0;
+    double s = 0;
+    const size_t P = m_phis.size();
+    if (P > 1) {
+        const size_t up = static_cast<size_t>(std::upper_bound(m_phis.begin(), m_phis.end(), phi) - m_phis.begin());
+        if (up == 0 || up == P) {  // between the last and (wrapped) first sampled phi
+            j0 = P - 1;
+            j1 = 0;
+            const double span = m_phis[0] + 2 * kPi - m_phis[P - 1];
+            double offset = phi - m_phis[P - 1];
+            if (offset < 0) offset += 2 * kPi;
+            s = std::clamp(offset / span, 0.0, 1.0);
+        } else {
+            j0 = up - 1;
+            j1 = up;
+            s = (phi - m_phis[j0]) / (m_phis[j1] - m_phis[j0]);
+        }
+    }
+    const size_t is[2] = {i0, i1};
+    const size_t js[2] = {j0, j1};
+    const double wt[2] = {1 - t, t}, ws[2] = {1 - s, s};
+    for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) {
+            const double w = wt[a] * ws[b];
+            if (w <= 0) continue;
+            const uint16_t k = static_cast<uint16_t>(m_grid[is[a] * P + js[b]]);
+            int found = -1;
+            for (int c = 0; c < q.count; ++c)
+                if (q.n[c].incidence == k) found = c;
+            if (found >= 0) q.n[found].weight += w;
+            else q.n[q.count++] = {k, w};
+        }
+    }
+    return q;
+}
+
+int BrdfTable::neighbours(const Vec3& wi, Neighbour out[4]) const {
+    const Query q = query(wi);
+    for (int c = 0; c < q.count; ++c) out[c] = q.n[c];
+    return q.count;
+}
+
+Vec3 BrdfTable::to_frame(const Query& q, const Vec3& wo) const {
+    return q.frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rotate_phi) : wo);
+}
+
+Vec3 BrdfTable::from_frame(const Query& q, const Vec3& v) const {
+    const Vec3 w = q.frame.to_sheet(v);
+    return m_data.isotropic ? rotate_z(w, -q.rotate_phi) : w;
+}
+
+void BrdfTable::f(const Vec3& wi, const Vec3& wo, double* out) const {
+    const size_t W = m_data.wavelength_count();
+    std::fill(out, out + W, 0.0);
+    if (!(wi.z > 0) || !(wo.z > 0)) return;
+    const Query q = query(wi);
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaf = d.dome.locate(to_frame(q, wo));
+    for (int c = 0; c < q.count; ++c) {
+        const int64_t e = d.find(leaf, q.n[c].incidence);
+        if (e < 0) continue;
+        for (size_t l = 0; l < W; ++l) out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+    }
+}
+
+void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
+    const size_t W = m_data.wavelength_count();
+    std::fill(out, out + W, 0.0);
+    if (!(wi.z > 0) || !(wo.z > 0)) return;
+    const Query q = query(wi);
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaf = d.dome.locate(to_frame(q, wo));
+    for (int c = 0; c < q.count; ++c) {
+        const int64_t e = d.find(leaf, q.n[c].incidence);
+        if (e < 0) continue;
+        for (size_t l = 0; l < W; ++l) {
+            const double s = q.n[c].weight * d.stderr_[static_cast<size_t>(e) * W + l];
+            out[l] += s * s;
+        }
+    }
+    for (size_t l = 0; l < W; ++l) out[l] = std::sqrt(out[l]);
+}
+
+void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) const {
+    const size_t W = m_data.wavelength_count();
+    std::fill(out, out + W, 0.0);
+    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return;
+    const Query q = query(wi);
+    const double theta = std::min(theta_of(wi), 0.5 * kPi);
+    const double phi = m_data.isotropic ? m_phis[0] : phi_of(wi);
+    const SpecularFrame frame = SpecularFrame::transmission(theta, phi);
+    const TaggedDome& d = m_data.transmission;
+    const int32_t leaf = d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rotate_phi) : wo));
+    for (int c = 0; c < q.count; ++c) {
+        const int64_t e = d.find(leaf, q.n[c].incidence);
+        if (e < 0) continue;
+        for (size_t l = 0; l < W; ++l) out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+    }
+}
+
+bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const {
+    out.pdf = 0;
+    if (!(wi.z > 0)) return false;
+    const Query q = query(wi);
+    double p[4], total = 0;
+    for (int c = 0; c < q.count; ++c) {
+        p[c] = q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+        total += p[c];
+    }
+    if (!(total > 0)) return false;
+    // Neighbour by uc, then uc re-used (rescaled) to pick the leaf.
+    int chosen = q.count - 1;
+    double below = 0;
+    for (int c = 0; c < q.count; ++c) {
+        if (uc * total < below + p[c] || c == q.count - 1) {
+            chosen = c;
+            break;
+        }
+        below += p[c];
+    }
+    const uint16_t k = q.n[chosen].incidence;
+    const double u_leaf = std::clamp((uc * total - below) / p[chosen], 0.0, 1.0);
+    const std::vector<double>& cdf = m_cdf[k];
+    const size_t pick = std::min(cdf.size() - 1, static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
+    const uint32_t entry = m_cdf_entries[k][pick];
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaf = static_cast<int32_t>(std::upper_bound(d.leaf_begin.begin(), d.leaf_begin.end(), entry) - d.leaf_begin.begin()) - 1;
+    const auto& v = d.dome.leaf(leaf).v;
+    const Vec3 dir = sample_spherical_triangle(v[0], v[1], v[2], m_leaf_solid_angle[leaf], u1, u2);
+    out.wo = from_frame(q, dir);
+    if (!(out.wo.z > 0)) return false;
+    out.pdf = pdf(wi, out.wo);
+    f(wi, out.wo, out.f.data());
+    return out.pdf > 0;
+}
+
+double BrdfTable::pdf(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+    const Query q = query(wi);
+    double total = 0;
+    for (int c = 0; c < q.count; ++c) total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    if (!(total > 0)) return 0;
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaf = d.dome.locate(to_frame(q, wo));
+    double density = 0;
+    for (int c = 0; c < q.count; ++c) {
+        const uint16_t k = q.n[c].incidence;
+        const int64_t e = d.find(leaf, k);
+        if (e < 0 || !(m_incidence_energy[k] > 0)) continue;
+        const double p_k = q.n[c].weight * m_incidence_energy[k] / total;
+        density += p_k * (m_entry_energy[static_cast<size_t>(e)] / m_incidence_energy[k]);
+    }
+    return density / m_leaf_solid_angle[leaf];
+}
+
+double BrdfTable::table_albedo(uint16_t k, int wavelength) const {
+    const size_t W = m_data.wavelength_count();
+    double a = 0;
+    for (uint32_t e : m_cdf_entries[k]) a += m_data.reflection.value[e * W + static_cast<size_t>(wavelength)] * m_entry_omega_p[e];
+    return a;
+}
+
+double BrdfTable::projected_solid_angle(uint16_t k, int32_t leaf) const {
+    const auto& v = m_data.reflection.dome.leaf(leaf).v;
+    return projected_solid_angle_above(v[0], v[1], v[2], m_frames[k].normal());
+}
+
+}  // namespace folio

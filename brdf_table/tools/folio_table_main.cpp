@@ -1,0 +1,242 @@
+// folio-table: inspect, evaluate, slice, check and merge .gbrdf tables (CONTRACT.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "folio/brdf_table.h"
+#include "folio/error.h"
+#include "folio/log_quantizer.h"
+#include "folio/table_merge.h"
+
+#ifndef FOLIO_VERSION
+#define FOLIO_VERSION "0"
+#endif
+
+using Json = nlohmann::json;
+
+namespace {
+
+/// "theta,phi" in degrees.
+folio::Vec3 parse_direction(const std::string& text, const std::string& flag) {
+    double theta = 0, phi = 0;
+    char comma = 0;
+    std::istringstream in(text);
+    if (!(in >> theta >> comma >> phi) || comma != ',' || !(in >> std::ws).eof())
+        throw folio::Error(flag + ": expected THETA,PHI in degrees, got '" + text + "'");
+    if (!(theta >= 0 && theta <= 90) || !std::isfinite(phi))
+        throw folio::Error(flag + ": theta must lie in [0, 90] degrees (directions point away from the sheet)");
+    return folio::direction_deg(theta, phi);
+}
+
+size_t file_size(const std::string& path) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    return in ? static_cast<size_t>(in.tellg()) : 0;
+}
+
+int info(const std::string& path, bool json) {
+    const folio::BrdfTable table = folio::BrdfTable::load(path);
+    const folio::TableData& d = table.data();
+    Json j;
+    j["format_version"] = folio::kGbrdfVersion;
+    j["name"] = d.name;
+    j["wavelengths_nm"] = d.wavelengths_nm;
+    j["isotropic"] = d.isotropic;
+    j["transmission"] = d.has_transmission;
+    j["polarization"] = d.polarization == 1 ? "s" : d.polarization == 2 ? "p" : "unpolarized";
+    j["facets"] = d.reflection.dome.leaf_count();
+    j["entries"] = d.reflection.entries();
+    j["max_depth"] = d.max_depth;
+    j["max_leaf_depth"] = d.reflection.dome.max_leaf_depth();
+    j["bytes"] = file_size(path);
+    j["seed"] = d.seed;
+    j["quantization_max_relative_error"] = folio::LogQuantizer::max_relative_error();
+    Json incs = Json::array();
+    for (size_t k = 0; k < d.incidences.size(); ++k) {
+        const folio::TableIncidence& inc = d.incidences[k];
+        incs.push_back({{"theta_deg", inc.theta_deg}, {"phi_deg", inc.phi_deg}, {"rays", inc.rays},
+                        {"albedo", inc.albedo}, {"albedo_stderr", inc.albedo_stderr},
+                        {"transmittance", inc.transmittance}});
+    }
+    j["incidences"] = incs;
+    if (json) {
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << folio::kGbrdfVersion << "\n"
+              << "  " << d.wavelengths_nm.size() << " wavelengths, " << d.incidences.size() << " incidences, "
+              << (d.isotropic ? "isotropic" : "anisotropic") << (d.has_transmission ? ", with transmission" : "")
+              << ", " << j["polarization"].get<std::string>() << "\n"
+              << "  " << d.reflection.dome.leaf_count() << " facets (depth <= " << d.reflection.dome.max_leaf_depth()
+              << "), " << d.reflection.entries() << " tagged values\n";
+    for (const folio::TableIncidence& inc : d.incidences) {
+        std::printf("  theta %5.1f phi %5.1f  albedo", inc.theta_deg, inc.phi_deg);
+        for (size_t l = 0; l < inc.albedo.size(); ++l) std::printf(" %.4f+-%.4f", inc.albedo[l], inc.albedo_stderr[l]);
+        std::printf("  (%llu rays)\n", static_cast<unsigned long long>(inc.rays));
+    }
+    return 0;
+}
+
+int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json) {
+    const folio::BrdfTable table = folio::BrdfTable::load(path);
+    const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
+    std::vector<double> f(static_cast<size_t>(table.wavelength_count())), s(f.size());
+    table.f(wi, wo, f.data());
+    table.f_stderr(wi, wo, s.data());
+    if (json) {
+        std::cout << Json{{"brdf", f}, {"brdf_stderr", s}}.dump() << "\n";
+    } else {
+        for (size_t l = 0; l < f.size(); ++l)
+            std::printf("%.1f nm: %.6g +- %.2g 1/sr\n", table.data().wavelengths_nm[l], f[l], s[l]);
+    }
+    return 0;
+}
+
+int slice(const std::string& path, const std::string& wi_text, double step, const std::string& out_path) {
+    if (!(step > 0 && step <= 90)) throw folio::Error("--step must lie in (0, 90] degrees");
+    const folio::BrdfTable table = folio::BrdfTable::load(path);
+    const folio::Vec3 wi = parse_direction(wi_text, "--wi");
+    const double phi_i = folio::degrees(folio::phi_of(wi));
+    std::ostringstream csv;
+    csv << "exit_deg";
+    for (double nm : table.data().wavelengths_nm) csv << ",brdf_" << nm;
+    csv << "\n";
+    std::vector<double> f(static_cast<size_t>(table.wavelength_count()));
+    const int n = static_cast<int>(std::floor(180.0 / step + 1e-9));
+    for (int i = 0; i <= n; ++i) {
+        const double exit = -90.0 + i * step;
+        // Exactly grazing exits have no solid angle; take the facet just above the horizon.
+        const double e = std::clamp(exit, -89.9999, 89.9999);
+        table.f(wi, folio::in_plane_exit_direction(phi_i, e), f.data());
+        csv << exit;
+        for (double v : f) csv << "," << v;
+        csv << "\n";
+    }
+    if (out_path.empty()) {
+        std::cout << csv.str();
+    } else {
+        std::ofstream out(out_path);
+        if (!(out << csv.str())) throw folio::Error(out_path + ": cannot write");
+    }
+    return 0;
+}
+
+int check(const std::string& path, double reciprocity_tolerance) {
+    const folio::BrdfTable table = folio::BrdfTable::load(path);  // finite, non-negative, checksummed
+    const folio::TableData& d = table.data();
+    bool ok = true;
+    double worst_energy = 0;
+    for (size_t k = 0; k < d.incidences.size(); ++k) {
+        for (size_t l = 0; l < d.wavelength_count(); ++l) {
+            const double a = d.incidences[k].albedo[l], s = d.incidences[k].albedo_stderr[l];
+            const double integral = table.table_albedo(static_cast<uint16_t>(k), static_cast<int>(l));
+            worst_energy = std::max(worst_energy, a);
+            if (a - 4 * s > 1.0) {
+                std::printf("FAIL energy: incidence %zu (theta %.1f) albedo %.5f +- %.5f above 1\n", k,
+                            d.incidences[k].theta_deg, a, s);
+                ok = false;
+            }
+            if (integral - 4 * s > 1.0 + 1e-3) {
+                std::printf("FAIL energy: incidence %zu the table integrates to %.5f\n", k, integral);
+                ok = false;
+            }
+        }
+    }
+    std::printf("energy: largest albedo %.5f %s\n", worst_energy, ok ? "(ok)" : "");
+    // Reciprocity, f(wi, wo) = f(wo, wi), over the sampled incidences and their mirror sides.
+    std::vector<double> fa(d.wavelength_count()), fb(fa.size()), deviations;
+    std::vector<folio::Vec3> dirs;
+    for (const folio::TableIncidence& inc : d.incidences) {
+        if (inc.theta_deg <= 0) continue;
+        dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg));
+        dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
+    }
+    for (size_t a = 0; a < dirs.size(); ++a) {
+        for (size_t b = a + 1; b < dirs.size(); ++b) {
+            table.f(dirs[a], dirs[b], fa.data());
+            table.f(dirs[b], dirs[a], fb.data());
+            for (size_t l = 0; l < fa.size(); ++l) {
+                const double mean = 0.5 * (fa[l] + fb[l]);
+                if (mean > 0) deviations.push_back(std::fabs(fa[l] - fb[l]) / mean);
+            }
+        }
+    }
+    double median = 0;
+    if (!deviations.empty()) {
+        std::nth_element(deviations.begin(), deviations.begin() + static_cast<long>(deviations.size() / 2), deviations.end());
+        median = deviations[deviations.size() / 2];
+    }
+    const bool reciprocal = median <= reciprocity_tolerance;
+    std::printf("reciprocity: median relative deviation %.4f over %zu direction pairs (tolerance %.2f) %s\n", median,
+                deviations.size(), reciprocity_tolerance, reciprocal ? "(ok)" : "FAIL");
+    std::printf("values: finite and non-negative (ok)\n");
+    return ok && reciprocal ? 0 : 1;
+}
+
+int merge(const std::string& a, const std::string& b, const std::string& out) {
+    const folio::TableData m = folio::merge_tables(folio::read_gbrdf(a), folio::read_gbrdf(b));
+    folio::BrdfTable check(m, out);  // the merged table is a valid table
+    folio::write_gbrdf(m, out);
+    std::printf("merged %s and %s into %s (%d facets)\n", a.c_str(), b.c_str(), out.c_str(), m.reflection.dome.leaf_count());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"folio-table: inspect, evaluate and check .gbrdf BRDF tables"};
+    app.set_version_flag("--version", std::string("folio-table ") + FOLIO_VERSION);
+    app.require_subcommand(1);
+    std::string file, wi, wo, out, second;
+    bool json = false;
+    double step = 1.0, reciprocity = 0.5;
+
+    CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
+    c_info->add_option("file", file, "table (.gbrdf)")->required();
+    c_info->add_flag("--json", json, "as JSON");
+    CLI::App* c_eval = app.add_subcommand("eval", "the BRDF (1/sr) per wavelength");
+    c_eval->add_option("file", file, "table (.gbrdf)")->required();
+    c_eval->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
+    c_eval->add_option("--wo", wo, "towards the viewer: THETA,PHI (deg)")->required();
+    c_eval->add_flag("--json", json, "as JSON");
+    CLI::App* c_slice = app.add_subcommand("slice", "the in-plane curve, exit angle -90..90 deg, as CSV");
+    c_slice->add_option("file", file, "table (.gbrdf)")->required();
+    c_slice->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
+    c_slice->add_option("--step", step, "exit angle step (deg)");
+    c_slice->add_option("-o,--output", out, "CSV file (default stdout)");
+    CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
+    c_check->add_option("file", file, "table (.gbrdf)")->required();
+    c_check->add_option("--reciprocity-tolerance", reciprocity, "largest median relative deviation");
+    CLI::App* c_merge = app.add_subcommand("merge", "merge two tables of one model (different seeds)");
+    c_merge->add_option("first", file, "table (.gbrdf)")->required();
+    c_merge->add_option("second", second, "table (.gbrdf)")->required();
+    c_merge->add_option("-o,--output", out, "merged table")->required();
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+    try {
+        if (c_info->parsed()) return info(file, json);
+        if (c_eval->parsed()) return eval(file, wi, wo, json);
+        if (c_slice->parsed()) return slice(file, wi, step, out);
+        if (c_check->parsed()) return check(file, reciprocity);
+        if (c_merge->parsed()) return merge(file, second, out);
+    } catch (const std::exception& e) {
+        std::cerr << "folio-table: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
