@@ -7,7 +7,8 @@ add_library(folio_table STATIC
   src/gbrdf_format.cpp
   src/brdf_table.cpp
   src/table_builder.cpp
-  src/table_merge.cpp)
+  src/table_merge.cpp
+  src/lobes/ggx.cpp)
 target_include_directories(folio_table PUBLIC include)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_sanitize)
 

@@ -4,6 +4,9 @@ include(GoogleTest)
 
 add_executable(folio_unit_tests
   brdf_table/geodesic_dome_test.cpp
+  brdf_table/spherical_polygon_test.cpp
+  brdf_table/gbrdf_format_test.cpp
+  brdf_table/brdf_table_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp

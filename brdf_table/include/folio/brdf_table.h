@@ -48,6 +48,13 @@ public:
     /// The (up to) four incidences blended for wi and their weights; returns how many.
     int neighbours(const Vec3& wi, Neighbour out[4]) const;
 
+    /// The reflection-dome direction in which f(wi, wo) is looked up (M_q wo), and its leaf.
+    Vec3 dome_direction(const Vec3& wi, const Vec3& wo) const { return to_frame(query(wi), wo); }
+    /// The inverse: the sheet direction wo whose dome direction for wi is v.
+    Vec3 sheet_direction(const Vec3& wi, const Vec3& v) const { return from_frame(query(wi), v); }
+    /// The sheet normal in the dome frame of the query wi (the horizon of wo is n . v = 0).
+    Vec3 dome_normal(const Vec3& wi) const { return query(wi).frame.normal(); }
+
     /// Integral of f cos over the hemisphere for a sampled incidence, from the table itself.
     double table_albedo(uint16_t incidence, int wavelength) const;
     /// Projected solid angle (sr) of a reflection leaf in the frame of an incidence.

@@ -1,0 +1,87 @@
+#include "folio/lobes/ggx.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace folio {
+
+GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
+    : m_ax(std::max(alpha_x, 1e-4)), m_ay(std::max(alpha_y, 1e-4)), m_amplitude(std::move(amplitude)) {}
+
+double GgxLobe::distribution(const Vec3& h) const {
+    if (!(h.z > 0)) return 0;
+    const double x = h.x / m_ax, y = h.y / m_ay;
+    const double d = x * x + y * y + h.z * h.z;
+    return 1.0 / (kPi * m_ax * m_ay * d * d);
+}
+
+double GgxLobe::lambda(const Vec3& w) const {
+    if (!(w.z > 0)) return 0;
+    const double a = (w.x * w.x * m_ax * m_ax + w.y * w.y * m_ay * m_ay) / (w.z * w.z);
+    return a / (2 * (1 + std::sqrt(1 + a)));
+}
+
+double GgxLobe::shape(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+    const Vec3 sum = wi + wo;
+    const double l = length(sum);
+    if (!(l > 0)) return 0;
+    const Vec3 h = sum / l;
+    const double g2 = 1.0 / (1 + lambda(wi) + lambda(wo));
+    const double v = distribution(h) * g2 / (4 * wi.z * wo.z);
+    return std::isfinite(v) ? v : 0.0;
+}
+
+void GgxLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
+    const double s = shape(wi, wo);
+    for (size_t l = 0; l < m_amplitude.size(); ++l) out[l] = m_amplitude[l] * s;
+}
+
+bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
+    out.pdf = 0;
+    if (!(wi.z > 0)) return false;
+    const double r = std::sqrt(u1 / std::max(1e-300, 1 - u1));
+    const double phi = 2 * kPi * u2;
+    const Vec3 h = normalize(Vec3{m_ax * r * std::cos(phi), m_ay * r * std::sin(phi), 1.0});
+    const double wh = dot(wi, h);
+    if (!(wh > 0)) return false;
+    out.wo = h * (2 * wh) - wi;
+    if (!(out.wo.z > 0)) return false;
+    out.pdf = pdf(wi, out.wo);
+    f(wi, out.wo, out.f.data());
+    return out.pdf > 0;
+}
+
+double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+    const Vec3 sum = wi + wo;
+    const double l = length(sum);
+    if (!(l > 0)) return 0;
+    const Vec3 h = sum / l;
+    const double wh = dot(wi, h);
+    if (!(wh > 0)) return 0;
+    const double p = distribution(h) * h.z / (4 * wh);
+    return std::isfinite(p) ? p : 0.0;
+}
+
+void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
+    const bool above = wi.z > 0 && wo.z > 0;
+    for (size_t l = 0; l < m_albedo.size(); ++l) out[l] = above ? m_albedo[l] * kInvPi : 0.0;
+}
+
+bool LambertLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
+    out.pdf = 0;
+    if (!(wi.z > 0)) return false;
+    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
+    out.wo = {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
+    if (!(out.wo.z > 0)) return false;
+    out.pdf = out.wo.z * kInvPi;
+    f(wi, out.wo, out.f.data());
+    return true;
+}
+
+double LambertLobe::pdf(const Vec3& wi, const Vec3& wo) const {
+    return (wi.z > 0 && wo.z > 0) ? wo.z * kInvPi : 0.0;
+}
+
+}  // namespace folio

@@ -1,0 +1,231 @@
+// Lookup and sampling of tables captured from an analytic BRDF (Lambert + GGX).
+#include "folio/brdf_table.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "folio/log_quantizer.h"
+#include "folio/spherical_polygon.h"
+#include "support/analytic_table.h"
+#include "support/chi2.h"
+
+namespace folio {
+namespace {
+
+const test::AnalyticBrdf kBrdf{0.3, 0.4, 0.3, 0.15};  // anisotropic: rougher along MD
+
+// Isotropic and anisotropic tables, read back through the file format (quantised).
+const BrdfTable& isotropic_table() {
+    static const BrdfTable t = [] {
+        const TableData d = test::capture_analytic({0.3, 0.4, 0.25, 0.25}, {0, 20, 40, 60, 80}, {0}, 300000, 11);
+        const std::vector<uint8_t> bytes = encode_gbrdf(d);
+        return BrdfTable(decode_gbrdf(bytes.data(), bytes.size(), "iso"));
+    }();
+    return t;
+}
+const BrdfTable& anisotropic_table() {
+    static const BrdfTable t = [] {
+        const TableData d = test::capture_analytic(kBrdf, {0, 30, 60}, {0, 90, 180, 270}, 150000, 12);
+        const std::vector<uint8_t> bytes = encode_gbrdf(d);
+        return BrdfTable(decode_gbrdf(bytes.data(), bytes.size(), "aniso"));
+    }();
+    return t;
+}
+
+// The analytic BRDF averaged over a leaf as the capture sees it: cosine-weighted over the part
+// of the leaf above the horizon of incidence k, in k's frame (stratified 24 x 24 points).
+double facet_average(const BrdfTable& table, const test::AnalyticBrdf& brdf, uint16_t k, int32_t leaf) {
+    const TableIncidence& inc = table.data().incidences[k];
+    const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
+    const SpecularFrame m = SpecularFrame::reflection(radians(inc.theta_deg), radians(inc.phi_deg));
+    const auto& v = table.data().reflection.dome.leaf(leaf).v;
+    const double area = spherical_triangle_solid_angle(v[0], v[1], v[2]);
+    double num = 0, den = 0;
+    constexpr int kN = 24;
+    for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j) {
+            const Vec3 wo = m.to_sheet(sample_spherical_triangle(v[0], v[1], v[2], area, (i + 0.5) / kN, (j + 0.5) / kN));
+            if (!(wo.z > 0)) continue;
+            num += brdf.f(wi, wo) * wo.z;
+            den += wo.z;
+        }
+    return den > 0 ? num / den : 0.0;
+}
+
+TEST(BrdfTable, ReproducesTheAnalyticBrdfAtSampledIncidences) {
+    for (const BrdfTable* table : {&isotropic_table(), &anisotropic_table()}) {
+        const test::AnalyticBrdf brdf = table == &isotropic_table() ? test::AnalyticBrdf{0.3, 0.4, 0.25, 0.25} : kBrdf;
+        const TaggedDome& d = table->data().reflection;
+        int checked = 0, outside = 0;
+        double worst = 0;
+        for (int32_t l = 0; l < d.dome.leaf_count(); ++l) {
+            for (uint32_t e = d.leaf_begin[l]; e < d.leaf_begin[l + 1]; ++e) {
+                if (table->projected_solid_angle(d.tag[e], l) < 1e-4) continue;  // slivers at the horizon
+                const double expected = facet_average(*table, brdf, d.tag[e], l);
+                const double sigma = d.stderr_[e];
+                const double tol = 4 * sigma + 2 * LogQuantizer::max_relative_error() * expected + 0.01 * expected;
+                ++checked;
+                if (std::fabs(d.value[e] - expected) > tol) ++outside;
+                worst = std::max(worst, std::fabs(d.value[e] - expected) / std::max(sigma, 1e-12));
+            }
+        }
+        std::printf("%s table: %d leaves, %d facet values checked, %d beyond tolerance, worst %.2f sigma\n",
+                    table->data().isotropic ? "isotropic" : "anisotropic", d.dome.leaf_count(), checked, outside, worst);
+        EXPECT_GT(checked, 200);
+        // 4 sigma: at most a handful of facets among hundreds may stray (Gaussian tails, 6e-5 each).
+        EXPECT_LE(outside, checked / 500 + 1) << outside << " of " << checked << " facets; worst " << worst << " sigma";
+    }
+}
+
+TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
+    for (const BrdfTable* table : {&isotropic_table(), &anisotropic_table()}) {
+        for (size_t k = 0; k < table->data().incidences.size(); ++k) {
+            const TableIncidence& inc = table->data().incidences[k];
+            const double integral = table->table_albedo(static_cast<uint16_t>(k), 0);
+            EXPECT_NEAR(integral, inc.albedo[0], 2 * LogQuantizer::max_relative_error() * inc.albedo[0] + 1e-6)
+                << "incidence " << k;
+            // And by importance sampling with the table's own sample_f: E[f cos / pdf] = albedo.
+            const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
+            std::mt19937_64 gen(k);
+            std::uniform_real_distribution<double> u(0, 1);
+            double sum = 0, sum2 = 0;
+            const int n = 20000;
+            for (int i = 0; i < n; ++i) {
+                BxdfSample s;
+                if (!table->sample_f(wi, u(gen), u(gen), u(gen), s)) continue;
+                const double x = s.f[0] * s.wo.z / s.pdf;
+                sum += x;
+                sum2 += x * x;
+            }
+            const double mean = sum / n, err = std::sqrt((sum2 / n - mean * mean) / (n - 1));
+            EXPECT_NEAR(mean, integral, 4 * err + 1e-9) << "incidence " << k;
+        }
+    }
+}
+
+TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
+    const BrdfTable& t = anisotropic_table();
+    double f0[64], f1[64], f2[64];
+    // At a sampled incidence the lookup is the stored value of the leaf holding M_k wo.
+    const Vec3 wi = direction_deg(30, 90), wo = direction_deg(40, 250);
+    BrdfTable::Neighbour n[4];
+    ASSERT_EQ(t.neighbours(wi, n), 1);
+    EXPECT_DOUBLE_EQ(n[0].weight, 1.0);
+    t.f(wi, wo, f0);
+    const int32_t leaf = t.data().reflection.dome.locate(t.dome_direction(wi, wo));
+    const int64_t e = t.data().reflection.find(leaf, n[0].incidence);
+    ASSERT_GE(e, 0);
+    EXPECT_EQ(f0[0], t.data().reflection.value[static_cast<size_t>(e)]);
+    // Weights: non-negative, summing to 1, for arbitrary incidences.
+    std::mt19937_64 gen(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 w = direction_deg(89.9 * u(gen), 360 * u(gen));
+        const int c = t.neighbours(w, n);
+        double s = 0;
+        for (int k = 0; k < c; ++k) {
+            EXPECT_GE(n[k].weight, 0.0);
+            s += n[k].weight;
+        }
+        EXPECT_NEAR(s, 1.0, 1e-12);
+    }
+    // No seam at phi = 0 / 360: the same directions either side of it.
+    t.f(direction_deg(45, 359.9999), direction_deg(45, 179.9999), f1);
+    t.f(direction_deg(45, 0.0001), direction_deg(45, 180.0001), f2);
+    EXPECT_NEAR(f1[0], f2[0], 1e-3 * f1[0]);
+    // No pole artefact: at normal incidence the phi of wi does not matter.
+    for (double phi : {0.0, 33.0, 90.0, 271.0}) {
+        t.f(direction_deg(0, phi), direction_deg(35, 60), f1);
+        t.f(direction_deg(0, 0), direction_deg(35, 60), f2);
+        EXPECT_DOUBLE_EQ(f1[0], f2[0]) << phi;
+    }
+    // Continuous in wi: approaching a sampled theta from either side.
+    t.f(direction_deg(30 - 1e-7, 10), direction_deg(50, 200), f1);
+    t.f(direction_deg(30 + 1e-7, 10), direction_deg(50, 200), f2);
+    EXPECT_NEAR(f1[0], f2[0], 1e-4 * std::max(f1[0], 1e-9));
+}
+
+TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
+    // Cells are the dome's leaves as seen from the query (pdf is constant on each), clipped to the
+    // sheet's upper hemisphere; expected counts are exact. Sampled and interpolated incidences.
+    struct Case { const BrdfTable* table; Vec3 wi; };
+    const std::vector<Case> cases = {{&isotropic_table(), direction_deg(40, 0)},
+                                     {&isotropic_table(), direction_deg(53, 117)},
+                                     {&isotropic_table(), direction_deg(0, 0)},
+                                     {&isotropic_table(), direction_deg(85, 10)},
+                                     {&anisotropic_table(), direction_deg(30, 90)},
+                                     {&anisotropic_table(), direction_deg(47, 222)}};
+    const double alpha = test::sidak(0.01, static_cast<int>(cases.size()));
+    for (const Case& c : cases) {
+        const BrdfTable& t = *c.table;
+        const GeodesicDome& dome = t.data().reflection.dome;
+        const Vec3 n = t.dome_normal(c.wi);
+        const int samples = 200000;
+        std::vector<double> observed(static_cast<size_t>(dome.leaf_count()), 0), expected(observed.size(), 0);
+        double total_probability = 0;
+        for (int32_t l = 0; l < dome.leaf_count(); ++l) {
+            // The part of the leaf above the sheet, its solid angle (fan of spherical triangles)
+            // and the pdf there (constant over the leaf), asked at its centre.
+            const auto& v = dome.leaf(l).v;
+            const std::vector<Vec3> above = clip_to_hemisphere({v[0], v[1], v[2]}, n);
+            if (above.empty()) continue;
+            double area = 0;
+            Vec3 centre;
+            for (size_t i = 1; i + 1 < above.size(); ++i) area += spherical_triangle_solid_angle(above[0], above[i], above[i + 1]);
+            for (const Vec3& p : above) centre += p;
+            const Vec3 wo = t.sheet_direction(c.wi, normalize(centre));
+            ASSERT_EQ(dome.locate(t.dome_direction(c.wi, wo)), l);
+            expected[l] = t.pdf(c.wi, wo) * area * samples;
+            total_probability += expected[l] / samples;
+        }
+        std::mt19937_64 gen(17);
+        std::uniform_real_distribution<double> u(0, 1);
+        int failures = 0;
+        for (int i = 0; i < samples; ++i) {
+            BxdfSample s;
+            if (!t.sample_f(c.wi, u(gen), u(gen), u(gen), s)) { ++failures; continue; }
+            ASSERT_TRUE(is_finite(s.wo));
+            ASSERT_EQ(t.pdf(c.wi, s.wo), s.pdf);  // pdf(sample.wo) == sample.pdf
+            observed[dome.locate(t.dome_direction(c.wi, s.wo))] += 1;
+        }
+        // The pdf integrates to the probability of a valid sample.
+        EXPECT_LE(total_probability, 1.0 + 1e-9);
+        EXPECT_NEAR(total_probability, 1.0 - static_cast<double>(failures) / samples, 0.005);
+        const test::Chi2Result r = test::chi2_test(observed, expected);
+        std::printf("chi2: %d dof, statistic %.1f, p %.3f, %d failed samples\n", r.dof, r.statistic, r.p_value, failures);
+        EXPECT_GT(r.p_value, alpha) << "wi " << c.wi.x << "," << c.wi.y << "," << c.wi.z << ": chi2 " << r.statistic
+                                    << " dof " << r.dof;
+    }
+}
+
+TEST(BrdfTable, StiffDirectionsGiveFiniteValues) {
+    const BrdfTable& t = isotropic_table();
+    double f[64], s[64];
+    for (const Vec3& wi : {direction_deg(0, 0), direction_deg(89.9, 0), direction_deg(89.9999999, 45),
+                           direction_deg(37, 359.9999999)}) {
+        for (const Vec3& wo : {mirror_direction(wi), wi, direction_deg(90, 10), direction_deg(89.9999, 180),
+                               direction_deg(0, 0), Vec3{0, 0, -1}}) {
+            t.f(wi, wo, f);
+            t.f_stderr(wi, wo, s);
+            const double p = t.pdf(wi, wo);
+            EXPECT_TRUE(std::isfinite(f[0]) && f[0] >= 0);
+            EXPECT_TRUE(std::isfinite(s[0]) && s[0] >= 0);
+            EXPECT_TRUE(std::isfinite(p) && p >= 0);
+        }
+        BxdfSample smp;
+        for (double uc : {0.0, 0.5, 0.9999999999}) {
+            const bool ok = t.sample_f(wi, uc, 0.9999999999, 0.0, smp);
+            if (ok) {
+                EXPECT_TRUE(is_finite(smp.wo) && std::isfinite(smp.pdf) && smp.pdf > 0);
+            }
+        }
+    }
+    // Below the sheet: zero.
+    t.f(direction_deg(30, 0), Vec3{0, 0, -1}, f);
+    EXPECT_EQ(f[0], 0.0);
+}
+
+}  // namespace
+}  // namespace folio
