@@ -10,6 +10,7 @@ option(FOLIO_WITH_FIT "Build folio-fit (Ceres)" ON)
 option(FOLIO_WITH_TESTS "Build the GoogleTest suites" ON)
 option(FOLIO_WITH_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FOLIO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FOLIO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -9,6 +9,7 @@ add_library(folio_sim STATIC
   src/theory/stack_of_plates.cpp
   src/theory/kubelka_munk.cpp
   src/theory/lambertian_backing.cpp
+  src/theory/clear_slab.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp
   src/geometry/sample_scene.cpp

@@ -7,6 +7,7 @@ add_executable(folio_unit_tests
   brdf_table/spherical_polygon_test.cpp
   brdf_table/gbrdf_format_test.cpp
   brdf_table/brdf_table_test.cpp
+  brdf_table/gbrdf_regression_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -21,7 +22,8 @@ gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 
 add_executable(folio_validation_tests
   sim/validation_layers_test.cpp
-  sim/validation_kubelka_munk_test.cpp)
+  sim/validation_kubelka_munk_test.cpp
+  sim/validation_table_test.cpp)
 target_link_libraries(folio_validation_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
 target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -37,4 +39,16 @@ if(FOLIO_WITH_BENCHMARKS)
   # A short run keeps the benchmark program itself tested (label slow).
   add_test(NAME bench.smoke COMMAND folio_bench --benchmark_min_time=0.01)
   set_tests_properties(bench.smoke PROPERTIES LABELS slow)
+endif()
+
+# Every input the fuzzer found (and the seed corpus) is decoded by ctest: a table or a clear error.
+add_test(NAME gbrdf.fuzz_regressions COMMAND folio_unit_tests --gtest_filter=GbrdfRegression.*)
+set_tests_properties(gbrdf.fuzz_regressions PROPERTIES LABELS unit
+                     ENVIRONMENT "FOLIO_GBRDF_CORPUS=${CMAKE_CURRENT_SOURCE_DIR}/data/gbrdf_corpus")
+
+if(FOLIO_FUZZ)
+  add_executable(gbrdf_reader_fuzz fuzz/gbrdf_reader_fuzz.cpp)
+  target_compile_options(gbrdf_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(gbrdf_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(gbrdf_reader_fuzz PRIVATE folio_table)
 endif()

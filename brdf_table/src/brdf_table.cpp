@@ -166,8 +166,17 @@ void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
     const TaggedDome& d = m_data.reflection;
     const int32_t leaf = d.dome.locate(to_frame(q, wo));
     for (int c = 0; c < q.count; ++c) {
-        const int64_t e = d.find(leaf, q.n[c].incidence);
-        if (e < 0) continue;
+        const uint16_t k = q.n[c].incidence;
+        const int64_t e = d.find(leaf, k);
+        if (e < 0) {
+            // No ray of k reached the leaf: its value is 0 with the resolution of one ray,
+            // 1 / (N Op), not with no error at all.
+            const double omega_p = projected_solid_angle(k, leaf);
+            const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
+            const double s = omega_p > 0 ? q.n[c].weight / (rays * omega_p) : 0.0;
+            for (size_t l = 0; l < W; ++l) out[l] += s * s;
+            continue;
+        }
         for (size_t l = 0; l < W; ++l) {
             const double s = q.n[c].weight * d.stderr_[static_cast<size_t>(e) * W + l];
             out[l] += s * s;

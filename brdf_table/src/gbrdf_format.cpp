@@ -239,7 +239,11 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
         r.fail("the header describes " + std::to_string(expected) + " bytes but the file has " + std::to_string(size));
     uint32_t stored_crc;
     std::memcpy(&stored_crc, data + size - 4, 4);
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // the fuzzer explores past the checksum
     if (crc32(data, size - 4) != stored_crc) r.fail("checksum mismatch (the file is damaged)");
+#else
+    (void)stored_crc;
+#endif
 
     TableData t;
     t.isotropic = flags & 1u;

@@ -1,8 +1,11 @@
 // folio-sim: the virtual goniospectrophotometer's command line (CONTRACT.md, "folio-sim").
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -10,6 +13,8 @@
 #include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
 #include "folio/run/simulate.h"
+#include "folio/conventions.h"
+#include "folio/theory/clear_slab.h"
 #include "folio/theory/stack_of_plates.h"
 
 #ifndef FOLIO_VERSION
@@ -18,12 +23,26 @@
 
 namespace {
 
+// A progress bar on stderr: redrawn in place on a terminal (at most 5 times a second), a line
+// per tenth of the work otherwise (logs, CI).
 void progress_bar(int64_t done, int64_t all, double seconds) {
+    static double last_seconds = -1;
+    static int last_tenth = -1;
     const int width = 40;
     const double f = all > 0 ? static_cast<double>(done) / static_cast<double>(all) : 1.0;
+    const bool terminal = isatty(fileno(stderr));
+    const bool finished = done >= all;
+    if (terminal) {
+        if (!finished && seconds - last_seconds < 0.2) return;
+        last_seconds = seconds;
+    } else {
+        const int tenth = static_cast<int>(f * 10);
+        if (tenth == last_tenth) return;
+        last_tenth = tenth;
+    }
     const int filled = static_cast<int>(f * width);
-    std::fprintf(stderr, "\rfolio-sim: [%s%s] %5.1f%% %8.1f s", std::string(filled, '=').c_str(),
-                 std::string(width - filled, ' ').c_str(), 100.0 * f, seconds);
+    std::fprintf(stderr, "%sfolio-sim: [%s%s] %5.1f%% %8.1f s%s", terminal ? "\r" : "", std::string(filled, '=').c_str(),
+                 std::string(width - filled, ' ').c_str(), 100.0 * f, seconds, terminal ? "" : "\n");
     std::fflush(stderr);
 }
 
@@ -42,7 +61,8 @@ void print_summary(const folio::Report& r, std::ostream& os) {
                           "  theta %5.1f phi %5.1f  %6.1f nm  R %.5f +- %.5f  T %.5f +- %.5f  A %.5f  lost %.1e  [%s]\n",
                           inc.incidence.theta_deg, inc.incidence.phi_deg, r.wavelengths_nm[l],
                           inc.reflectance[l].mean, inc.reflectance[l].stderr_, inc.transmittance[l].mean,
-                          inc.transmittance[l].stderr_, inc.absorptance[l].mean, inc.lost[l].mean,
+                          inc.transmittance[l].stderr_, std::fabs(inc.absorptance[l].mean) < 5e-6 ? 0.0 : inc.absorptance[l].mean,
+                          inc.lost[l].mean,
                           folio::to_string(inc.mode));
             os << line;
         }
@@ -69,7 +89,7 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     const folio::Report report = folio::simulate(model, options);
     if (!quiet) {
         progress_bar(1, 1, report.seconds);
-        std::fprintf(stderr, "\n");
+        if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
     }
     if (report.table) folio::write_gbrdf(*report.table, table_path);
     folio::Json j = report.to_json();
@@ -127,6 +147,25 @@ int theory_sb(const TheoryArgs& a) {
     return 0;
 }
 
+int theory_white_slab(double ior, double theta_deg, double step, const std::string& polarization) {
+    if (!(ior > 0)) throw folio::Error("theory white-slab: --ior must be > 0");
+    if (!(theta_deg >= 0 && theta_deg < 90)) throw folio::Error("theory white-slab: --theta-deg must lie in [0, 90)");
+    if (!(step > 0 && step <= 90)) throw folio::Error("theory white-slab: --step must lie in (0, 90]");
+    const folio::Polarization pol = folio::parse_polarization(polarization, "theory white-slab: --polarization");
+    const double theta_i = folio::radians(theta_deg);
+    const folio::theory::ClearSlabOnWhite slab(ior);
+    std::printf("# clear slab (ior %g) on a white Lambertian backing, incidence %g deg: mirror reflectance %.6f\n", ior,
+                theta_deg, slab.specular(theta_i, pol));
+    std::printf("exit_deg,brdf_diffuse\n");
+    const int n = static_cast<int>(std::floor(180.0 / step + 1e-9));
+    for (int i = 0; i <= n; ++i) {
+        const double exit = -90.0 + i * step;
+        std::printf("%g,%.8g\n", exit,
+                    slab.diffuse_brdf(theta_i, folio::radians(std::fabs(exit)), pol));
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,6 +201,14 @@ int main(int argc, char** argv) {
     sb->add_option("--mean-layers", ta.mean_layers, "mean layer count for --formation");
     sb->add_flag("--json", ta.json, "print {\"reflectance\", \"transmittance\"} as JSON");
 
+    double ws_ior = 1.5, ws_theta = 0, ws_step = 1;
+    std::string ws_pol = "unpolarized";
+    CLI::App* ws = theory->add_subcommand("white-slab", "diffuse BRDF of a clear slab on the white backing (in-plane CSV)");
+    ws->add_option("--ior", ws_ior, "refractive index of the slab");
+    ws->add_option("--theta-deg", ws_theta, "incidence angle (deg)");
+    ws->add_option("--step", ws_step, "exit angle step (deg)");
+    ws->add_option("--polarization", ws_pol, "s, p or unpolarized");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -177,6 +224,7 @@ int main(int argc, char** argv) {
     try {
         if (run->parsed()) return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
         if (sb->parsed()) return theory_sb(ta);
+        if (ws->parsed()) return theory_white_slab(ws_ior, ws_theta, ws_step, ws_pol);
     } catch (const folio::Error& e) {
         std::cerr << "folio-sim: error: " << e.what() << "\n";
         return 1;

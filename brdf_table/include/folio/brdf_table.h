@@ -36,7 +36,7 @@ public:
     double pdf(const Vec3& wi, const Vec3& wo) const override;
 
     /// Standard error of f per wavelength (the same blend of the neighbours' errors, in
-    /// quadrature).
+    /// quadrature; a leaf no ray of a neighbour reached counts with the resolution of one ray).
     void f_stderr(const Vec3& wi, const Vec3& wo, double* out) const;
     /// Transmission (BTDF, 1/sr, no cosine) for wo below the sheet; 0 without a transmission dome.
     void f_transmission(const Vec3& wi, const Vec3& wo, double* out) const;
