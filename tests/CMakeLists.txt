@@ -37,8 +37,14 @@ if(FOLIO_WITH_BENCHMARKS)
   add_executable(folio_bench bench/transport_bench.cpp)
   target_link_libraries(folio_bench PRIVATE folio_sim benchmark::benchmark folio_warnings)
   # A short run keeps the benchmark program itself tested (label slow).
+  add_executable(folio_table_bench bench/table_bench.cpp)
+  target_link_libraries(folio_table_bench PRIVATE folio_sim benchmark::benchmark folio_warnings)
+  target_include_directories(folio_table_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(folio_table_bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Short runs keep the benchmark programs themselves tested (label slow).
   add_test(NAME bench.smoke COMMAND folio_bench --benchmark_min_time=0.01)
-  set_tests_properties(bench.smoke PROPERTIES LABELS slow)
+  add_test(NAME bench.table_smoke COMMAND folio_table_bench --benchmark_min_time=0.01)
+  set_tests_properties(bench.smoke bench.table_smoke PROPERTIES LABELS slow)
 endif()
 
 # Every input the fuzzer found (and the seed corpus) is decoded by ctest: a table or a clear error.
@@ -52,3 +58,8 @@ if(FOLIO_FUZZ)
   target_link_options(gbrdf_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(gbrdf_reader_fuzz PRIVATE folio_table)
 endif()
+
+add_test(NAME cli.folio_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/brdf_table/cli_table_test.sh $<TARGET_FILE:folio-sim>
+                 $<TARGET_FILE:folio-table> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.folio_table PROPERTIES LABELS unit)

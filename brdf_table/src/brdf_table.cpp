@@ -11,10 +11,7 @@ namespace folio {
 
 namespace {
 
-Vec3 rotate_z(const Vec3& w, double angle) {
-    const double c = std::cos(angle), s = std::sin(angle);
-    return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
-}
+Vec3 rotate_z(const Vec3& w, double c, double s) { return {c * w.x - s * w.y, s * w.x + c * w.y, w.z}; }
 
 double mean_over_wavelengths(const double* v, size_t W) {
     double s = 0;
@@ -47,6 +44,8 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
         throw Error(where + ": the incidences do not form a theta x phi grid");
     if (m_data.isotropic != (m_phis.size() == 1))
         throw Error(where + ": a table is isotropic exactly when it has one phi");
+    m_phi0_cos = std::cos(m_phis[0]);
+    m_phi0_sin = std::sin(m_phis[0]);
 
     const TaggedDome& d = m_data.reflection;
     const int32_t leaves = d.dome.leaf_count();
@@ -75,13 +74,23 @@ BrdfTable BrdfTable::load(const std::string& path) { return BrdfTable(read_gbrdf
 
 BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     Query q;
-    const double theta = std::min(theta_of(wi), 0.5 * kPi);
-    double phi = phi_of(wi);
+    const double sin_t = std::sqrt(wi.x * wi.x + wi.y * wi.y), cos_t = std::max(wi.z, 0.0);
+    const double norm = std::sqrt(sin_t * sin_t + cos_t * cos_t);
+    const double theta = std::min(std::atan2(sin_t, cos_t), 0.5 * kPi);
+    // The query's azimuth; undefined (and irrelevant: the frame is the identity) at the pole.
+    const double cos_p = sin_t > 0 ? wi.x / sin_t : 1.0, sin_p = sin_t > 0 ? wi.y / sin_t : 0.0;
+    double phi = 0;
     if (m_data.isotropic) {
-        q.rotate_phi = m_phis[0] - phi;
+        // Turn wi (and later wo) by phi_0 - phi_q about z.
+        q.rot_cos = m_phi0_cos * cos_p + m_phi0_sin * sin_p;
+        q.rot_sin = m_phi0_sin * cos_p - m_phi0_cos * sin_p;
         phi = m_phis[0];
+        q.frame = SpecularFrame::reflection_towards(Vec3{sin_t * m_phi0_cos, sin_t * m_phi0_sin, cos_t} / norm);
+    } else {
+        phi = std::atan2(sin_p, cos_p);
+        if (phi < 0) phi += 2 * kPi;
+        q.frame = SpecularFrame::reflection_towards(Vec3{wi.x, wi.y, cos_t} / norm);
     }
-    q.frame = SpecularFrame::reflection(theta, phi);
     // Bracket theta (clamped to the sampled range).
     size_t i0 = 0, i1 = 0;
     double t = 0;
@@ -136,12 +145,12 @@ int BrdfTable::neighbours(const Vec3& wi, Neighbour out[4]) const {
 }
 
 Vec3 BrdfTable::to_frame(const Query& q, const Vec3& wo) const {
-    return q.frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rotate_phi) : wo);
+    return q.frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
 }
 
 Vec3 BrdfTable::from_frame(const Query& q, const Vec3& v) const {
     const Vec3 w = q.frame.to_sheet(v);
-    return m_data.isotropic ? rotate_z(w, -q.rotate_phi) : w;
+    return m_data.isotropic ? rotate_z(w, q.rot_cos, -q.rot_sin) : w;
 }
 
 void BrdfTable::f(const Vec3& wi, const Vec3& wo, double* out) const {
@@ -149,8 +158,12 @@ void BrdfTable::f(const Vec3& wi, const Vec3& wo, double* out) const {
     std::fill(out, out + W, 0.0);
     if (!(wi.z > 0) || !(wo.z > 0)) return;
     const Query q = query(wi);
+    blend(q, m_data.reflection.dome.locate(to_frame(q, wo)), out);
+}
+
+void BrdfTable::blend(const Query& q, int32_t leaf, double* out) const {
+    const size_t W = m_data.wavelength_count();
     const TaggedDome& d = m_data.reflection;
-    const int32_t leaf = d.dome.locate(to_frame(q, wo));
     for (int c = 0; c < q.count; ++c) {
         const int64_t e = d.find(leaf, q.n[c].incidence);
         if (e < 0) continue;
@@ -190,11 +203,10 @@ void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) cons
     std::fill(out, out + W, 0.0);
     if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return;
     const Query q = query(wi);
-    const double theta = std::min(theta_of(wi), 0.5 * kPi);
-    const double phi = m_data.isotropic ? m_phis[0] : phi_of(wi);
-    const SpecularFrame frame = SpecularFrame::transmission(theta, phi);
+    const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
+    const SpecularFrame frame = SpecularFrame::transmission_towards(normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
     const TaggedDome& d = m_data.transmission;
-    const int32_t leaf = d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rotate_phi) : wo));
+    const int32_t leaf = d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
     for (int c = 0; c < q.count; ++c) {
         const int64_t e = d.find(leaf, q.n[c].incidence);
         if (e < 0) continue;
@@ -233,8 +245,12 @@ bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSa
     const Vec3 dir = sample_spherical_triangle(v[0], v[1], v[2], m_leaf_solid_angle[leaf], u1, u2);
     out.wo = from_frame(q, dir);
     if (!(out.wo.z > 0)) return false;
-    out.pdf = pdf(wi, out.wo);
-    f(wi, out.wo, out.f.data());
+    // The leaf holding the sample, located again so that pdf(wi, wo) == out.pdf exactly even
+    // for a direction on a facet's edge.
+    const int32_t at = d.dome.locate(to_frame(q, out.wo));
+    out.pdf = density(q, at, total);
+    std::fill(out.f.begin(), out.f.begin() + static_cast<long>(m_data.wavelength_count()), 0.0);
+    blend(q, at, out.f.data());
     return out.pdf > 0;
 }
 
@@ -244,17 +260,20 @@ double BrdfTable::pdf(const Vec3& wi, const Vec3& wo) const {
     double total = 0;
     for (int c = 0; c < q.count; ++c) total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
     if (!(total > 0)) return 0;
+    return density(q, m_data.reflection.dome.locate(to_frame(q, wo)), total);
+}
+
+double BrdfTable::density(const Query& q, int32_t leaf, double total) const {
     const TaggedDome& d = m_data.reflection;
-    const int32_t leaf = d.dome.locate(to_frame(q, wo));
-    double density = 0;
+    double p = 0;
     for (int c = 0; c < q.count; ++c) {
         const uint16_t k = q.n[c].incidence;
         const int64_t e = d.find(leaf, k);
         if (e < 0 || !(m_incidence_energy[k] > 0)) continue;
-        const double p_k = q.n[c].weight * m_incidence_energy[k] / total;
-        density += p_k * (m_entry_energy[static_cast<size_t>(e)] / m_incidence_energy[k]);
+        // P_k (E_kL / E_k) with P_k = w_k E_k / total: the E_k cancel.
+        p += q.n[c].weight * m_entry_energy[static_cast<size_t>(e)] / total;
     }
-    return density / m_leaf_solid_angle[leaf];
+    return p / m_leaf_solid_angle[leaf];
 }
 
 double BrdfTable::table_albedo(uint16_t k, int wavelength) const {

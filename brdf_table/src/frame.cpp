@@ -27,7 +27,34 @@ SpecularFrame make(double alpha, double phi, double (&m)[3][3]) {
     return {};
 }
 
+void rodrigues(const Vec3& wi, double sign, double (&m)[3][3]) {
+    const double c = wi.z, kx = -sign * wi.y, ky = sign * wi.x;
+    const double inv = 1.0 / (1.0 + c);
+    // [k]x = [[0, -kz, ky], [kz, 0, -kx], [-ky, kx, 0]] with kz = 0.
+    m[0][0] = c + kx * kx * inv;
+    m[0][1] = kx * ky * inv;
+    m[0][2] = ky;
+    m[1][0] = kx * ky * inv;
+    m[1][1] = c + ky * ky * inv;
+    m[1][2] = -kx;
+    m[2][0] = -ky;
+    m[2][1] = kx;
+    m[2][2] = c;
+}
+
 }  // namespace
+
+SpecularFrame SpecularFrame::reflection_towards(const Vec3& wi) {
+    SpecularFrame f;
+    rodrigues(wi, 1.0, f.m);
+    return f;
+}
+
+SpecularFrame SpecularFrame::transmission_towards(const Vec3& wi) {
+    SpecularFrame f;
+    rodrigues(wi, -1.0, f.m);
+    return f;
+}
 
 SpecularFrame SpecularFrame::reflection(double theta_rad, double phi_rad) {
     SpecularFrame f;

@@ -40,6 +40,7 @@ GeodesicDome::GeodesicDome(int depth) {
         // Orient counter-clockwise seen from outside.
         if (dot(cross(n.v[1] - n.v[0], n.v[2] - n.v[0]), n.v[0]) < 0) std::swap(n.v[1], n.v[2]);
         n.leaf_index = static_cast<int32_t>(m_leaves.size());
+        m_root_centres[m_leaves.size()] = normalize(n.v[0] + n.v[1] + n.v[2]);
         m_leaves.push_back(static_cast<int32_t>(m_nodes.size()));
         m_nodes.push_back(n);
     }
@@ -55,6 +56,7 @@ void GeodesicDome::split(int32_t node_index) {
     if (parent.children[0] >= 0) return;
     const Vec3 a = parent.v[0], b = parent.v[1], c = parent.v[2];
     const Vec3 ab = normalize(a + b), bc = normalize(b + c), ca = normalize(c + a);
+    m_nodes[node_index].inner = {cross(ab, ca), cross(bc, ab), cross(ca, bc)};
     const std::array<std::array<Vec3, 3>, 4> kids = {
         std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
         std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{ab, bc, ca}};
@@ -78,31 +80,22 @@ void GeodesicDome::split(int32_t node_index) {
     m_nodes[node_index].leaf_index = -1;
 }
 
-bool GeodesicDome::contains(const Node& n, const Vec3& w) const {
-    // Inside the spherical triangle: on the inner side of the three great circles.
-    constexpr double kTolerance = -1e-12;
-    return dot(cross(n.v[0], n.v[1]), w) >= kTolerance && dot(cross(n.v[1], n.v[2]), w) >= kTolerance &&
-           dot(cross(n.v[2], n.v[0]), w) >= kTolerance;
-}
-
 int32_t GeodesicDome::locate(const Vec3& w) const {
-    // Root face: the one whose three edge planes hold w best (robust on shared edges).
+    // The spherical faces of a regular icosahedron are the Voronoi cells of their centres, so
+    // the root is the face whose centre is nearest; then one plane test per corner child.
     int32_t node = 0;
-    double best = -1e300;
+    double best = -2;
     for (int32_t i = 0; i < 20; ++i) {
-        const Node& n = m_nodes[i];
-        const double margin = std::min({dot(cross(n.v[0], n.v[1]), w), dot(cross(n.v[1], n.v[2]), w),
-                                        dot(cross(n.v[2], n.v[0]), w)});
-        if (margin > best) { best = margin; node = i; }
-        if (margin >= 0) break;
+        const double d = dot(m_root_centres[i], w);
+        if (d > best) { best = d; node = i; }
     }
     while (m_nodes[node].children[0] >= 0) {
         const Node& n = m_nodes[node];
-        int32_t next = n.children[3];  // the middle child when no corner child holds w
-        for (int k = 0; k < 3; ++k) {
-            if (contains(m_nodes[n.children[k]], w)) { next = n.children[k]; break; }
-        }
-        node = next;
+        int k = 3;
+        if (dot(n.inner[0], w) >= 0) k = 0;
+        else if (dot(n.inner[1], w) >= 0) k = 1;
+        else if (dot(n.inner[2], w) >= 0) k = 2;
+        node = n.children[k];
     }
     return m_nodes[node].leaf_index;
 }

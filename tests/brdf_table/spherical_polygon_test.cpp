@@ -93,6 +93,13 @@ TEST(SpecularFrame, MirrorToPoleAndNoPoleSingularity) {
             EXPECT_NEAR(length(back - mirror), 0.0, 1e-12);
             const SpecularFrame t = SpecularFrame::transmission(radians(theta), radians(phi));
             EXPECT_NEAR(t.to_frame(-direction_deg(theta, phi)).z, -1.0, 1e-12);
+            // The trigonometry-free construction is the same rotation.
+            const SpecularFrame r = SpecularFrame::reflection_towards(direction_deg(theta, phi));
+            const SpecularFrame rt = SpecularFrame::transmission_towards(direction_deg(theta, phi));
+            for (const Vec3& w : {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) {
+                EXPECT_NEAR(length(r.to_frame(w) - m.to_frame(w)), 0.0, 1e-12);
+                EXPECT_NEAR(length(rt.to_frame(w) - t.to_frame(w)), 0.0, 1e-12);
+            }
         }
     }
     // At normal incidence the frame is the identity whatever phi.

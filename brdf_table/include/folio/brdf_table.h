@@ -63,16 +63,21 @@ public:
 private:
     struct Query {
         SpecularFrame frame;  // M_q
-        double rotate_phi = 0;  // isotropic tables: query azimuth turned onto the stored one
+        double rot_cos = 1, rot_sin = 0;  // isotropic tables: turn the query's azimuth onto the stored one
         Neighbour n[4];
         int count = 0;
     };
     Query query(const Vec3& wi) const;
+    /// Adds the neighbours' values of `leaf` into out (zeroed by the caller).
+    void blend(const Query& q, int32_t leaf, double* out) const;
+    /// The mixture density on `leaf`; total = sum_k w_k E_k.
+    double density(const Query& q, int32_t leaf, double total) const;
     Vec3 to_frame(const Query& q, const Vec3& wo) const;
     Vec3 from_frame(const Query& q, const Vec3& v) const;
 
     TableData m_data;
     std::vector<double> m_thetas, m_phis;       // distinct sampled values (radians), sorted
+    double m_phi0_cos = 1, m_phi0_sin = 0;      // the stored azimuth of an isotropic table
     std::vector<int32_t> m_grid;                // incidence index of (theta i, phi j): i * phis + j
     std::vector<SpecularFrame> m_frames;        // reflection frame per incidence
     std::vector<double> m_entry_energy;         // per reflection entry: mean_l f * Omega_p

@@ -21,6 +21,12 @@ public:
     static SpecularFrame reflection(double theta_rad, double phi_rad);
     /// Transmission frame of the incidence (theta_i, phi_i), radians.
     static SpecularFrame transmission(double theta_rad, double phi_rad);
+    /// The same frames from the unit direction wi (wi.z >= 0) without trigonometry: M is the
+    /// rotation by theta_i about u = (-sin phi_i, cos phi_i, 0) (Rodrigues), with k = sin(theta) u
+    /// = (-wi.y, wi.x, 0) and c = cos(theta) = wi.z:
+    ///   M = c I + [k]x + k k^T / (1 + c);   transmission: k -> -k.
+    static SpecularFrame reflection_towards(const Vec3& wi);
+    static SpecularFrame transmission_towards(const Vec3& wi);
 
     /// A sheet-frame direction expressed in this frame.
     Vec3 to_frame(const Vec3& w) const {

@@ -18,6 +18,9 @@ public:
     struct Node {
         std::array<Vec3, 3> v;
         std::array<int32_t, 4> children{-1, -1, -1, -1};
+        /// For a split node: w (inside the node) lies in corner child k iff dot(inner[k], w) >= 0,
+        /// inner[k] the normal of child k's edge between the two midpoints; else in child 3.
+        std::array<Vec3, 3> inner{};
         int32_t leaf_index = -1;
         uint8_t depth = 0;
     };
@@ -53,8 +56,8 @@ public:
     Vec3 centre(int32_t leaf_index) const;
 
 private:
-    bool contains(const Node& n, const Vec3& w) const;
     std::vector<Node> m_nodes;
+    std::array<Vec3, 20> m_root_centres{};
     std::vector<int32_t> m_leaves;
 };
 

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# folio-table end to end: a table from folio-sim, then info / eval / slice / check / merge as
+# CONTRACT.md has them, and clear errors on bad input (exit 1; a bad command line exits 2).
+set -u
+sim=$1; table=$2; src=$3
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails+1)); }
+model=$src/assets/models/slab-on-white.model.json
+"$sim" run "$model" -o "$tmp/a.gbrdf" --rays 20000 --seed 1 --quiet || fail "folio-sim -o"
+"$sim" run "$model" -o "$tmp/b.gbrdf" --rays 20000 --seed 2 --quiet || fail "folio-sim -o (seed 2)"
+
+"$table" info "$tmp/a.gbrdf" --json > "$tmp/info.json" || fail "info"
+/usr/bin/python3 - "$tmp/info.json" <<'PY' || fail "info --json keys"
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("format_version", "wavelengths_nm", "isotropic", "transmission", "facets", "max_depth", "bytes", "incidences"):
+    assert k in d, k
+assert d["wavelengths_nm"] == [550] and d["isotropic"] is True and d["facets"] >= 320
+inc = d["incidences"][1]
+assert inc["theta_deg"] == 30 and abs(inc["albedo"][0] - 1) < 1e-6, inc
+PY
+"$table" eval "$tmp/a.gbrdf" --wi 30,0 --wo 20,90 --json > "$tmp/eval.json" || fail "eval"
+/usr/bin/python3 -c "import json,sys; b=json.load(open(sys.argv[1]))['brdf']; assert len(b)==1 and 0.25<b[0]<0.4, b" "$tmp/eval.json" || fail "eval value"
+"$table" slice "$tmp/a.gbrdf" --wi 30,0 --step 5 -o "$tmp/slice.csv" || fail "slice"
+[[ $(head -1 "$tmp/slice.csv") == "exit_deg,brdf_550" ]] || fail "slice header: $(head -1 "$tmp/slice.csv")"
+[[ $(wc -l < "$tmp/slice.csv") == 38 ]] || fail "slice rows: $(wc -l < "$tmp/slice.csv")"
+[[ $(sed -n 2p "$tmp/slice.csv" | cut -d, -f1) == "-90" && $(tail -1 "$tmp/slice.csv" | cut -d, -f1) == "90" ]] || fail "slice range"
+"$table" check "$tmp/a.gbrdf" > "$tmp/check.txt" || fail "check of a good table: $(cat "$tmp/check.txt")"
+"$table" merge "$tmp/a.gbrdf" "$tmp/b.gbrdf" -o "$tmp/m.gbrdf" > /dev/null || fail "merge"
+"$table" info "$tmp/m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['incidences'][0]['rays']==40000, d['incidences'][0]" || fail "merged ray count"
+
+expect() {  # expect CODE FRAGMENT ARGS...
+  local code=$1 fragment=$2; shift 2
+  "$table" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
+  if [[ $rc != "$code" ]] || { [[ -n $fragment ]] && ! grep -qF -- "$fragment" "$tmp/err"; }; then
+    fail "folio-table $* -> exit $rc, stderr: $(cat "$tmp/err")"
+  else
+    echo "ok: folio-table $* -> exit $rc"
+  fi
+}
+head -c 100 "$tmp/a.gbrdf" > "$tmp/truncated.gbrdf"
+expect 1 "folio-table: error: $tmp/truncated.gbrdf: the header describes" info "$tmp/truncated.gbrdf"
+echo "hello" > "$tmp/text.gbrdf"
+expect 1 "truncated file" info "$tmp/text.gbrdf"
+cp "$tmp/a.gbrdf" "$tmp/flipped.gbrdf"; printf '\x55' | dd of="$tmp/flipped.gbrdf" bs=1 seek=300 conv=notrunc 2>/dev/null
+expect 1 "checksum mismatch" info "$tmp/flipped.gbrdf"
+expect 1 "cannot open file" info "$tmp/nothing.gbrdf"
+expect 1 "--wi: expected THETA,PHI" eval "$tmp/a.gbrdf" --wi 30 --wo 10,0
+expect 1 "--wo: theta must lie in [0, 90]" eval "$tmp/a.gbrdf" --wi 30,0 --wo 120,0
+sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [600]/' "$model" > "$tmp/other.json"
+"$sim" run "$tmp/other.json" -o "$tmp/c.gbrdf" --rays 5000 --quiet
+expect 1 "cannot merge tables of different models: the wavelengths differ" merge "$tmp/a.gbrdf" "$tmp/c.gbrdf" -o "$tmp/x.gbrdf"
+expect 2 "" eval "$tmp/a.gbrdf"
+expect 2 "" frobnicate
+echo "$fails failed"
+[[ $fails == 0 ]]
