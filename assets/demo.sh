@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ./folio demo: simulates the Figure 3 sheet (10 Scallan-Borch cell-wall layers, ior 1.56,
-# 5 um, absorption 0.002/um) at four incidences and prints it beside the closed-form theory.
+# 5 um, absorption 0.002/um) at four incidences, writes its tagged-incidence BRDF table, and
+# prints both beside the closed-form theory.
 set -euo pipefail
 root=$1
 bin=$root/build/release/bin
@@ -8,7 +9,7 @@ out=$root/out/demo
 mkdir -p "$out"
 model=$root/assets/models/scallan-borch-10.model.json
 echo "folio demo: simulating $model"
-"$bin/folio-sim" run "$model" --report "$out/report.json"
+"$bin/folio-sim" run "$model" -o "$out/scallan-borch-10.gbrdf" --report "$out/report.json"
 echo
 echo "Scallan-Borch / stack of plates for the same sheet (unpolarised):"
 for theta in 0 30 60 80; do
@@ -17,4 +18,7 @@ for theta in 0 30 60 80; do
     --theta-deg "$theta" --polarization unpolarized
 done
 echo
-echo "report: $out/report.json"
+"$bin/folio-table" info "$out/scallan-borch-10.gbrdf"
+"$bin/folio-table" check "$out/scallan-borch-10.gbrdf"
+echo
+echo "outputs: $out/report.json (report), $out/scallan-borch-10.gbrdf (table)"

@@ -66,6 +66,23 @@ TEST(ValidationFigure3, ObliqueIncidencePerPolarization) {
     }
 }
 
+// Without absorption the stack is exact in closed form, R = 2 N r / (1 + (2N - 1) r); fifty
+// layers make long diffusive paths, and nothing may be lost to the safety caps.
+TEST(ValidationFigure3, FiftyLosslessLayers) {
+    LayersModel m;
+    m.layers = 50;
+    m.absorption_per_um = 0;
+    const Report r = test::run(test::layers_json(m), 10000, 13);
+    const double rr = std::pow(0.56 / 2.56, 2), N = 50;
+    const double expected = 2 * N * rr / (1 + (2 * N - 1) * rr);
+    const IncidenceResult& inc = r.incidences[0];
+    EXPECT_TRUE(test::within(inc.reflectance[0].mean, expected, inc.reflectance[0].stderr_))
+        << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs " << expected;
+    EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean, 1.0, 1e-9);
+    EXPECT_EQ(inc.lost[0].mean, 0.0);
+    std::printf("50 lossless layers: %.1f segments per ray\n", static_cast<double>(r.segments) / static_cast<double>(r.rays));
+}
+
 // One Fresnel coefficient averaged over s and p is not unpolarised light: at 60 deg it is off
 // by many standard errors.
 TEST(ValidationFigure3, AveragedFresnelCoefficientIsWrong) {
