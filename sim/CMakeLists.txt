@@ -18,6 +18,8 @@ add_library(folio_sim STATIC
   src/geometry/layers.cpp
   src/geometry/formation.cpp
   src/geometry/halfspace.cpp
+  src/geometry/spheres.cpp
+  src/geometry/sphere_components.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp)

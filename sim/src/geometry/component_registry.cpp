@@ -9,6 +9,8 @@ namespace folio {
 std::unique_ptr<Component> parse_layers(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_formation(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_halfspace(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_spheres(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
 
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
@@ -16,6 +18,8 @@ const std::map<std::string, ComponentParser>& parsers() {
         {"layers", parse_layers},
         {"formation", parse_formation},
         {"halfspace", parse_halfspace},
+        {"spheres", parse_spheres},
+        {"coating", parse_coating},
     };
     return table;
 }

@@ -95,6 +95,8 @@ void SceneBuilder::add_quad(const std::array<Vec3, 4>& c, int32_t front, int32_t
 
 void SceneBuilder::set_floor_medium(int32_t medium) { m_floor_medium = medium; }
 
+void SceneBuilder::add_geometry(GeometrySource source) { m_sources.push_back(std::move(source)); }
+
 std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
     std::unique_ptr<SampleScene> scene(new SampleScene());
     scene->m_tile_x = m_tile_x;
@@ -161,6 +163,19 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
         scene->m_sets.resize(id + 1);
         scene->m_sets[id] = std::move(triangles);
     }
+    for (GeometrySource& src : m_sources) {
+        RTCGeometry geom = static_cast<RTCGeometry>(src.make(device));
+        check_embree(device, m_where);
+        const unsigned id = rtcAttachGeometry(rtc_scene, geom);
+        rtcReleaseGeometry(geom);
+        if (scene->m_sets.size() <= id) scene->m_sets.resize(id + 1);
+        scene->m_sets[id] = std::move(src.surfaces);
+        scene->m_primitives += src.primitives;
+        scene->m_orientations.horizontal |= src.orientations.horizontal;
+        scene->m_orientations.vertical |= src.orientations.vertical;
+        scene->m_orientations.oblique |= src.orientations.oblique;
+    }
+    m_sources.clear();
     rtcCommitScene(rtc_scene);
     check_embree(device, m_where);
     return scene;

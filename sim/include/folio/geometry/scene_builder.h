@@ -2,6 +2,7 @@
 // Builds a SampleScene. Components (layers, formation, later spheres, fibres, coatings, ink and
 // films) add surfaces through this interface only; the tracer never changes for a new one.
 #include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -11,6 +12,15 @@
 #include "folio/material/material.h"
 
 namespace folio {
+
+/// A geometry handed to Embree at commit: make(device) creates and commits an RTCGeometry
+/// (returned as void*), surfaces resolves its hits.
+struct GeometrySource {
+    std::function<void*(void* device)> make;
+    std::unique_ptr<SurfaceSet> surfaces;
+    SurfaceOrientations orientations;
+    size_t primitives = 0;
+};
 
 class SceneBuilder {
 public:
@@ -36,6 +46,9 @@ public:
     /// its normal points to). Horizontal quads at z = 0 are the floor's and are skipped.
     void add_quad(const std::array<Vec3, 4>& corners, int32_t front, int32_t back);
 
+    /// Any other geometry: spheres, fibres, planes with holes.
+    void add_geometry(GeometrySource source);
+
     /// The medium below the floor (a halfspace's substrate). Default air.
     void set_floor_medium(int32_t medium);
 
@@ -55,6 +68,7 @@ private:
     std::map<std::string, int32_t> m_medium_index;
     std::map<double, std::pair<int32_t, int32_t>> m_full_planes;  // z -> (below, above)
     std::vector<Face> m_faces;
+    std::vector<GeometrySource> m_sources;
     int32_t m_floor_medium = kAir;
 };
 

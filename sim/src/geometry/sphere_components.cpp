@@ -1,0 +1,183 @@
+// Components "spheres" (a pigment volume on its own, e.g. CaCO3 in air) and "coating" (pigment
+// spheres partly embedded in a binder slab whose top lies at binder_fill of the layer height,
+// so the spheres stick out of it), on top of whatever lies below.
+#include <cmath>
+#include <sstream>
+
+#include <embree3/rtcore.h>
+
+#include "folio/error.h"
+#include "folio/geometry/component.h"
+#include "folio/geometry/spheres.h"
+
+namespace folio {
+
+namespace {
+
+/// The binder's top: a plane over the tile, except where a pigment sphere pierces it (there
+/// the light is inside the pigment on both sides, so the plane is no interface).
+class BinderTop final : public SurfaceSet {
+public:
+    BinderTop(double z, int32_t binder, int32_t pigment, SphereSlice slice)
+        : m_z(z), m_binder(binder), m_pigment(pigment), m_slice(std::move(slice)) {}
+    SurfaceHit resolve(uint32_t, const Vec3& o, const Vec3& d, double t_float) const override {
+        SurfaceHit h;
+        h.t = d.z != 0 ? (m_z - o.z) / d.z : t_float;
+        if (!std::isfinite(h.t)) h.t = t_float;
+        h.normal = {0, 0, 1};
+        const Vec3 p = o + d * h.t;
+        const bool in_pigment = m_slice.contains(p);
+        h.front = in_pigment ? m_pigment : SceneBuilder::kAir;
+        h.back = in_pigment ? m_pigment : m_binder;
+        return h;
+    }
+
+private:
+    double m_z;
+    int32_t m_binder, m_pigment;
+    SphereSlice m_slice;
+};
+
+GeometrySource binder_top_geometry(double z, double tile_x, double tile_y, int32_t binder, int32_t pigment,
+                                   SphereSlice slice) {
+    GeometrySource src;
+    src.primitives = 2;
+    src.orientations.horizontal = true;
+    src.make = [=](void* device) -> void* {
+        RTCGeometry g = rtcNewGeometry(static_cast<RTCDevice>(device), RTC_GEOMETRY_TYPE_TRIANGLE);
+        const double mx = 0.05 * tile_x, my = 0.05 * tile_y;
+        const float v[12] = {static_cast<float>(-mx), static_cast<float>(-my), static_cast<float>(z),
+                             static_cast<float>(tile_x + mx), static_cast<float>(-my), static_cast<float>(z),
+                             static_cast<float>(tile_x + mx), static_cast<float>(tile_y + my), static_cast<float>(z),
+                             static_cast<float>(-mx), static_cast<float>(tile_y + my), static_cast<float>(z)};
+        const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+        float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 4));
+        std::copy(v, v + 12, vb);
+        uint32_t* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2));
+        std::copy(idx, idx + 6, ib);
+        rtcCommitGeometry(g);
+        return g;
+    };
+    src.surfaces = std::make_unique<BinderTop>(z, binder, pigment, std::move(slice));
+    return src;
+}
+
+struct PigmentSpec {
+    double radius_um = 0.5, volume_fraction = 0.3, thickness_um = 10;
+};
+
+PigmentSpec parse_pigment(JsonReader& r) {
+    PigmentSpec p;
+    p.radius_um = r.positive("radius_um");
+    p.volume_fraction = r.positive("volume_fraction");
+    if (p.volume_fraction >= 0.74) r.fail("volume_fraction", "must be below 0.74 (no packing of equal spheres is denser)");
+    p.thickness_um = r.positive("thickness_um");
+    if (p.thickness_um < 2 * p.radius_um) r.fail("thickness_um", "must be at least the sphere diameter");
+    return p;
+}
+
+PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_base, uint64_t seed, const std::string& where) {
+    const double tile_min = std::min(scene.tile_x_um(), scene.tile_y_um());
+    if (tile_min < 2 * p.radius_um) throw Error(where + ": radius_um is larger than half the tile");
+    const double count = p.volume_fraction * scene.tile_x_um() * scene.tile_y_um() * p.thickness_um /
+                         (4.0 / 3.0 * 3.14159265358979 * std::pow(p.radius_um, 3));
+    if (count > 2e7) {
+        std::ostringstream os;
+        os << where << ": " << static_cast<int64_t>(count) << " spheres are more than 2e7; use a smaller tile or larger spheres";
+        throw Error(os.str());
+    }
+    PackingResult packed = pack_spheres(scene.tile_x_um(), scene.tile_y_um(), z_base, z_base + p.thickness_um,
+                                        p.radius_um, p.volume_fraction, seed);
+    if (!packed.reached) {
+        std::ostringstream os;
+        os.precision(3);
+        os << where << ": volume_fraction " << p.volume_fraction << " is above what random insertion reaches ("
+           << packed.achieved_fraction << " here); lower it";
+        throw Error(os.str());
+    }
+    return packed;
+}
+
+class Spheres final : public Component {
+public:
+    Spheres(PigmentSpec p, std::string material, std::string where)
+        : m_p(p), m_material(std::move(material)), m_where(std::move(where)) {}
+    const char* type() const override { return "spheres"; }
+    double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
+        const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
+        m_count = packed.spheres.size();
+        m_fraction = packed.achieved_fraction;
+        SphereMedia media;
+        media.inside = scene.medium(m_material);
+        scene.add_geometry(sphere_geometry(with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um()), media));
+        return z_base + m_p.thickness_um;
+    }
+    Json realised() const override {
+        return {{"spheres", m_count}, {"volume_fraction", m_fraction}, {"target_volume_fraction", m_p.volume_fraction}};
+    }
+
+private:
+    PigmentSpec m_p;
+    std::string m_material, m_where;
+    size_t m_count = 0;
+    double m_fraction = 0;
+};
+
+class Coating final : public Component {
+public:
+    Coating(PigmentSpec p, std::string pigment, std::string binder, double fill, std::string where)
+        : m_p(p), m_pigment(std::move(pigment)), m_binder(std::move(binder)), m_fill(fill), m_where(std::move(where)) {}
+    const char* type() const override { return "coating"; }
+    double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
+        const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
+        m_count = packed.spheres.size();
+        m_fraction = packed.achieved_fraction;
+        const int32_t pigment = scene.medium(m_pigment), binder = scene.medium(m_binder);
+        const std::vector<Sphere> all = with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um());
+        SphereMedia media;
+        media.inside = pigment;
+        media.below = binder;
+        media.above = SceneBuilder::kAir;
+        media.z_split = m_fill > 0 ? z_base + m_fill * m_p.thickness_um : -std::numeric_limits<double>::infinity();
+        if (m_fill > 0) {
+            scene.add_full_plane(z_base, SceneBuilder::kAir, binder, m_where);  // the binder's bottom
+            scene.add_geometry(binder_top_geometry(media.z_split, scene.tile_x_um(), scene.tile_y_um(), binder, pigment,
+                                                   SphereSlice(all, media.z_split, scene.tile_x_um(), scene.tile_y_um())));
+        }
+        scene.add_geometry(sphere_geometry(all, media));
+        return z_base + m_p.thickness_um;
+    }
+    Json realised() const override {
+        return {{"spheres", m_count}, {"volume_fraction", m_fraction}, {"target_volume_fraction", m_p.volume_fraction},
+                {"binder_fill", m_fill}};
+    }
+
+private:
+    PigmentSpec m_p;
+    std::string m_pigment, m_binder;
+    double m_fill;
+    std::string m_where;
+    size_t m_count = 0;
+    double m_fraction = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Component> parse_spheres(JsonReader& r, const ComponentContext& context) {
+    const PigmentSpec p = parse_pigment(r);
+    const std::string material = r.string("material");
+    context.require_material(r, "material", material);
+    return std::make_unique<Spheres>(p, material, r.where() + " (spheres)");
+}
+
+std::unique_ptr<Component> parse_coating(JsonReader& r, const ComponentContext& context) {
+    const PigmentSpec p = parse_pigment(r);
+    const std::string pigment = r.string("pigment"), binder = r.string("binder");
+    context.require_material(r, "pigment", pigment);
+    context.require_material(r, "binder", binder);
+    const double fill = r.number("binder_fill");
+    if (!(fill >= 0 && fill <= 1)) r.fail("binder_fill", "expected a fraction in [0, 1]");
+    return std::make_unique<Coating>(p, pigment, binder, fill, r.where() + " (coating)");
+}
+
+}  // namespace folio
