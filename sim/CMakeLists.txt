@@ -20,6 +20,8 @@ add_library(folio_sim STATIC
   src/geometry/halfspace.cpp
   src/geometry/spheres.cpp
   src/geometry/sphere_components.cpp
+  src/geometry/fibres.cpp
+  src/geometry/fiber_web.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp)

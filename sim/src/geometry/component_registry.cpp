@@ -11,6 +11,7 @@ std::unique_ptr<Component> parse_formation(JsonReader&, const ComponentContext&)
 std::unique_ptr<Component> parse_halfspace(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_spheres(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_fiber_web(JsonReader&, const ComponentContext&);
 
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
@@ -20,6 +21,7 @@ const std::map<std::string, ComponentParser>& parsers() {
         {"halfspace", parse_halfspace},
         {"spheres", parse_spheres},
         {"coating", parse_coating},
+        {"fiber_web", parse_fiber_web},
     };
     return table;
 }
