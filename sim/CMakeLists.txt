@@ -24,11 +24,12 @@ add_library(folio_sim STATIC
   src/geometry/fiber_web.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
-  src/run/simulate.cpp)
+  src/run/simulate.cpp
+  src/run/experiment.cpp)
 target_include_directories(folio_sim PUBLIC include)
 target_link_libraries(folio_sim PUBLIC folio_table embree nlohmann_json::nlohmann_json Threads::Threads
                       folio_sanitize PRIVATE folio_warnings)
 
 add_executable(folio-sim tools/folio_sim_main.cpp)
-target_compile_definitions(folio-sim PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(folio-sim PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(folio-sim PRIVATE folio_sim CLI11::CLI11 folio_warnings)

@@ -25,7 +25,8 @@ gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_executable(folio_validation_tests
   sim/validation_layers_test.cpp
   sim/validation_kubelka_munk_test.cpp
-  sim/validation_table_test.cpp)
+  sim/validation_table_test.cpp
+  sim/validation_paper_test.cpp)
 target_link_libraries(folio_validation_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
 target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -171,6 +171,26 @@ void BrdfTable::blend(const Query& q, int32_t leaf, double* out) const {
     }
 }
 
+void BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, double* out, double* stderr_out) const {
+    const size_t W = m_data.wavelength_count();
+    std::fill(out, out + W, 0.0);
+    if (stderr_out) std::fill(stderr_out, stderr_out + W, 0.0);
+    if (k >= m_data.incidences.size() || !(wo.z > 0)) return;
+    const TaggedDome& d = m_data.reflection;
+    const int32_t leaf = d.dome.locate(m_frames[k].to_frame(wo));
+    const int64_t e = d.find(leaf, k);
+    if (e < 0) {
+        const double omega_p = projected_solid_angle(k, leaf);
+        if (stderr_out && omega_p > 0)
+            std::fill(stderr_out, stderr_out + W, 1.0 / (static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays)) * omega_p));
+        return;
+    }
+    for (size_t l = 0; l < W; ++l) {
+        out[l] = d.value[static_cast<size_t>(e) * W + l];
+        if (stderr_out) stderr_out[l] = d.stderr_[static_cast<size_t>(e) * W + l];
+    }
+}
+
 void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
     const size_t W = m_data.wavelength_count();
     std::fill(out, out + W, 0.0);

@@ -1,6 +1,7 @@
 // folio-sim: the virtual goniospectrophotometer's command line (CONTRACT.md, "folio-sim").
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -12,6 +13,8 @@
 #include "folio/error.h"
 #include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
+#include "folio/brdf_table.h"
+#include "folio/run/experiment.h"
 #include "folio/run/simulate.h"
 #include "folio/conventions.h"
 #include "folio/theory/clear_slab.h"
@@ -166,6 +169,55 @@ int theory_white_slab(double ior, double theta_deg, double step, const std::stri
     return 0;
 }
 
+// folio-sim experiment NAME: one of assets/experiments/NAME/NAME.model.json (or a model file),
+// simulated with table capture; writes the table, the report, the in-plane curves (CSV) and a
+// plot, and prints the figures of merit.
+int experiment(const std::string& name, const std::string& out_dir, int64_t rays, int threads, bool quiet) {
+    std::string path = name;
+    std::string stem = name;
+    if (!std::ifstream(path)) {
+        path = std::string(FOLIO_SOURCE_DIR) + "/assets/experiments/" + name + "/" + name + ".model.json";
+        if (!std::ifstream(path))
+            throw folio::Error("experiment " + name + ": no such experiment (looked for " + path + ")");
+    } else {
+        const size_t slash = stem.find_last_of('/');
+        if (slash != std::string::npos) stem = stem.substr(slash + 1);
+        const size_t dot = stem.find(".model.json");
+        if (dot != std::string::npos) stem = stem.substr(0, dot);
+    }
+    const std::string dir = out_dir.empty() ? "out/experiments/" + stem : out_dir;
+    if (std::system(("mkdir -p '" + dir + "'").c_str()) != 0) throw folio::Error(dir + ": cannot create the directory");
+    const std::string table_path = dir + "/" + stem + ".gbrdf";
+    run_command(path, table_path, dir + "/report.json", rays, -1, threads, quiet, false);
+    const folio::BrdfTable table = folio::BrdfTable::load(table_path);
+    const std::vector<folio::InPlaneCurve> curves = folio::in_plane_curves(table, 1.0);
+    const std::string csv = dir + "/" + stem + ".inplane.csv";
+    {
+        std::ofstream out(csv);
+        out << folio::curves_csv(curves);
+        if (!out) throw folio::Error(csv + ": cannot write");
+    }
+    std::printf("\nexperiment %s: in-plane curves (670 nm sweep -90..80 deg) in %s\n", stem.c_str(), csv.c_str());
+    std::printf("  theta   phi    mirror f(+theta)   retro f(-theta)   retro/mirror\n");
+    for (const folio::InPlaneCurve& c : curves)
+        std::printf("  %5.1f %5.1f   %12.4g      %12.4g     %8.3f\n", c.theta_deg, c.phi_deg, c.mirror(), c.retro(),
+                    c.mirror() > 0 ? c.retro() / c.mirror() : 0.0);
+    for (const folio::InPlaneCurve& c : curves) {
+        if (c.phi_deg != 0 || c.theta_deg == 0) continue;
+        const folio::InPlaneCurve* cd = folio::find_curve(curves, c.theta_deg, 90);
+        if (cd && cd->mirror() > 0)
+            std::printf("  MD/CD ratio of the mirror peak at %4.1f deg: %.3f\n", c.theta_deg, c.mirror() / cd->mirror());
+    }
+    const std::string plot = std::string(FOLIO_SOURCE_DIR) + "/assets/experiments/plot_inplane.py";
+    const std::string png = dir + "/" + stem + ".png";
+    if (std::ifstream(plot) && std::ifstream("/usr/bin/python3")) {
+        const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv + "' '" + png + "' '" + stem + "'";
+        if (std::system(cmd.c_str()) == 0) std::printf("  plot: %s\n", png.c_str());
+        else std::fprintf(stderr, "folio-sim: warning: the plot could not be made (%s)\n", cmd.c_str());
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,6 +261,17 @@ int main(int argc, char** argv) {
     ws->add_option("--step", ws_step, "exit angle step (deg)");
     ws->add_option("--polarization", ws_pol, "s, p or unpolarized");
 
+    std::string ex_name, ex_out;
+    int64_t ex_rays = 0;
+    int ex_threads = 0;
+    bool ex_quiet = false;
+    CLI::App* ex = app.add_subcommand("experiment", "run one of the paper's experiments (assets/experiments)");
+    ex->add_option("name", ex_name, "fig7, fig8a, fig8b, fig9, fig10a, fig10b, ... or a model file")->required();
+    ex->add_option("-o,--output", ex_out, "output directory (default out/experiments/NAME)");
+    ex->add_option("--rays", ex_rays, "rays per incidence")->check(CLI::PositiveNumber);
+    ex->add_option("--threads", ex_threads, "worker threads")->check(CLI::PositiveNumber);
+    ex->add_flag("--quiet", ex_quiet, "no progress bar or summary");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -225,6 +288,7 @@ int main(int argc, char** argv) {
         if (run->parsed()) return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
         if (sb->parsed()) return theory_sb(ta);
         if (ws->parsed()) return theory_white_slab(ws_ior, ws_theta, ws_step, ws_pol);
+        if (ex->parsed()) return experiment(ex_name, ex_out, ex_rays, ex_threads, ex_quiet);
     } catch (const folio::Error& e) {
         std::cerr << "folio-sim: error: " << e.what() << "\n";
         return 1;

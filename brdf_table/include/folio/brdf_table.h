@@ -35,6 +35,11 @@ public:
     bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
     double pdf(const Vec3& wi, const Vec3& wo) const override;
 
+    /// f of one sampled incidence k in its own frame, no blending: what the capture stored for
+    /// the exit wo (at theta_i = 0 this tells the azimuths apart, e.g. for s light on an
+    /// anisotropic sheet, which f, blind to polarisation, does not).
+    void f_at_incidence(uint16_t k, const Vec3& wo, double* out, double* stderr_out = nullptr) const;
+
     /// Standard error of f per wavelength (the same blend of the neighbours' errors, in
     /// quadrature; a leaf no ray of a neighbour reached counts with the resolution of one ray).
     void f_stderr(const Vec3& wi, const Vec3& wo, double* out) const;

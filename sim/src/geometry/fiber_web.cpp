@@ -52,15 +52,50 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
     };
     const double cr = uF.x * uG.y - uF.y * uG.x;
     if (std::fabs(cr) > 1e-12) consider((dx * uG.y - dy * uG.x) / cr, 0);  // the crossing of the axes
-    const int ns = std::max(4, static_cast<int>(std::ceil(4 * F.half_length / F.a)));
+    // Only the stretch of F that can lie under G: where F's axis is within a_F + a_G of G's
+    // axis laterally and within G's half-length + a_F along it (two linear conditions on s).
+    double s_lo = -F.half_length, s_hi = F.half_length;
+    const Vec3 vG{-uG.y, uG.x, 0};
+    const auto clip = [&](double offset, double slope, double bound) {  // |offset + s slope| <= bound
+        if (std::fabs(slope) < 1e-12) {
+            if (std::fabs(offset) > bound) s_hi = s_lo - 1;
+            return;
+        }
+        double t0 = (-bound - offset) / slope, t1 = (bound - offset) / slope;
+        if (t0 > t1) std::swap(t0, t1);
+        s_lo = std::max(s_lo, t0);
+        s_hi = std::min(s_hi, t1);
+    };
+    clip(-(dx * vG.x + dy * vG.y), uF.x * vG.x + uF.y * vG.y, F.a + G.a);
+    clip(-(dx * uG.x + dy * uG.y), uF.x * uG.x + uF.y * uG.y, G.half_length + F.a);
+    if (s_lo > s_hi) return best;
+    if (std::fabs(cr) <= 1e-12) {
+        // Parallel fibres: the sum does not change along the common stretch, so one cut across
+        // it, at the middle of the stretch both cover, decides (a concave function of l there).
+        const double g_along = dx * uF.x + dy * uF.y;
+        const double lo = std::max(-F.half_length, g_along - G.half_length);
+        const double hi = std::min(F.half_length, g_along + G.half_length);
+        if (lo > hi) return -1;
+        const double mid = 0.5 * (lo + hi);
+        for (int j = 0; j <= 64; ++j) consider(mid, -F.a + 2 * F.a * j / 64);
+        if (best < 0) return -1;
+        double step = 2 * F.a / 64;
+        while (step > 1e-7 * F.a) {
+            const double before = best, l0 = best_l;
+            consider(mid, std::clamp(l0 + step, -F.a, F.a));
+            consider(mid, std::clamp(l0 - step, -F.a, F.a));
+            if (!(best > before)) step *= 0.5;
+        }
+        return best;
+    }
+    const int ns = std::max(4, static_cast<int>(std::ceil(2 * (s_hi - s_lo) / F.a)));
     constexpr int kNl = 16;
     for (int i = 0; i <= ns; ++i)
-        for (int j = 0; j <= kNl; ++j)
-            consider(-F.half_length + 2 * F.half_length * i / ns, -F.a + 2 * F.a * j / kNl);
+        for (int j = 0; j <= kNl; ++j) consider(s_lo + (s_hi - s_lo) * i / ns, -F.a + 2 * F.a * j / kNl);
     if (best < 0) return -1;
     // Refine by compass search: move to a better neighbour at the current step, halve the step
     // when none is better, until it is a millionth of the cross-section.
-    double hs = 2 * F.half_length / ns, hl = 2 * F.a / kNl;
+    double hs = (s_hi - s_lo) / ns, hl = 2 * F.a / kNl;
     for (int it = 0; it < 2000 && (hs > 1e-6 * F.a || hl > 1e-6 * F.a); ++it) {
         const double before = best, s0 = best_s, l0 = best_l;
         for (int i = -1; i <= 1; ++i)
@@ -97,17 +132,36 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
     }
     Rng rng(seed, 0xF1B3);
     double shift_x = 0, shift_y = 0;
-    // Spatial hash of placed fibres (with their periodic images) in cells of a fibre's reach.
-    const int64_t nx = std::max<int64_t>(1, static_cast<int64_t>(W / reach));
-    const int64_t ny = std::max<int64_t>(1, static_cast<int64_t>(H / reach));
+    // Spatial index: cells of a few fibre widths; each placed fibre is listed in every cell its
+    // footprint's bounding box covers (wrapped), so a new fibre meets only fibres near it.
+    const double cell = std::max(4 * s.outer_d, 1.0);
+    const int64_t nx = std::max<int64_t>(1, static_cast<int64_t>(W / cell));
+    const int64_t ny = std::max<int64_t>(1, static_cast<int64_t>(H / cell));
+    const double cx = W / static_cast<double>(nx), cy = H / static_cast<double>(ny);
     std::vector<std::vector<uint32_t>> cells(static_cast<size_t>(nx * ny));
     std::vector<EllipticCylinder> placed;
-    const auto cell_index = [&](double x, double y) {
-        const int64_t ix =
-            ((static_cast<int64_t>(std::floor(x / (W / static_cast<double>(nx)))) % nx) + nx) % nx;
-        const int64_t iy =
-            ((static_cast<int64_t>(std::floor(y / (H / static_cast<double>(ny)))) % ny) + ny) % ny;
-        return std::pair<int64_t, int64_t>{ix, iy};
+    std::vector<int64_t> stamp;
+    // The cells under a fibre's footprint: walk its axis in half-cell steps and take the cells
+    // within a of each point (a < cell / 2, so at most 2 x 2 of them).
+    const auto footprint_cells = [&](const EllipticCylinder& f, const auto& visit) {
+        const Vec3 u = f.axis();
+        const int steps = static_cast<int>(std::ceil(2 * f.half_length / (0.5 * std::min(cx, cy)))) + 1;
+        int64_t last[4] = {-1, -1, -1, -1};
+        for (int k = 0; k <= steps; ++k) {
+            const double t = -f.half_length + 2 * f.half_length * k / steps;
+            const double px = f.centre.x + t * u.x, py = f.centre.y + t * u.y;
+            const int64_t x0 = static_cast<int64_t>(std::floor((px - f.a) / cx)), x1 = static_cast<int64_t>(std::floor((px + f.a) / cx));
+            const int64_t y0 = static_cast<int64_t>(std::floor((py - f.a) / cy)), y1 = static_cast<int64_t>(std::floor((py + f.a) / cy));
+            int n = 0;
+            int64_t now[4] = {-1, -1, -1, -1};
+            for (int64_t j = y0; j <= y1; ++j)
+                for (int64_t i = x0; i <= x1; ++i) {
+                    const int64_t c = ((j % ny) + ny) % ny * nx + ((i % nx) + nx) % nx;
+                    if (n < 4) now[n++] = c;
+                    if (std::find(last, last + 4, c) == last + 4) visit(c);
+                }
+            std::copy(now, now + 4, last);
+        }
     };
     const int64_t rows = std::max<int64_t>(1, static_cast<int64_t>(std::floor(W / s.length_um)));
     const int64_t cols = std::max<int64_t>(1, static_cast<int64_t>(std::floor(H / s.outer_d)));
@@ -133,31 +187,27 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
             }
             F.centre.x -= W * std::floor(F.centre.x / W);
             F.centre.y -= H * std::floor(F.centre.y / H);
-            // Drop: rest on the highest contact among fibres whose cells are near.
+            // Drop: rest on the highest contact among the fibres listed in the cells under F,
+            // each taken at its periodic image nearest to F.
             double z = z_base + b;
-            const auto [cx, cy] = cell_index(F.centre.x, F.centre.y);
-            int64_t near[9];
-            int near_count = 0; // the 3 x 3 neighbouring cells, each once on a narrow grid
-            for (int64_t dy = -1; dy <= 1; ++dy)
-                for (int64_t dx = -1; dx <= 1; ++dx) {
-                    const int64_t cell = (((cy + dy) % ny + ny) % ny) * nx + ((cx + dx) % nx + nx) % nx;
-                    if (std::find(near, near + near_count, cell) == near + near_count)
-                        near[near_count++] = cell;
+            const int64_t me = static_cast<int64_t>(placed.size());
+            footprint_cells(F, [&](int64_t c) {
+                for (uint32_t g : cells[static_cast<size_t>(c)]) {
+                    if (stamp[g] == me) continue;
+                    stamp[g] = me;
+                    EllipticCylinder G = placed[g];
+                    G.centre.x -= W * std::round((G.centre.x - F.centre.x) / W);
+                    G.centre.y -= H * std::round((G.centre.y - F.centre.y) / H);
+                    const double contact = fiber_contact_height(F, G);
+                    if (contact >= 0) z = std::max(z, G.centre.z + contact * (1 + 1e-9) + 1e-9 * b);
                 }
-            for (int n = 0; n < near_count; ++n) {
-                for (uint32_t g : cells[static_cast<size_t>(near[n])]) {
-                    for (int sx = -1; sx <= 1; ++sx)
-                        for (int sy = -1; sy <= 1; ++sy) {
-                            EllipticCylinder G = placed[g];
-                            G.centre = G.centre + Vec3{sx * W, sy * H, 0};
-                            const double c = fiber_contact_height(F, G);
-                            if (c >= 0) z = std::max(z, G.centre.z + c * (1 + 1e-9) + 1e-9 * b);
-                        }
-                }
-            }
+            });
             F.centre.z = z;
-            const auto [px, py] = cell_index(F.centre.x, F.centre.y);
-            cells[static_cast<size_t>(py * nx + px)].push_back(static_cast<uint32_t>(placed.size()));
+            footprint_cells(F, [&](int64_t c) {
+                std::vector<uint32_t>& list = cells[static_cast<size_t>(c)];
+                if (list.empty() || list.back() != placed.size()) list.push_back(static_cast<uint32_t>(placed.size()));
+            });
+            stamp.push_back(-1);
             placed.push_back(F);
         }
         shift_y = rng.uniform() * s.outer_d;
