@@ -22,6 +22,7 @@ add_library(folio_sim STATIC
   src/geometry/sphere_components.cpp
   src/geometry/fibres.cpp
   src/geometry/fiber_web.cpp
+  src/geometry/ink.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp

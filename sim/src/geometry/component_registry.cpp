@@ -12,6 +12,7 @@ std::unique_ptr<Component> parse_halfspace(JsonReader&, const ComponentContext&)
 std::unique_ptr<Component> parse_spheres(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_fiber_web(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_ink(JsonReader&, const ComponentContext&);
 
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
@@ -22,6 +23,7 @@ const std::map<std::string, ComponentParser>& parsers() {
         {"spheres", parse_spheres},
         {"coating", parse_coating},
         {"fiber_web", parse_fiber_web},
+        {"ink", parse_ink},
     };
     return table;
 }

@@ -93,6 +93,12 @@ void SceneBuilder::add_quad(const std::array<Vec3, 4>& c, int32_t front, int32_t
     m_faces.push_back({c, front, back});
 }
 
+void SceneBuilder::add_triangle(const std::array<Vec3, 3>& c, int32_t front, int32_t back) {
+    const Vec3 n = cross(c[1] - c[0], c[2] - c[0]);
+    if (!(length(n) > 0) || front == back) return;
+    m_faces.push_back({{c[0], c[1], c[2], c[2]}, front, back, true});
+}
+
 void SceneBuilder::set_floor_medium(int32_t medium) { m_floor_medium = medium; }
 
 void SceneBuilder::add_geometry(GeometrySource source) { m_sources.push_back(std::move(source)); }
@@ -131,7 +137,8 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
             vertices.push_back(static_cast<float>(v.z));
         }
         const uint32_t tris[2][3] = {{base, base + 1, base + 2}, {base, base + 2, base + 3}};
-        for (const auto& t : tris) {
+        for (int k = 0; k < (f.triangle ? 1 : 2); ++k) {
+            const auto& t = tris[k];
             indices.insert(indices.end(), {t[0], t[1], t[2]});
             triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back});
         }

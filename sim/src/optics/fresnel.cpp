@@ -20,7 +20,11 @@ FresnelAmplitudes fresnel_amplitudes(double cos_i, Complex n1, Complex n2) {
     Complex cos_t = std::sqrt(Complex(1.0) - sin2_t);
     if ((n2 * cos_t).imag() < 0) cos_t = -cos_t;
     a.cos_t = cos_t;
-    a.total_internal_reflection = n1.imag() == 0 && n2.imag() == 0 && sin2_t.real() >= 1.0;
+    // Total internal reflection into a transparent medium, by the real parts of the indices
+    // (the direction model of the transport; for real indices the exact condition). Into an
+    // absorbing medium the complex coefficients hold (a metal reflects less than 1).
+    a.total_internal_reflection =
+        n2.imag() == 0 && (n1.real() / n2.real()) * (n1.real() / n2.real()) * sin2_i >= 1.0;
 
     const Complex n1ci = n1 * cos_i, n2ct = n2 * cos_t, n2ci = n2 * cos_i, n1ct = n1 * cos_t;
     const Complex ds = n1ci + n2ct, dp = n2ci + n1ct;

@@ -1,15 +1,16 @@
 #include "folio/optics/mueller.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace folio::optics {
 
 FresnelMueller reflection_mueller(const FresnelAmplitudes& a) {
     FresnelMueller m;
-    double rs2 = std::norm(a.rs), rp2 = std::norm(a.rp);
-    if (a.total_internal_reflection) {  // |r| = 1 exactly; keep the phase
-        rs2 = rp2 = 1.0;
-    }
+    // |r| <= 1 (from an absorbing medium the complex formulas can exceed 1 for the
+    // inhomogeneous wave this ray model does not carry); |r| = 1 under total internal reflection.
+    double rs2 = std::min(std::norm(a.rs), 1.0), rp2 = std::min(std::norm(a.rp), 1.0);
+    if (a.total_internal_reflection) rs2 = rp2 = 1.0;
     const Complex cross_term = a.rs * std::conj(a.rp);
     const double scale = (std::abs(cross_term) > 0) ? std::sqrt(rs2 * rp2) / std::abs(cross_term) : 0.0;
     m.A = 0.5 * (rs2 + rp2);

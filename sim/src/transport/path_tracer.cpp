@@ -216,7 +216,10 @@ private:
             double total = 0, reflected = 0;
             for (int i = 0; i < c.count; ++i) {
                 const int l_i = c.first + i;
-                const optics::FresnelAmplitudes amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
+                optics::FresnelAmplitudes amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
+                // The ray follows the real-index Snell direction; where that is totally
+                // reflected, so is the power, whatever the complex coefficients say.
+                if (cos_t < 0 && b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
                 const optics::FresnelIntensities f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
                 mr[i] = optics::reflection_mueller(amp);
                 mt[i] = optics::transmission_mueller(amp, f);
@@ -238,7 +241,8 @@ private:
             }
             p_reflect = total > 0 ? reflected / total : 1.0;
         }
-        if (cos_t < 0) p_reflect = 1.0;  // total internal reflection
+        const bool transparent_beyond = b.eta[c.first].imag() == 0;
+        if (cos_t < 0 && transparent_beyond) p_reflect = 1.0;  // total internal reflection
         p_reflect = std::clamp(p_reflect, 0.0, 1.0);
 
         const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && m_rng.uniform() < p_reflect);
@@ -254,6 +258,11 @@ private:
         if (reflect) {
             d = normalize(d + nf * (2 * cos_i));
             p = p + nf * offset;
+        } else if (cos_t < 0) {
+            // Into an absorbing medium beyond the real-index critical angle: no propagating
+            // direction; the transmitted power is absorbed at the surface.
+            c.scale_all(0.0);
+            return true;
         } else {
             // Snell in vector form: t = eta d + (eta cos_i - cos_t) n, eta = n1 / n2.
             const double eta = eta1 / eta2;

@@ -46,6 +46,12 @@ public:
     /// its normal points to). Horizontal quads at z = 0 are the floor's and are skipped.
     void add_quad(const std::array<Vec3, 4>& corners, int32_t front, int32_t back);
 
+    /// A triangle with corners counter-clockwise seen from its front side.
+    void add_triangle(const std::array<Vec3, 3>& corners, int32_t front, int32_t back);
+
+    /// Whether a full plane was added at exactly z.
+    bool has_full_plane(double z_um) const { return m_full_planes.count(z_um) > 0; }
+
     /// Any other geometry: spheres, fibres, planes with holes.
     void add_geometry(GeometrySource source);
 
@@ -58,6 +64,7 @@ private:
     struct Face {
         std::array<Vec3, 4> corners;
         int32_t front, back;
+        bool triangle = false;
     };
     const std::map<std::string, Material>& m_materials;
     std::vector<double> m_wavelengths;
