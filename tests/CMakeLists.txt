@@ -46,7 +46,7 @@ if(FOLIO_WITH_BENCHMARKS)
   target_include_directories(folio_table_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(folio_table_bench PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Short runs keep the benchmark programs themselves tested (label slow).
-  add_test(NAME bench.smoke COMMAND folio_bench --benchmark_min_time=0.01)
+  add_test(NAME bench.smoke COMMAND folio_bench --benchmark_min_time=0.01 --benchmark_filter=Layered|BareClosest)
   add_test(NAME bench.table_smoke COMMAND folio_table_bench --benchmark_min_time=0.01)
   set_tests_properties(bench.smoke bench.table_smoke PROPERTIES LABELS slow)
 endif()

@@ -27,6 +27,24 @@ ModelSpec layered_sheet(int layers) {
     return parse_model(j, "bench");
 }
 
+// A fibre web (Fig. 8a-like, 15 deg spread) and a coating over it (Fig. 10a-like).
+ModelSpec paper_scene(bool coated) {
+    Json j = Json::parse(R"({
+      "name": "bench-web", "light": {"wavelengths_nm": [670], "polarization": "s"},
+      "incidence": {"theta_deg": [45]}, "rays_per_incidence": 4000, "seed": 1,
+      "materials": {"cellulose": {"ior": 1.56, "absorption_per_um": 0.002}, "calcite": {"ior": 1.6},
+                    "binder": {"ior": 1.1}},
+      "sample": {"tile_um": [420, 420], "components": [
+        {"type": "fiber_web", "fibers_per_layer": 100, "layers": 4, "length_um": 400, "outer_diameter_um": 20,
+         "lumen_diameter_um": 10, "flatten": 0.5, "orientation": {"mean_deg": 0, "spread_deg": 15},
+         "material": "cellulose"}]}})");
+    if (coated)
+        j["sample"]["components"].push_back({{"type", "coating"}, {"radius_um", 0.5}, {"volume_fraction", 0.25},
+                                             {"thickness_um", 4}, {"pigment", "calcite"}, {"binder", "binder"},
+                                             {"binder_fill", 0.6}});
+    return parse_model(j, coated ? "bench-coating" : "bench-web");
+}
+
 std::unique_ptr<SampleScene> build(const ModelSpec& m) {
     SceneBuilder b(m.materials, m.wavelengths_nm, m.tile_x_um, m.tile_y_um, m.backing, m.file);
     double z = 0;
@@ -35,6 +53,7 @@ std::unique_ptr<SampleScene> build(const ModelSpec& m) {
 }
 
 double g_bare_queries_per_second = 0;
+double g_bare_rate[3] = {0, 0, 0};  // layers, web, coating
 double g_one_thread_seconds = 0;
 
 // Embree alone: closest hits of rays with origins spread through the sheet and isotropic
@@ -73,6 +92,60 @@ void BM_BareClosestHit(benchmark::State& state) {
     g_bare_queries_per_second = static_cast<double>(queries) / elapsed;
 }
 
+// Bare closest hits in the fibre web (0) and the coating (1), rays through the sample's volume.
+void BM_BarePaperScene(benchmark::State& state) {
+    const bool coated = state.range(0) == 1;
+    const ModelSpec m = paper_scene(coated);
+    const auto scene = build(m);
+    RTCScene rtc = static_cast<RTCScene>(scene->embree_scene());
+    Rng rng(2);
+    int64_t queries = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (auto _ : state) {
+        for (int k = 0; k < 1024; ++k) {
+            RTCIntersectContext ctx;
+            rtcInitIntersectContext(&ctx);
+            RTCRayHit rh{};
+            rh.ray.org_x = static_cast<float>(rng.uniform() * 420);
+            rh.ray.org_y = static_cast<float>(rng.uniform() * 420);
+            rh.ray.org_z = static_cast<float>(rng.uniform() * scene->z_top_um());
+            const double z = 2 * rng.uniform() - 1, phi = 6.283185307179586 * rng.uniform();
+            const double sz = std::sqrt(1 - z * z);
+            rh.ray.dir_x = static_cast<float>(sz * std::cos(phi));
+            rh.ray.dir_y = static_cast<float>(sz * std::sin(phi));
+            rh.ray.dir_z = static_cast<float>(z);
+            rh.ray.tfar = 1e30f;
+            rh.ray.mask = 0xFFFFFFFFu;
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(rtc, &ctx, &rh);
+            benchmark::DoNotOptimize(rh.hit.geomID);
+        }
+        queries += 1024;
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    g_bare_rate[coated ? 2 : 1] = static_cast<double>(queries) / elapsed;
+    state.counters["queries_per_s"] = g_bare_rate[coated ? 2 : 1];
+    state.counters["primitives"] = static_cast<double>(scene->primitive_count());
+}
+
+// The simulator on the same scenes, one thread.
+void BM_TransportPaperScene(benchmark::State& state) {
+    const bool coated = state.range(0) == 1;
+    const ModelSpec m = paper_scene(coated);
+    SimOptions o;
+    o.threads = 1;
+    int64_t segments = 0;
+    double seconds = 0;
+    for (auto _ : state) {
+        const Report r = simulate(m, o);
+        segments += r.segments;
+        seconds += r.seconds - r.build_seconds;
+    }
+    const double rate = static_cast<double>(segments) / seconds;
+    state.counters["segments_per_s"] = rate;
+    if (g_bare_rate[coated ? 2 : 1] > 0) state.counters["ratio_to_bare"] = rate / g_bare_rate[coated ? 2 : 1];
+}
+
 // The whole simulator: Fresnel branching, walls, roulette, tallies (per thread count).
 void BM_TransportLayeredSheet(benchmark::State& state) {
     const ModelSpec m = layered_sheet(10);
@@ -101,4 +174,6 @@ void BM_TransportLayeredSheet(benchmark::State& state) {
 
 BENCHMARK(BM_BareClosestHit)->Arg(10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TransportLayeredSheet)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BarePaperScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TransportPaperScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK_MAIN();
