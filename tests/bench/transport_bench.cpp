@@ -56,75 +56,54 @@ double g_bare_queries_per_second = 0;
 double g_bare_rate[3] = {0, 0, 0};  // layers, web, coating
 double g_one_thread_seconds = 0;
 
-// Embree alone: closest hits of rays with origins spread through the sheet and isotropic
-// directions, the same distribution of work the transport asks of it.
-void BM_BareClosestHit(benchmark::State& state) {
-    const ModelSpec m = layered_sheet(static_cast<int>(state.range(0)));
-    const auto scene = build(m);
-    RTCScene rtc = static_cast<RTCScene>(scene->embree_scene());
-    Rng rng(1);
-    int64_t queries = 0;
+// Embree alone: closest hits of `count` rays with origins spread through the sample's volume and
+// isotropic directions, the same kind of work the transport asks of it. Returns queries / s.
+double bare_closest_hits(const SampleScene& scene, Rng& rng, int64_t count) {
+    RTCScene rtc = static_cast<RTCScene>(scene.embree_scene());
     const auto t0 = std::chrono::steady_clock::now();
-    for (auto _ : state) {
-        for (int k = 0; k < 1024; ++k) {
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            RTCRayHit rh{};
-            rh.ray.org_x = static_cast<float>(rng.uniform() * 100);
-            rh.ray.org_y = static_cast<float>(rng.uniform() * 100);
-            rh.ray.org_z = static_cast<float>(rng.uniform() * scene->z_top_um());
-            const double z = 2 * rng.uniform() - 1, phi = 6.283185307179586 * rng.uniform();
-            const double s = std::sqrt(1 - z * z);
-            rh.ray.dir_x = static_cast<float>(s * std::cos(phi));
-            rh.ray.dir_y = static_cast<float>(s * std::sin(phi));
-            rh.ray.dir_z = static_cast<float>(z);
-            rh.ray.tnear = 0;
-            rh.ray.tfar = 1e30f;
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(rtc, &ctx, &rh);
-            benchmark::DoNotOptimize(rh.hit.geomID);
-        }
-        queries += 1024;
+    for (int64_t k = 0; k < count; ++k) {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh{};
+        rh.ray.org_x = static_cast<float>(rng.uniform() * scene.tile_x_um());
+        rh.ray.org_y = static_cast<float>(rng.uniform() * scene.tile_y_um());
+        rh.ray.org_z = static_cast<float>(rng.uniform() * scene.z_top_um());
+        const double z = 2 * rng.uniform() - 1, phi = 6.283185307179586 * rng.uniform();
+        const double sz = std::sqrt(1 - z * z);
+        rh.ray.dir_x = static_cast<float>(sz * std::cos(phi));
+        rh.ray.dir_y = static_cast<float>(sz * std::sin(phi));
+        rh.ray.dir_z = static_cast<float>(z);
+        rh.ray.tfar = 1e30f;
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(rtc, &ctx, &rh);
+        benchmark::DoNotOptimize(rh.hit.geomID);
     }
-    state.counters["queries_per_s"] = benchmark::Counter(static_cast<double>(queries), benchmark::Counter::kIsRate);
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    g_bare_queries_per_second = static_cast<double>(queries) / elapsed;
+    return static_cast<double>(count) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Bare closest hits in the fibre web (0) and the coating (1), rays through the sample's volume.
-void BM_BarePaperScene(benchmark::State& state) {
-    const bool coated = state.range(0) == 1;
-    const ModelSpec m = paper_scene(coated);
-    const auto scene = build(m);
-    RTCScene rtc = static_cast<RTCScene>(scene->embree_scene());
-    Rng rng(2);
-    int64_t queries = 0;
-    const auto t0 = std::chrono::steady_clock::now();
+// The bare rate of a scene over the benchmark's iterations.
+double bare_rate(benchmark::State& state, const SampleScene& scene, uint64_t seed) {
+    Rng rng(seed);
+    double queries = 0, seconds = 0;
     for (auto _ : state) {
-        for (int k = 0; k < 1024; ++k) {
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
-            RTCRayHit rh{};
-            rh.ray.org_x = static_cast<float>(rng.uniform() * 420);
-            rh.ray.org_y = static_cast<float>(rng.uniform() * 420);
-            rh.ray.org_z = static_cast<float>(rng.uniform() * scene->z_top_um());
-            const double z = 2 * rng.uniform() - 1, phi = 6.283185307179586 * rng.uniform();
-            const double sz = std::sqrt(1 - z * z);
-            rh.ray.dir_x = static_cast<float>(sz * std::cos(phi));
-            rh.ray.dir_y = static_cast<float>(sz * std::sin(phi));
-            rh.ray.dir_z = static_cast<float>(z);
-            rh.ray.tfar = 1e30f;
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(rtc, &ctx, &rh);
-            benchmark::DoNotOptimize(rh.hit.geomID);
-        }
+        seconds += 1024 / bare_closest_hits(scene, rng, 1024);
         queries += 1024;
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    g_bare_rate[coated ? 2 : 1] = static_cast<double>(queries) / elapsed;
-    state.counters["queries_per_s"] = g_bare_rate[coated ? 2 : 1];
+    state.counters["queries_per_s"] = queries / seconds;
+    return queries / seconds;
+}
+
+void BM_BareClosestHit(benchmark::State& state) {
+    const auto scene = build(layered_sheet(static_cast<int>(state.range(0))));
+    g_bare_queries_per_second = bare_rate(state, *scene, 1);
+}
+
+// Bare closest hits in the fibre web (0) and the coating (1).
+void BM_BarePaperScene(benchmark::State& state) {
+    const bool coated = state.range(0) == 1;
+    const auto scene = build(paper_scene(coated));
+    g_bare_rate[coated ? 2 : 1] = bare_rate(state, *scene, 2);
     state.counters["primitives"] = static_cast<double>(scene->primitive_count());
 }
 

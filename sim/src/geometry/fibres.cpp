@@ -63,33 +63,40 @@ int crossings(const EllipticCylinder& c, const Local& r, double t[4], Vec3 n[4])
 
 Vec3 EllipticCylinder::axis() const { return {std::cos(angle_rad), std::sin(angle_rad), 0}; }
 
-bool EllipticCylinder::intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, double& t_out,
-                                 Vec3& normal) const {
-    const Local r = to_local(*this, o, d);
+namespace {
+
+// Of all crossings of the ray, the one with the smallest finite score.
+template <class Score>
+bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Score score, double& t_out, Vec3& normal) {
+    const Local r = to_local(c, o, d);
     double t[4];
     Vec3 n[4];
-    const int k = crossings(*this, r, t, n);
+    const int k = crossings(c, r, t, n);
     int best = -1;
-    for (int i = 0; i < k; ++i)
-        if (t[i] > t_min && t[i] < t_max && (best < 0 || t[i] < t[best])) best = i;
+    double best_score = 0;
+    for (int i = 0; i < k; ++i) {
+        const double s = score(t[i]);
+        if (std::isfinite(s) && (best < 0 || s < best_score)) {
+            best = i;
+            best_score = s;
+        }
+    }
     if (best < 0) return false;
     t_out = t[best];
-    normal = to_world(*this, n[best]);
+    normal = to_world(c, n[best]);
     return true;
 }
 
+}  // namespace
+
+bool EllipticCylinder::intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, double& t_out,
+                                 Vec3& normal) const {
+    const double inf = std::numeric_limits<double>::infinity();
+    return pick_crossing(*this, o, d, [&](double t) { return t > t_min && t < t_max ? t : inf; }, t_out, normal);
+}
+
 bool EllipticCylinder::nearest_hit(const Vec3& o, const Vec3& d, double t_guess, double& t_out, Vec3& normal) const {
-    const Local r = to_local(*this, o, d);
-    double t[4];
-    Vec3 n[4];
-    const int k = crossings(*this, r, t, n);
-    int best = -1;
-    for (int i = 0; i < k; ++i)
-        if (best < 0 || std::fabs(t[i] - t_guess) < std::fabs(t[best] - t_guess)) best = i;
-    if (best < 0) return false;
-    t_out = t[best];
-    normal = to_world(*this, n[best]);
-    return true;
+    return pick_crossing(*this, o, d, [&](double t) { return std::fabs(t - t_guess); }, t_out, normal);
 }
 
 bool EllipticCylinder::contains(const Vec3& p) const {
