@@ -2,10 +2,13 @@
 #include "folio/geometry/spheres.h"
 
 #include <cmath>
+#include <map>
 
 #include <gtest/gtest.h>
 
+#include "folio/conventions.h"
 #include "folio/error.h"
+#include "folio/transport/path_tracer.h"
 #include "folio/theory/stack_of_plates.h"
 #include "support/models.h"
 
@@ -112,6 +115,41 @@ TEST(Coating, SpheresStickingOutOfTheBinder) {
         EXPECT_EQ(inc.lost[0].mean, 0.0);
     }
     EXPECT_EQ(r.components[0]["binder_fill"], 0.6);
+}
+
+TEST(Spheres, TouchingSpheresTraceCleanly) {
+    // Two spheres touching at one point; rays aimed at and around the contact point (and
+    // grazing it) must conserve energy and leave no NaN.
+    std::map<std::string, Material> materials;
+    Material calcite;
+    calcite.name = "calcite";
+    calcite.ior = Spectrum(1.6);
+    materials["calcite"] = calcite;
+    SceneBuilder builder(materials, {670}, 10, 10, Backing::None, "touching");
+    SphereMedia media;
+    media.inside = builder.medium("calcite");
+    builder.add_geometry(sphere_geometry({{{5, 5, 1}, 1.0}, {{5, 5, 3}, 1.0}}, media));
+    const std::unique_ptr<SampleScene> scene = builder.commit(4.0);
+    PathSetup setup;
+    setup.mode = PolarizationMode::Stokes;
+    setup.wavelengths = 1;
+    Rng rng(3);
+    double total = 0;
+    for (int k = 0; k < 4000; ++k) {
+        // Incidences from normal to grazing; the tracer's own random start points cover the
+        // tile, the contact point included.
+        const double theta = radians(89.9 * (k % 10) / 9.0);
+        setup.wi = {std::sin(theta), 0, std::cos(theta)};
+        setup.s_axis = {0, 1, 0};
+        PathOutcome out;
+        trace_path(*scene, setup, k, rng, out);
+        ASSERT_NE(out.kind, ExitKind::Lost);
+        if (out.kind == ExitKind::Top || out.kind == ExitKind::Bottom) {
+            ASSERT_TRUE(std::isfinite(out.weight[0]) && is_finite(out.direction));
+            total += out.weight[0];
+        }
+    }
+    EXPECT_NEAR(total / 4000, 1.0, 0.05);  // lossless: every ray leaves (weights ~1)
 }
 
 TEST(Spheres, TinyAndHugeSpheresResolveExactly) {
