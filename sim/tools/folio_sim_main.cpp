@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -186,7 +187,9 @@ int experiment(const std::string& name, const std::string& out_dir, int64_t rays
         if (dot != std::string::npos) stem = stem.substr(0, dot);
     }
     const std::string dir = out_dir.empty() ? "out/experiments/" + stem : out_dir;
-    if (std::system(("mkdir -p '" + dir + "'").c_str()) != 0) throw folio::Error(dir + ": cannot create the directory");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw folio::Error(dir + ": cannot create the directory (" + ec.message() + ")");
     const std::string table_path = dir + "/" + stem + ".gbrdf";
     run_command(path, table_path, dir + "/report.json", rays, -1, threads, quiet, false);
     const folio::BrdfTable table = folio::BrdfTable::load(table_path);

@@ -239,9 +239,7 @@ class FiberWeb final : public Component {
                     Fibre f;
                     f.wall = w;
                     f.wall.centre = w.centre + Vec3{sx * W, sy * H, 0};
-                    const Vec3 u = w.axis();
-                    const double ex = std::fabs(u.x) * h + std::fabs(u.y) * a,
-                                 ey = std::fabs(u.y) * h + std::fabs(u.x) * a;
+                    const auto [ex, ey] = w.footprint_half_extent();
                     if (f.wall.centre.x + ex < 0 || f.wall.centre.x - ex > W || f.wall.centre.y + ey < 0 ||
                         f.wall.centre.y - ey > H)
                         continue;
@@ -258,30 +256,24 @@ class FiberWeb final : public Component {
         }
         m_fibres = placed.size();
         m_height = z_top - z_base;
+        double mean_cos2 = 0;  // the orientation order <cos 2 angle>: 1 aligned, 0 random
+        for (const EllipticCylinder& c : placed) mean_cos2 += std::cos(2 * c.angle_rad);
+        m_order = placed.empty() ? 0.0 : mean_cos2 / static_cast<double>(placed.size());
         const int32_t wall_medium = scene.medium(m_s.material),
                       lumen_medium = scene.medium(m_s.lumen_material);
         scene.add_geometry(fibre_geometry(std::move(fibres), wall_medium, lumen_medium, SceneBuilder::kAir));
-        m_placed = placed;
         return z_top;
     }
 
     Json realised() const override {
-        double mean_cos2 = 0;
-        for (const EllipticCylinder& c : m_placed)
-            mean_cos2 += std::cos(2 * c.angle_rad);
-        return {
-            {"fibers", m_fibres},
-            {"height_um", m_height},
-            {"orientation_order", m_placed.empty() ? 0.0 : mean_cos2 / static_cast<double>(m_placed.size())}};
+        return {{"fibers", m_fibres}, {"height_um", m_height}, {"orientation_order", m_order}};
     }
-    const std::vector<EllipticCylinder>& placed() const { return m_placed; }
 
   private:
     WebSpec m_s;
     std::string m_where;
-    double m_height = 0;
+    double m_height = 0, m_order = 0;
     size_t m_fibres = 0;
-    std::vector<EllipticCylinder> m_placed;
 };
 
 } // namespace

@@ -63,6 +63,11 @@ int crossings(const EllipticCylinder& c, const Local& r, double t[4], Vec3 n[4])
 
 Vec3 EllipticCylinder::axis() const { return {std::cos(angle_rad), std::sin(angle_rad), 0}; }
 
+std::pair<double, double> EllipticCylinder::footprint_half_extent() const {
+    const Vec3 u = axis();
+    return {std::fabs(u.x) * half_length + std::fabs(u.y) * a, std::fabs(u.y) * half_length + std::fabs(u.x) * a};
+}
+
 namespace {
 
 // Of all crossings of the ray, the one with the smallest finite score.
@@ -124,9 +129,7 @@ struct FibreData {
 void fibre_bounds(const RTCBoundsFunctionArguments* args) {
     const auto* data = static_cast<const FibreData*>(args->geometryUserPtr);
     const EllipticCylinder& c = data->cylinders[args->primID];
-    const Vec3 u = c.axis();
-    const double ex = std::fabs(u.x) * c.half_length + std::fabs(u.y) * c.a;
-    const double ey = std::fabs(u.y) * c.half_length + std::fabs(u.x) * c.a;
+    const auto [ex, ey] = c.footprint_half_extent();
     RTCBounds* b = args->bounds_o;
     const double pad = 1e-6 * (c.half_length + c.a);
     b->lower_x = static_cast<float>(c.centre.x - ex - pad);

@@ -78,7 +78,6 @@ public:
                 {"fractions", fractions}};
     }
 
-    const std::vector<int64_t>& counts() const { return m_counts; }
 
 private:
     int64_t cells_along(double tile, const char* axis) const {

@@ -6,6 +6,7 @@
 
 #include <embree3/rtcore.h>
 
+#include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/geometry/component.h"
 #include "folio/geometry/spheres.h"
@@ -80,7 +81,7 @@ PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_bas
     const double tile_min = std::min(scene.tile_x_um(), scene.tile_y_um());
     if (tile_min < 2 * p.radius_um) throw Error(where + ": radius_um is larger than half the tile");
     const double count = p.volume_fraction * scene.tile_x_um() * scene.tile_y_um() * p.thickness_um /
-                         (4.0 / 3.0 * 3.14159265358979 * std::pow(p.radius_um, 3));
+                         (4.0 / 3.0 * kPi * std::pow(p.radius_um, 3));
     if (count > 2e7) {
         std::ostringstream os;
         os << where << ": " << static_cast<int64_t>(count) << " spheres are more than 2e7; use a smaller tile or larger spheres";

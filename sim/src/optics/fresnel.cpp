@@ -43,7 +43,10 @@ FresnelAmplitudes fresnel_amplitudes(double cos_i, Complex n1, Complex n2) {
 }
 
 FresnelIntensities fresnel_intensities(double cos_i, Complex n1, Complex n2) {
-    const FresnelAmplitudes a = fresnel_amplitudes(cos_i, n1, n2);
+    return fresnel_intensities(fresnel_amplitudes(cos_i, n1, n2));
+}
+
+FresnelIntensities fresnel_intensities(const FresnelAmplitudes& a) {
     FresnelIntensities f;
     f.Rs = std::clamp(std::norm(a.rs), 0.0, 1.0);
     f.Rp = std::clamp(std::norm(a.rp), 0.0, 1.0);

@@ -220,7 +220,7 @@ private:
                 // The ray follows the real-index Snell direction; where that is totally
                 // reflected, so is the power, whatever the complex coefficients say.
                 if (cos_t < 0 && b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
-                const optics::FresnelIntensities f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
+                const optics::FresnelIntensities f = optics::fresnel_intensities(amp);
                 mr[i] = optics::reflection_mueller(amp);
                 mt[i] = optics::transmission_mueller(amp, f);
                 c.s[i] = optics::rotate_stokes(c.s[i], c2, s2);

@@ -5,6 +5,7 @@
 // Exact primitives: Embree user geometry, intersected in double precision.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "folio/geometry/scene_builder.h"
@@ -20,6 +21,8 @@ struct EllipticCylinder {
     double half_length = 1, a = 1, b = 1;
 
     Vec3 axis() const;
+    /// Half-extents in x and y of the footprint's bounding box: |u_x| h + |u_y| a, |u_y| h + |u_x| a.
+    std::pair<double, double> footprint_half_extent() const;
     /// Smallest t in (t_min, t_max) where the ray o + t d crosses the surface; false if none.
     /// normal: the outward unit normal there.
     bool intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, double& t, Vec3& normal) const;

@@ -32,6 +32,8 @@ struct FresnelIntensities {
     double R_unpolarized() const { return 0.5 * (Rs + Rp); }
 };
 FresnelIntensities fresnel_intensities(double cos_i, Complex n1, Complex n2);
+/// The same from amplitudes already computed (|r|^2 clamped to 1; 1 under total internal reflection).
+FresnelIntensities fresnel_intensities(const FresnelAmplitudes& a);
 
 /// Normal-incidence reflectance |(n1 - n2) / (n1 + n2)|^2.
 double normal_incidence_reflectance(Complex n1, Complex n2);
