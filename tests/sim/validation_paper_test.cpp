@@ -74,6 +74,26 @@ TEST(ValidationPaper, Figure7OrientedWebConservesTheDirectionAlongTheFibres) {
     }
 }
 
+// Fig. 8a: with a 15-degree spread each fibre still keeps the direction component along its own
+// axis, and for a fibre at angle a to MD that cone meets the MD plane of incidence only at the
+// mirror again; light that meets fibres of different angles loses the invariant, so the MD
+// sweep fills in between the peaks, but the grain direction still shows: the CD sweep stays
+// broader than the MD one, and at 75 deg the MD specular peak stays above the CD one.
+TEST(ValidationPaper, Figure8aSpreadWebKeepsTheGrainDirection) {
+    const Json spread = {{"mean_deg", 0}, {"spread_deg", 15}};
+    const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({web(spread, 10, 5, 200)}), 220, {75}), 40000);
+    const InPlaneCurve* md = find_curve(c, 75, 0);
+    const InPlaneCurve* cd = find_curve(c, 75, 90);
+    ASSERT_TRUE(md && cd);
+    const double md_elsewhere = mean_over(*md, -60, 60);
+    const double cd_elsewhere = mean_over(*cd, -60, 60);
+    std::printf("75 deg: MD mirror %.4g, MD elsewhere %.3g, CD mirror %.4g, CD elsewhere %.3g, MD/CD %.3f\n",
+                md->mirror(), md_elsewhere, cd->mirror(), cd_elsewhere, md->mirror() / cd->mirror());
+    EXPECT_GT(md->mirror(), cd->mirror());
+    EXPECT_GT(cd_elsewhere, 2 * md_elsewhere);
+    EXPECT_GT(md->mirror(), 20 * md_elsewhere);
+}
+
 // Fig. 8b: a randomly oriented web has no machine direction: MD and CD sweeps agree.
 TEST(ValidationPaper, Figure8bRandomWebIsIsotropic) {
     const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({web("random", 150, 3, 100)}), 400, {45}), 40000);
