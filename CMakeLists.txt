@@ -26,6 +26,9 @@ include(cmake/FolioDependencies.cmake)
 
 add_subdirectory(brdf_table)
 add_subdirectory(sim)
+if(FOLIO_WITH_RENDERER)
+  add_subdirectory(renderer)
+endif()
 
 if(FOLIO_WITH_TESTS)
   enable_testing()

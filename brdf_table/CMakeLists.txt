@@ -12,6 +12,11 @@ add_library(folio_table STATIC
 target_include_directories(folio_table PUBLIC include)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_sanitize)
 
+# folio_tool: what every folio-* executable shares around CLI11 (tool_main.h).
+add_library(folio_tool INTERFACE)
+target_include_directories(folio_tool INTERFACE tools/include)
+target_link_libraries(folio_tool INTERFACE CLI11::CLI11)
+
 add_executable(folio-table tools/folio_table_main.cpp)
 target_compile_definitions(folio-table PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(folio-table PRIVATE folio_table CLI11::CLI11 nlohmann_json::nlohmann_json folio_warnings)
+target_link_libraries(folio-table PRIVATE folio_table folio_tool nlohmann_json::nlohmann_json folio_warnings)

@@ -33,4 +33,4 @@ target_link_libraries(folio_sim PUBLIC folio_table embree nlohmann_json::nlohman
 
 add_executable(folio-sim tools/folio_sim_main.cpp)
 target_compile_definitions(folio-sim PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(folio-sim PRIVATE folio_sim CLI11::CLI11 folio_warnings)
+target_link_libraries(folio-sim PRIVATE folio_sim folio_tool folio_warnings)

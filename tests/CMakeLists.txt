@@ -33,6 +33,22 @@ target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE
 target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(folio_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 
+if(FOLIO_WITH_RENDERER)
+  add_executable(folio_render_unit_tests renderer/color_image_test.cpp renderer/gltf_test.cpp)
+  target_link_libraries(folio_render_unit_tests PRIVATE folio_render nlohmann_json::nlohmann_json GTest::gtest_main folio_warnings)
+  target_include_directories(folio_render_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(folio_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+  add_executable(folio_render_validation_tests renderer/render_validation_test.cpp)
+  target_link_libraries(folio_render_validation_tests PRIVATE folio_render nlohmann_json::nlohmann_json GTest::gtest_main folio_warnings)
+  target_include_directories(folio_render_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(folio_render_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+
+  add_test(NAME cli.folio_render
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/renderer/cli_render_test.sh $<TARGET_FILE:folio-render> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.folio_render PROPERTIES LABELS unit)
+endif()
+
 add_test(NAME cli.folio_sim_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_errors_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_sim_errors PROPERTIES LABELS unit)

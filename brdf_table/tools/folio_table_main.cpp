@@ -13,6 +13,7 @@
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
 #include "folio/table_merge.h"
+#include "folio/tool_main.h"
 
 #ifndef FOLIO_VERSION
 #define FOLIO_VERSION "0"
@@ -216,27 +217,12 @@ int main(int argc, char** argv) {
     c_merge->add_option("first", file, "table (.gbrdf)")->required();
     c_merge->add_option("second", second, "table (.gbrdf)")->required();
     c_merge->add_option("-o,--output", out, "merged table")->required();
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 2;
-    }
-    try {
+    return folio::tool_main("folio-table", app, argc, argv, [&] {
         if (c_info->parsed()) return info(file, json);
         if (c_eval->parsed()) return eval(file, wi, wo, json);
         if (c_slice->parsed()) return slice(file, wi, step, out);
         if (c_check->parsed()) return check(file, reciprocity);
         if (c_merge->parsed()) return merge(file, second, out);
-    } catch (const std::exception& e) {
-        std::cerr << "folio-table: error: " << e.what() << "\n";
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

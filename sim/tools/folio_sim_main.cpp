@@ -19,6 +19,7 @@
 #include "folio/run/simulate.h"
 #include "folio/conventions.h"
 #include "folio/theory/clear_slab.h"
+#include "folio/tool_main.h"
 #include "folio/theory/stack_of_plates.h"
 
 #ifndef FOLIO_VERSION
@@ -275,29 +276,11 @@ int main(int argc, char** argv) {
     ex->add_option("--threads", ex_threads, "worker threads")->check(CLI::PositiveNumber);
     ex->add_flag("--quiet", ex_quiet, "no progress bar or summary");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForAllHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::CallForVersion& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return 2;
-    }
-    try {
+    return folio::tool_main("folio-sim", app, argc, argv, [&] {
         if (run->parsed()) return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
         if (sb->parsed()) return theory_sb(ta);
         if (ws->parsed()) return theory_white_slab(ws_ior, ws_theta, ws_step, ws_pol);
         if (ex->parsed()) return experiment(ex_name, ex_out, ex_rays, ex_threads, ex_quiet);
-    } catch (const folio::Error& e) {
-        std::cerr << "folio-sim: error: " << e.what() << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "folio-sim: error: " << e.what() << "\n";
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

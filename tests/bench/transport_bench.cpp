@@ -10,7 +10,7 @@
 
 #include "folio/geometry/scene_builder.h"
 #include "folio/run/simulate.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace {
 

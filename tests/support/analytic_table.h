@@ -8,7 +8,7 @@
 #include "folio/conventions.h"
 #include "folio/lobes/ggx.h"
 #include "folio/table_builder.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio::test {
 

@@ -5,23 +5,23 @@
 
 namespace folio {
 
-GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
-    : m_ax(std::max(alpha_x, 1e-4)), m_ay(std::max(alpha_y, 1e-4)), m_amplitude(std::move(amplitude)) {}
+GgxShape::GgxShape(double alpha_x, double alpha_y)
+    : ax(std::isfinite(alpha_x) ? std::max(alpha_x, 1e-4) : 1.0), ay(std::isfinite(alpha_y) ? std::max(alpha_y, 1e-4) : 1.0) {}
 
-double GgxLobe::distribution(const Vec3& h) const {
+double GgxShape::distribution(const Vec3& h) const {
     if (!(h.z > 0)) return 0;
-    const double x = h.x / m_ax, y = h.y / m_ay;
+    const double x = h.x / ax, y = h.y / ay;
     const double d = x * x + y * y + h.z * h.z;
-    return 1.0 / (kPi * m_ax * m_ay * d * d);
+    return 1.0 / (kPi * ax * ay * d * d);
 }
 
-double GgxLobe::lambda(const Vec3& w) const {
+double GgxShape::lambda(const Vec3& w) const {
     if (!(w.z > 0)) return 0;
-    const double a = (w.x * w.x * m_ax * m_ax + w.y * w.y * m_ay * m_ay) / (w.z * w.z);
+    const double a = (w.x * w.x * ax * ax + w.y * w.y * ay * ay) / (w.z * w.z);
     return a / (2 * (1 + std::sqrt(1 + a)));
 }
 
-double GgxLobe::shape(const Vec3& wi, const Vec3& wo) const {
+double GgxShape::value(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Vec3 sum = wi + wo;
     const double l = length(sum);
@@ -32,27 +32,18 @@ double GgxLobe::shape(const Vec3& wi, const Vec3& wo) const {
     return std::isfinite(v) ? v : 0.0;
 }
 
-void GgxLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
-    const double s = shape(wi, wo);
-    for (size_t l = 0; l < m_amplitude.size(); ++l) out[l] = m_amplitude[l] * s;
-}
-
-bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
-    out.pdf = 0;
+bool GgxShape::sample(const Vec3& wi, double u1, double u2, Vec3& wo) const {
     if (!(wi.z > 0)) return false;
     const double r = std::sqrt(u1 / std::max(1e-300, 1 - u1));
     const double phi = 2 * kPi * u2;
-    const Vec3 h = normalize(Vec3{m_ax * r * std::cos(phi), m_ay * r * std::sin(phi), 1.0});
+    const Vec3 h = normalize(Vec3{ax * r * std::cos(phi), ay * r * std::sin(phi), 1.0});
     const double wh = dot(wi, h);
     if (!(wh > 0)) return false;
-    out.wo = h * (2 * wh) - wi;
-    if (!(out.wo.z > 0)) return false;
-    out.pdf = pdf(wi, out.wo);
-    f(wi, out.wo, out.f.data());
-    return out.pdf > 0;
+    wo = h * (2 * wh) - wi;
+    return wo.z > 0;
 }
 
-double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const {
+double GgxShape::pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Vec3 sum = wi + wo;
     const double l = length(sum);
@@ -64,6 +55,29 @@ double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const {
     return std::isfinite(p) ? p : 0.0;
 }
 
+Vec3 cosine_hemisphere(double u1, double u2) {
+    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
+    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
+}
+
+GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
+    : m_shape(alpha_x, alpha_y), m_amplitude(std::move(amplitude)) {}
+
+void GgxLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
+    const double s = shape(wi, wo);
+    for (size_t l = 0; l < m_amplitude.size(); ++l) out[l] = m_amplitude[l] * s;
+}
+
+bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
+    out.pdf = 0;
+    if (!m_shape.sample(wi, u1, u2, out.wo)) return false;
+    out.pdf = pdf(wi, out.wo);
+    f(wi, out.wo, out.f.data());
+    return out.pdf > 0;
+}
+
+double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const { return m_shape.pdf(wi, wo); }
+
 void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
     const bool above = wi.z > 0 && wo.z > 0;
     for (size_t l = 0; l < m_albedo.size(); ++l) out[l] = above ? m_albedo[l] * kInvPi : 0.0;
@@ -72,8 +86,7 @@ void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
 bool LambertLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
     out.pdf = 0;
     if (!(wi.z > 0)) return false;
-    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
-    out.wo = {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
+    out.wo = cosine_hemisphere(u1, u2);
     if (!(out.wo.z > 0)) return false;
     out.pdf = out.wo.z * kInvPi;
     f(wi, out.wo, out.f.data());

@@ -16,7 +16,7 @@
 #include "folio/error.h"
 #include "folio/geometry/component.h"
 #include "folio/geometry/fibres.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio {
 

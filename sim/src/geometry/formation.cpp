@@ -9,7 +9,7 @@
 #include "folio/error.h"
 #include "folio/geometry/component.h"
 #include "folio/geometry/layer_stack.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio {
 

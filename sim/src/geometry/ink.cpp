@@ -9,7 +9,7 @@
 #include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/geometry/component.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio {
 

@@ -6,7 +6,7 @@
 #include <embree3/rtcore.h>
 
 #include "folio/conventions.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio {
 

@@ -14,6 +14,24 @@
 
 namespace folio {
 
+/// The lobe's shape alone: a value type without allocation, for renderers that shade with a
+/// roughness that changes from hit to hit.
+struct GgxShape {
+    double ax, ay;
+    /// alpha_x, alpha_y > 0 (clamped to >= 1e-4).
+    GgxShape(double alpha_x, double alpha_y);
+    double distribution(const Vec3& h) const;
+    double lambda(const Vec3& w) const;
+    /// D G2 / (4 cos_i cos_o), 0 below the surface.
+    double value(const Vec3& wi, const Vec3& wo) const;
+    /// Draws wo by reflecting wi about h ~ D(h) cos(theta_h); false when it lands below.
+    bool sample(const Vec3& wi, double u1, double u2, Vec3& wo) const;
+    double pdf(const Vec3& wi, const Vec3& wo) const;
+};
+
+/// Cosine-weighted direction on the upper hemisphere (Malley's method): pdf = cos(theta) / pi.
+Vec3 cosine_hemisphere(double u1, double u2);
+
 class GgxLobe final : public BxDF {
 public:
     /// alpha_x, alpha_y > 0 (clamped to >= 1e-4); amplitude per wavelength.
@@ -25,12 +43,12 @@ public:
     double pdf(const Vec3& wi, const Vec3& wo) const override;
 
     /// The scalar lobe shape D G2 / (4 cos_i cos_o), before the amplitude.
-    double shape(const Vec3& wi, const Vec3& wo) const;
-    double distribution(const Vec3& h) const;
-    double lambda(const Vec3& w) const;
+    double shape(const Vec3& wi, const Vec3& wo) const { return m_shape.value(wi, wo); }
+    double distribution(const Vec3& h) const { return m_shape.distribution(h); }
+    double lambda(const Vec3& w) const { return m_shape.lambda(w); }
 
 private:
-    double m_ax, m_ay;
+    GgxShape m_shape;
     std::vector<double> m_amplitude;
 };
 

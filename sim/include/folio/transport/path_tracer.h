@@ -9,7 +9,7 @@
 #include "folio/geometry/sample_scene.h"
 #include "folio/model/model_spec.h"
 #include "folio/optics/mueller.h"
-#include "folio/transport/rng.h"
+#include "folio/rng.h"
 
 namespace folio {
 

@@ -1,0 +1,27 @@
+# folio_render: the path tracer that renders printed paper from .gbrdf tables.
+add_library(folio_render STATIC
+  src/color_system.cpp
+  src/image.cpp
+  src/stb_io.cpp
+  src/texture.cpp
+  src/distribution.cpp
+  src/gltf_loader.cpp
+  src/subdivision.cpp
+  src/accel.cpp
+  src/camera.cpp
+  src/environment.cpp
+  src/lights.cpp
+  src/materials.cpp
+  src/render_scene.cpp
+  src/integrator.cpp
+  src/renderer.cpp)
+target_include_directories(folio_render PUBLIC include PRIVATE ${FOLIO_OSD_INCLUDE_DIR} ${FOLIO_STB_INCLUDE_DIR}/..)
+target_link_libraries(folio_render PUBLIC folio_table embree Threads::Threads folio_sanitize
+                      PRIVATE TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${FOLIO_OSD_CPU_LIBRARY} folio_warnings)
+
+# stb's implementation is third-party code: compiled without Folio's warnings.
+set_source_files_properties(src/stb_io.cpp PROPERTIES COMPILE_OPTIONS "-w")
+
+add_executable(folio-render tools/folio_render_main.cpp)
+target_compile_definitions(folio-render PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(folio-render PRIVATE folio_render folio_tool nlohmann_json::nlohmann_json folio_warnings)

@@ -1,0 +1,71 @@
+#pragma once
+// Surface materials. All work in the local shading frame: z the shading normal turned to the
+// viewer's side, x the surface's u direction (dp/du: the sheet's machine direction for tables),
+// both directions pointing away from the surface, wi towards the light, wo towards the viewer,
+// f without the cosine (conventions.h). Light arriving from below (wi.z <= 0) is not reflected.
+#include <memory>
+
+#include "folio/brdf_table.h"
+#include "folio/render/color_system.h"
+#include "folio/render/scene_desc.h"
+
+namespace folio::render {
+
+struct ShadingPoint {
+    double u = 0, v = 0;  ///< texture coordinates
+};
+
+class Material {
+public:
+    virtual ~Material() = default;
+    virtual Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const = 0;
+    /// Draws wi for the viewer direction wo with solid-angle density pdf(sp, wi, wo).
+    virtual bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
+                        double& pdf) const = 0;
+    virtual double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const = 0;
+    /// Whether the material has a grain: its frame's x must follow the surface's u direction.
+    virtual bool anisotropic() const { return false; }
+};
+
+/// glTF metallic-roughness: Lambertian diffuse (1 - metallic) base / pi plus GGX with Smith
+/// masking and Schlick's Fresnel, F0 = mix(0.04 specular, base, metallic), alpha = roughness^2
+/// (glTF 2.0 spec, Appendix B). Sampling picks the lobes in proportion to their albedo estimates.
+class MetallicRoughnessMaterial final : public Material {
+public:
+    MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour);
+    Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf) const override;
+    double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+
+private:
+    struct Params { Rgb base; double metallic, alpha; };
+    Params params(const ShadingPoint& sp) const;
+    double specular_probability(const Params& p) const;
+    MaterialDesc m_desc;
+    const Texture* m_base_texture = nullptr;
+    const Texture* m_mr_texture = nullptr;
+    const ColorSystem& m_colour;
+};
+
+/// A printed paper from simulated tables: f = (1 - c) f_paper + c f_inked, c the ink coverage
+/// at the hit (1 - luminance of the coverage image: dark is ink; c = 0 without inked table).
+/// Sampling draws from the tables' own importance sampling (by reciprocity, with the viewer as
+/// the table's incidence) -- or, for comparison, from the cosine -- mixed with weights 1 - c, c.
+class TableMaterial final : public Material {
+public:
+    TableMaterial(std::shared_ptr<const BrdfTable> paper, std::shared_ptr<const BrdfTable> inked,
+                  std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling);
+    Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf) const override;
+    double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+    bool anisotropic() const override { return true; }
+    double coverage(const ShadingPoint& sp) const;
+
+private:
+    std::shared_ptr<const BrdfTable> m_paper, m_inked;
+    std::shared_ptr<const Texture> m_coverage;
+    const ColorSystem& m_colour;
+    bool m_cosine;
+};
+
+}  // namespace folio::render

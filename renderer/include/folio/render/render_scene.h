@@ -1,0 +1,58 @@
+#pragma once
+// A loaded scene made ready to render: bound tables loaded (only those bound), the colour
+// system they imply, one Material per glTF material, the Embree BVH, the environment (built only
+// when the scene has one) and the lights.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "folio/render/accel.h"
+#include "folio/render/color_system.h"
+#include "folio/render/environment.h"
+#include "folio/render/lights.h"
+#include "folio/render/materials.h"
+#include "folio/render/scene_desc.h"
+
+namespace folio::render {
+
+/// `--bind MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]`.
+struct TableBinding {
+    std::string material, paper, inked, coverage;
+};
+/// Parses the argument of --bind; throws folio::Error naming what is malformed.
+TableBinding parse_binding(const std::string& argument);
+
+struct RenderSceneOptions {
+    std::vector<TableBinding> bindings;
+    bool cosine_table_sampling = false;  ///< sample tables by the cosine instead of their own distribution
+    std::string environment_exr;         ///< overrides the scene's environment when set
+    double environment_strength = 1;
+};
+
+class RenderScene {
+public:
+    RenderScene(SceneDesc desc, const RenderSceneOptions& options);
+    RenderScene(const RenderScene&) = delete;             // materials refer to its members
+    RenderScene& operator=(const RenderScene&) = delete;
+
+    const SceneDesc& desc() const { return m_desc; }
+    const ColorSystem& colour() const { return m_colour; }
+    const Accel& accel() const { return *m_accel; }
+    const LightSet& lights() const { return *m_lights; }
+    const Material& material_of_mesh(int mesh) const;
+    /// Why the render is spectral or RGB, in a sentence.
+    const std::string& colour_note() const { return m_colour_note; }
+    const std::vector<std::string>& loaded_tables() const { return m_loaded_tables; }
+
+private:
+    SceneDesc m_desc;
+    ColorSystem m_colour;
+    std::string m_colour_note;
+    std::vector<std::string> m_loaded_tables;
+    std::vector<std::unique_ptr<Material>> m_materials;  // per glTF material, then the default
+    std::unique_ptr<Accel> m_accel;
+    std::unique_ptr<Environment> m_environment;
+    std::unique_ptr<LightSet> m_lights;
+};
+
+}  // namespace folio::render

@@ -1,0 +1,125 @@
+#include "folio/render/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace folio::render {
+namespace {
+
+double power_heuristic(double a, double b) {
+    const double a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0;
+}
+
+// The local frame at a hit: z the shading normal on the viewer's side, x the surface's u
+// direction for materials with a grain.
+struct Frame {
+    Vec3 s, t, n;
+    Vec3 to_local(const Vec3& v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
+    Vec3 to_world(const Vec3& v) const { return s * v.x + t * v.y + n * v.z; }
+};
+
+Frame shading_frame(const Vec3& ns, const Vec3& dpdu, bool grain) {
+    if (grain) {
+        const Vec3 s = dpdu - ns * dot(ns, dpdu);
+        const double l = length(s);
+        if (l > 1e-12 && std::isfinite(l)) {
+            const Vec3 su = s / l;
+            return {su, cross(ns, su), ns};
+        }
+    }
+    const Basis b(ns);
+    return {b.s, b.t, b.n};
+}
+
+}  // namespace
+
+Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, Vec3 o, Vec3 d, Rng& rng, PathStats& stats) {
+    const int n = scene.colour().channels();
+    const LightSet& lights = scene.lights();
+    Channels radiance(n), beta(n, 1.0f);
+    double prev_pdf = 0;        // solid-angle density of the material sample that made this ray
+    bool from_camera = true;
+    Vec3 prev_p = o;
+
+    for (int depth = 0; depth <= options.max_depth; ++depth) {
+        SurfaceHit hit;
+        ++stats.rays;
+        const bool found = scene.accel().intersect(o, d, 1e30, hit);
+        // Emission reached by this ray: weighted against light sampling unless it is the only way.
+        const auto weight_of = [&](double light_pdf) {
+            if (from_camera || options.strategy == Strategy::BsdfOnly) return 1.0;
+            if (options.strategy == Strategy::LightOnly) return 0.0;
+            return power_heuristic(prev_pdf, light_pdf);
+        };
+        if (!found) {
+            if (const Environment* env = lights.environment()) {
+                const double w = weight_of(lights.pdf_environment(d));
+                if (w > 0) radiance += beta * env->radiance(d) * w;
+            }
+            break;
+        }
+        if (lights.is_emissive(hit.mesh)) {
+            const double w = weight_of(lights.pdf_emitter(hit.mesh, prev_p, hit.p, hit.ng));
+            if (w > 0) radiance += beta * lights.emitted(hit.mesh, hit.ng, -d) * w;
+        }
+        if (depth == options.max_depth) break;
+
+        // Both normals on the viewer's side.
+        const Vec3 wo_world = -d;
+        Vec3 ng = hit.ng, ns = hit.ns;
+        if (dot(ng, wo_world) < 0) ng = -ng;
+        if (dot(ns, ng) < 0) ns = -ns;
+        const Material& material = scene.material_of_mesh(hit.mesh);
+        const Frame frame = shading_frame(ns, hit.dpdu, material.anisotropic());
+        const Vec3 wo = frame.to_local(wo_world);
+        if (!(wo.z > 1e-9)) break;  // shading normal turned away from the viewer: no reflection
+        const ShadingPoint sp{hit.u, hit.v};
+        const Vec3 origin = hit.p + ng * scene.accel().offset(hit.p);
+
+        // Next-event estimation.
+        if (options.strategy != Strategy::BsdfOnly && !lights.empty()) {
+            LightSample ls;
+            const double ul = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+            if (lights.sample(hit.p, ul, u1, u2, ls) && dot(ls.wi, ng) > 0) {
+                const Vec3 wi = frame.to_local(ls.wi);
+                if (wi.z > 0) {
+                    const Channels f = material.f(sp, wi, wo);
+                    if (!f.is_black()) {
+                        const double tmax = std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p) : 1e30;
+                        ++stats.rays;
+                        if (tmax > 0 && !scene.accel().occluded(origin, ls.wi, tmax)) {
+                            const double w = (ls.delta || options.strategy == Strategy::LightOnly)
+                                                 ? 1.0 : power_heuristic(ls.pdf, material.pdf(sp, wi, wo));
+                            radiance += beta * f * ls.radiance * (wi.z * w / ls.pdf);
+                        }
+                    }
+                }
+            }
+        }
+
+        // Material sampling: the next ray.
+        Vec3 wi;
+        double pdf = 0;
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        if (!material.sample(sp, wo, uc, u1, u2, wi, pdf) || !(pdf > 0)) break;
+        const Vec3 wi_world = frame.to_world(wi);
+        if (!(dot(wi_world, ng) > 0)) break;  // below the geometric surface
+        const Channels f = material.f(sp, wi, wo);
+        beta *= f * (wi.z / pdf);
+        if (!beta.is_valid() || beta.is_black()) break;
+        prev_pdf = pdf;
+        prev_p = hit.p;
+        from_camera = false;
+        o = origin;
+        d = normalize(wi_world);
+        if (depth >= 3) {
+            const double q = std::min(0.95, static_cast<double>(beta.max()));
+            if (rng.uniform() >= q) break;
+            beta *= 1.0 / q;
+        }
+    }
+    return radiance;
+}
+
+}  // namespace folio::render

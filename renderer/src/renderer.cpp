@@ -1,0 +1,149 @@
+#include "folio/render/renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include "folio/error.h"
+#include "folio/render/camera.h"
+
+namespace folio::render {
+namespace {
+
+constexpr int kTile = 16;
+
+struct Film {
+    int width, height;
+    std::vector<double> sum, sum_sq;  // 3 per pixel
+    Film(int w, int h) : width(w), height(h), sum(static_cast<size_t>(w) * static_cast<size_t>(h) * 3, 0.0), sum_sq(sum) {}
+
+    Image standard_error(int spp) const {
+        Image img(width, height);
+        const double n = spp;
+        for (size_t p = 0, np = static_cast<size_t>(width) * static_cast<size_t>(height); p < np && spp > 1; ++p) {
+            for (size_t c = 0; c < 3; ++c) {
+                const double m = sum[p * 3 + c] / n;
+                img.rgba[p * 4 + c] = static_cast<float>(std::sqrt(std::max(0.0, sum_sq[p * 3 + c] / n - m * m) / (n - 1)));
+            }
+            img.rgba[p * 4 + 3] = 1.0f;
+        }
+        return img;
+    }
+
+    Image image(int spp) const {
+        Image img(width, height);
+        const double inv = spp > 0 ? 1.0 / spp : 0.0;
+        for (size_t p = 0, n = static_cast<size_t>(width) * static_cast<size_t>(height); p < n; ++p) {
+            for (size_t c = 0; c < 3; ++c) img.rgba[p * 4 + c] = static_cast<float>(sum[p * 3 + c] * inv);
+            img.rgba[p * 4 + 3] = 1.0f;
+        }
+        return img;
+    }
+};
+
+}  // namespace
+
+double rmse(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height)
+        throw Error("reference image is " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", the render " +
+                    std::to_string(a.width) + "x" + std::to_string(a.height));
+    double s = 0;
+    const size_t n = static_cast<size_t>(a.width) * static_cast<size_t>(a.height);
+    for (size_t p = 0; p < n; ++p)
+        for (size_t c = 0; c < 3; ++c) {
+            const double d = static_cast<double>(a.rgba[p * 4 + c]) - static_cast<double>(b.rgba[p * 4 + c]);
+            s += d * d;
+        }
+    return n ? std::sqrt(s / (3.0 * static_cast<double>(n))) : 0.0;
+}
+
+RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
+    if (opt.width < 1 || opt.height < 1 || opt.width > 16384 || opt.height > 16384)
+        throw Error("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + ": each side must be 1..16384");
+    if (opt.spp < 1) throw Error("--spp " + std::to_string(opt.spp) + ": at least 1 sample per pixel");
+    const Camera camera(scene.desc().camera, opt.width, opt.height, scene.accel().bounds_min(), scene.accel().bounds_max());
+    Film film(opt.width, opt.height);
+    RenderResult result;
+    result.threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+    const int tiles_x = (opt.width + kTile - 1) / kTile, tiles_y = (opt.height + kTile - 1) / kTile;
+    const int tiles = tiles_x * tiles_y;
+    std::atomic<uint64_t> rays{0}, invalid{0};
+    const auto start = std::chrono::steady_clock::now();
+    const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    int next_report = 1;
+
+    for (int pass = 0; pass < opt.spp; ++pass) {
+        std::atomic<int> next{0};
+        const auto worker = [&] {
+            PathStats stats;
+            uint64_t bad = 0;
+            for (int tile = next++; tile < tiles; tile = next++) {
+                const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+                for (int y = y0; y < std::min(y0 + kTile, opt.height); ++y)
+                    for (int x = x0; x < std::min(x0 + kTile, opt.width); ++x) {
+                        const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x);
+                        Rng rng(splitmix64(opt.seed) ^ splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull), pixel);
+                        Vec3 o, d;
+                        camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
+                        const Rgb c = scene.colour().to_rgb(trace_path(scene, opt.integrator, o, d, rng, stats));
+                        if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) { ++bad; continue; }
+                        for (size_t k = 0; k < 3; ++k) {
+                            film.sum[pixel * 3 + k] += c[k];
+                            film.sum_sq[pixel * 3 + k] += c[k] * c[k];
+                        }
+                    }
+            }
+            rays += stats.rays;
+            invalid += bad;
+        };
+        std::vector<std::thread> pool;
+        for (int t = 1; t < result.threads; ++t) pool.emplace_back(worker);
+        worker();
+        for (std::thread& t : pool) t.join();
+        result.spp = pass + 1;
+        const double t = elapsed();
+        const bool last = pass + 1 == opt.spp || (opt.time_limit_s > 0 && t >= opt.time_limit_s);
+        if (result.spp == next_report || last) {
+            ProgressPoint pt{t, result.spp, -1};
+            if (opt.reference) pt.rmse = rmse(film.image(result.spp), *opt.reference);
+            result.progress.push_back(pt);
+            while (next_report <= result.spp) next_report *= 2;
+        }
+        if (opt.progress) {
+            std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s", result.spp, opt.spp, t);
+            std::fflush(stderr);
+        }
+        if (last) {
+            result.stopped_by_time_limit = pass + 1 < opt.spp;
+            break;
+        }
+    }
+    if (opt.progress) std::fprintf(stderr, "\n");
+    result.seconds = elapsed();
+    result.image = film.image(result.spp);
+    result.standard_error = film.standard_error(result.spp);
+    result.rays = rays.load();
+    result.invalid_samples = invalid.load();
+    const double pixels = static_cast<double>(opt.width) * opt.height;
+    result.samples_per_second = pixels * result.spp / std::max(result.seconds, 1e-9);
+    result.rays_per_second = static_cast<double>(result.rays) / std::max(result.seconds, 1e-9);
+    // Image mean and its standard error: var(mean) = sum over pixels of var(pixel) / P^2.
+    const double n = result.spp;
+    for (size_t c = 0; c < 3; ++c) {
+        double mean = 0, var = 0;
+        for (size_t p = 0, np = static_cast<size_t>(pixels); p < np; ++p) {
+            const double m = film.sum[p * 3 + c] / n;
+            mean += m;
+            if (n > 1) var += std::max(0.0, film.sum_sq[p * 3 + c] / n - m * m) / (n - 1);
+        }
+        result.mean[c] = mean / pixels;
+        result.mean_stderr[c] = n > 1 ? std::sqrt(var) / pixels : -1.0;  // unknown from one sample
+    }
+    if (opt.reference) result.rmse_vs_reference = rmse(result.image, *opt.reference);
+    return result;
+}
+
+}  // namespace folio::render

@@ -1,0 +1,150 @@
+// folio-render: renders a glTF scene with simulated paper tables (CONTRACT.md, "folio-render").
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "folio/error.h"
+#include "folio/render/gltf_loader.h"
+#include "folio/render/renderer.h"
+#include "folio/tool_main.h"
+
+namespace {
+
+using namespace folio::render;
+
+std::string preview_path(const std::string& exr) {
+    std::filesystem::path p(exr);
+    return p.replace_extension(".png").string();
+}
+
+void parse_size(const std::string& s, int& w, int& h) {
+    const size_t x = s.find('x');
+    try {
+        size_t used = 0;
+        if (x == std::string::npos) throw std::invalid_argument("");
+        w = std::stoi(s.substr(0, x), &used);
+        if (used != x) throw std::invalid_argument("");
+        h = std::stoi(s.substr(x + 1), &used);
+        if (used != s.size() - x - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+        throw folio::Error("--size " + s + ": expected WIDTHxHEIGHT, e.g. 960x640");
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"folio-render: path-traced pictures of printed paper from simulated BRDF tables"};
+    app.set_version_flag("--version", std::string("folio-render ") + FOLIO_VERSION);
+    std::string scene_path = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
+    std::string out = "render.exr", size = "960x640", reference_path, report_path, strategy = "mis", sampling = "table", env;
+    std::vector<std::string> binds;
+    int spp = 64, threads = 0, max_depth = 12;
+    double time_limit = 0, exposure = 0, env_strength = 1;
+    int64_t seed = 1;
+    bool quiet = false;
+    app.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb); default: the printed page")->capture_default_str();
+    app.add_option("-o,--output", out, "OpenEXR image (a PNG preview is written beside it)")->capture_default_str();
+    app.add_option("--spp", spp, "samples per pixel")->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--time-limit", time_limit, "stop after the pass that crosses S seconds")->check(CLI::NonNegativeNumber);
+    app.add_option("--size", size, "image size WxH")->capture_default_str();
+    app.add_option("--bind", binds, "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png] (dark coverage = ink)");
+    app.add_option("--reference", reference_path, "OpenEXR reference: RMSE against it over time");
+    app.add_option("--report", report_path, "JSON report");
+    app.add_option("--seed", seed, "random seed")->check(CLI::NonNegativeNumber);
+    app.add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
+    app.add_option("--max-depth", max_depth, "longest path (vertices)")->check(CLI::Range(1, 1000))->capture_default_str();
+    app.add_option("--strategy", strategy, "mis | bsdf | light: which estimators to combine")
+        ->check(CLI::IsMember({"mis", "bsdf", "light"}))->capture_default_str();
+    app.add_option("--table-sampling", sampling, "table | cosine: how table materials draw directions")
+        ->check(CLI::IsMember({"table", "cosine"}))->capture_default_str();
+    app.add_option("--env", env, "latitude-longitude OpenEXR environment (replaces the scene's)");
+    app.add_option("--env-strength", env_strength, "scale of the environment")->check(CLI::NonNegativeNumber);
+    app.add_option("--exposure", exposure, "preview exposure in stops");
+    app.add_flag("--quiet", quiet, "no progress or summary");
+
+    return folio::tool_main("folio-render", app, argc, argv, [&] {
+        const auto t0 = std::chrono::steady_clock::now();
+        RenderSceneOptions so;
+        for (const std::string& b : binds) so.bindings.push_back(parse_binding(b));
+        so.cosine_table_sampling = sampling == "cosine";
+        so.environment_exr = env;
+        so.environment_strength = env_strength;
+        RenderOptions ro;
+        parse_size(size, ro.width, ro.height);
+        ro.spp = spp;
+        ro.time_limit_s = time_limit;
+        ro.seed = static_cast<uint64_t>(seed);
+        ro.threads = threads;
+        ro.progress = !quiet;
+        ro.integrator.max_depth = max_depth;
+        ro.integrator.strategy = strategy == "bsdf" ? Strategy::BsdfOnly : strategy == "light" ? Strategy::LightOnly : Strategy::Mis;
+        Image reference;
+        if (!reference_path.empty()) {
+            reference = read_exr(reference_path);
+            if (reference.width != ro.width || reference.height != ro.height)
+                throw folio::Error(reference_path + ": reference is " + std::to_string(reference.width) + "x" +
+                                   std::to_string(reference.height) + ", the render " + size);
+            ro.reference = &reference;
+        }
+        const RenderScene scene(load_gltf(scene_path), so);
+        const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const RenderResult r = render(scene, ro);
+        write_exr(out, r.image);
+        const std::string png = preview_path(out);
+        write_png(png, r.image, exposure);
+
+        nlohmann::json j;
+        j["scene"] = scene_path;
+        j["output"] = out;
+        j["preview"] = png;
+        j["size"] = {ro.width, ro.height};
+        j["spp"] = r.spp;
+        j["seconds"] = r.seconds;
+        j["load_seconds"] = load_seconds;
+        j["samples_per_second"] = r.samples_per_second;
+        j["rays"] = r.rays;
+        j["rays_per_second"] = r.rays_per_second;
+        j["threads"] = r.threads;
+        j["seed"] = seed;
+        j["strategy"] = strategy;
+        j["table_sampling"] = sampling;
+        j["stopped_by_time_limit"] = r.stopped_by_time_limit;
+        j["invalid_samples"] = r.invalid_samples;
+        j["colour"] = scene.colour_note();
+        j["wavelengths_nm"] = scene.colour().wavelengths_nm();
+        j["tables_loaded"] = scene.loaded_tables();
+        j["subdivided_meshes"] = scene.desc().subdivided_meshes;
+        j["degenerate_triangles"] = scene.desc().degenerate_triangles;
+        j["mean_rgb"] = {r.mean[0], r.mean[1], r.mean[2]};
+        j["mean_rgb_stderr"] = {r.mean_stderr[0], r.mean_stderr[1], r.mean_stderr[2]};
+        if (ro.reference) j["rmse_vs_reference"] = r.rmse_vs_reference;
+        nlohmann::json progress = nlohmann::json::array();
+        for (const ProgressPoint& p : r.progress) {
+            nlohmann::json e = {{"seconds", p.seconds}, {"spp", p.spp}};
+            if (ro.reference) e["rmse"] = p.rmse;
+            progress.push_back(e);
+        }
+        j["progress"] = progress;
+        if (!report_path.empty()) {
+            std::ofstream f(report_path);
+            f << j.dump(2) << "\n";
+            if (!f) throw folio::Error(report_path + ": cannot write the report");
+        }
+        if (!quiet) {
+            std::printf("folio-render: %s -> %s (+ %s)\n", scene_path.c_str(), out.c_str(), png.c_str());
+            std::printf("  %dx%d, %d spp in %.2f s (+ %.2f s loading), %.3g samples/s, %.3g rays/s, %d threads\n", ro.width,
+                        ro.height, r.spp, r.seconds, load_seconds, r.samples_per_second, r.rays_per_second, r.threads);
+            std::printf("  %s; image mean RGB %.4g %.4g %.4g (+- %.2g)\n", scene.colour_note().c_str(), r.mean[0], r.mean[1],
+                        r.mean[2], r.mean_stderr[1]);
+            if (ro.reference) std::printf("  RMSE against %s: %.4g\n", reference_path.c_str(), r.rmse_vs_reference);
+            if (r.invalid_samples) std::printf("  warning: %llu non-finite samples dropped\n", static_cast<unsigned long long>(r.invalid_samples));
+        }
+        return 0;
+    });
+}

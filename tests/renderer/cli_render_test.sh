@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# folio-render's command line: exit 0 with an EXR, a PNG and a report; exit 1 with a message that
+# names the file for bad input; exit 2 for a bad command line.
+set -u
+render=$1; root=$2
+data=$root/tests/data/render
+out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
+fails=0
+expect() {  # expect CODE PATTERN -- ARGS...
+  local code=$1 pattern=$2; shift 3
+  local err; err=$("$render" "$@" 2>&1 >/dev/null); local got=$?
+  if [[ $got != "$code" ]]; then echo "FAIL: exit $got (expected $code): $*"; echo "$err"; fails=$((fails+1)); return; fi
+  if [[ -n $pattern ]] && ! grep -q -- "$pattern" <<<"$err"; then echo "FAIL: no '$pattern' in: $err"; fails=$((fails+1)); fi
+}
+expect 0 "" -- "$data/quad.gltf" -o "$out/q.exr" --size 16x12 --spp 2 --quiet --report "$out/q.json"
+[[ -s $out/q.exr && -s $out/q.png && -s $out/q.json ]] || { echo "FAIL: outputs missing"; fails=$((fails+1)); }
+for key in spp seconds samples_per_second progress; do
+  grep -q "\"$key\"" "$out/q.json" || { echo "FAIL: report lacks $key"; fails=$((fails+1)); }
+done
+expect 0 "" -- "$data/quad.gltf" -o "$out/r.exr" --size 16x12 --spp 3 --quiet --reference "$out/q.exr" --report "$out/r.json"
+grep -q '"rmse_vs_reference"' "$out/r.json" || { echo "FAIL: no rmse_vs_reference"; fails=$((fails+1)); }
+expect 1 "folio-render: error: .*nothing.gltf: no such file" -- "$out/nothing.gltf" -o "$out/x.exr"
+expect 1 "missing-buffer.gltf" -- "$data/missing-buffer.gltf" -o "$out/x.exr"
+expect 1 "no material of that name (the scene has \"paper\")" -- "$data/quad.gltf" --bind ink=x.gbrdf -o "$out/x.exr"
+expect 1 "nothing.gbrdf" -- "$data/quad.gltf" --bind paper=$out/nothing.gbrdf -o "$out/x.exr"
+expect 1 "expected WIDTHxHEIGHT" -- "$data/quad.gltf" --size 16by12 -o "$out/x.exr"
+expect 1 "reference is 16x12" -- "$data/quad.gltf" --size 8x8 --reference "$out/q.exr" -o "$out/x.exr"
+expect 2 "" -- --spp 0
+expect 2 "" -- --no-such-flag
+expect 0 "" -- --version
+[[ $fails == 0 ]] && echo "cli.folio_render: all passed"
+exit $fails
