@@ -149,32 +149,45 @@ int check(const std::string& path, double reciprocity_tolerance) {
         }
     }
     std::printf("energy: largest albedo %.5f %s\n", worst_energy, ok ? "(ok)" : "");
-    // Reciprocity, f(wi, wo) = f(wo, wi), over the sampled incidences and their mirror sides.
-    std::vector<double> fa(d.wavelength_count()), fb(fa.size()), deviations;
+    // Reciprocity, f(wi, wo) = f(wo, wi), over the sampled incidences and their mirror sides. A
+    // pair agrees when |f(a, b) - f(b, a)| <= 4 sigma + tolerance * mean (sigma from both
+    // values' standard errors): Monte Carlo noise alone never fails a table, and the tolerance
+    // absorbs the facets' averaging, which differs between the two directions' frames.
+    const size_t W = d.wavelength_count();
+    std::vector<double> fa(W), fb(W), sa(W), sb(W);
     std::vector<folio::Vec3> dirs;
     for (const folio::TableIncidence& inc : d.incidences) {
         if (inc.theta_deg <= 0) continue;
         dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg));
         dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
     }
+    size_t pairs = 0, disagree = 0;
+    std::vector<double> relative;
     for (size_t a = 0; a < dirs.size(); ++a) {
         for (size_t b = a + 1; b < dirs.size(); ++b) {
             table.f(dirs[a], dirs[b], fa.data());
             table.f(dirs[b], dirs[a], fb.data());
-            for (size_t l = 0; l < fa.size(); ++l) {
+            table.f_stderr(dirs[a], dirs[b], sa.data());
+            table.f_stderr(dirs[b], dirs[a], sb.data());
+            for (size_t l = 0; l < W; ++l) {
                 const double mean = 0.5 * (fa[l] + fb[l]);
-                if (mean > 0) deviations.push_back(std::fabs(fa[l] - fb[l]) / mean);
+                if (!(mean > 0)) continue;
+                ++pairs;
+                relative.push_back(std::fabs(fa[l] - fb[l]) / mean);
+                if (std::fabs(fa[l] - fb[l]) > 4 * std::hypot(sa[l], sb[l]) + reciprocity_tolerance * mean) ++disagree;
             }
         }
     }
     double median = 0;
-    if (!deviations.empty()) {
-        std::nth_element(deviations.begin(), deviations.begin() + static_cast<long>(deviations.size() / 2), deviations.end());
-        median = deviations[deviations.size() / 2];
+    if (!relative.empty()) {
+        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2), relative.end());
+        median = relative[relative.size() / 2];
     }
-    const bool reciprocal = median <= reciprocity_tolerance;
-    std::printf("reciprocity: median relative deviation %.4f over %zu direction pairs (tolerance %.2f) %s\n", median,
-                deviations.size(), reciprocity_tolerance, reciprocal ? "(ok)" : "FAIL");
+    const double fraction = pairs ? static_cast<double>(disagree) / static_cast<double>(pairs) : 0.0;
+    const bool reciprocal = fraction <= 0.1;
+    std::printf("reciprocity: %zu of %zu direction pairs differ by more than 4 sigma + %.0f%% (%.1f%%, at most 10%% allowed); "
+                "median relative deviation %.3f %s\n",
+                disagree, pairs, 100 * reciprocity_tolerance, 100 * fraction, median, reciprocal ? "(ok)" : "FAIL");
     std::printf("values: finite and non-negative (ok)\n");
     return ok && reciprocal ? 0 : 1;
 }
@@ -195,7 +208,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::string file, wi, wo, out, second;
     bool json = false;
-    double step = 1.0, reciprocity = 0.5;
+    double step = 1.0, reciprocity = 0.25;
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
     c_info->add_option("file", file, "table (.gbrdf)")->required();
@@ -212,7 +225,7 @@ int main(int argc, char** argv) {
     c_slice->add_option("-o,--output", out, "CSV file (default stdout)");
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
-    c_check->add_option("--reciprocity-tolerance", reciprocity, "largest median relative deviation");
+    c_check->add_option("--reciprocity-tolerance", reciprocity, "relative allowance beyond 4 sigma for f(a,b) vs f(b,a)");
     CLI::App* c_merge = app.add_subcommand("merge", "merge two tables of one model (different seeds)");
     c_merge->add_option("first", file, "table (.gbrdf)")->required();
     c_merge->add_option("second", second, "table (.gbrdf)")->required();

@@ -74,6 +74,7 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     const auto start = std::chrono::steady_clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     int next_report = 1;
+    double last_progress = -1;
 
     for (int pass = 0; pass < opt.spp; ++pass) {
         std::atomic<int> next{0};
@@ -112,9 +113,10 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
             result.progress.push_back(pt);
             while (next_report <= result.spp) next_report *= 2;
         }
-        if (opt.progress) {
+        if (opt.progress && (t - last_progress >= 0.5 || last || pass + 1 == opt.spp)) {
             std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s", result.spp, opt.spp, t);
             std::fflush(stderr);
+            last_progress = t;
         }
         if (last) {
             result.stopped_by_time_limit = pass + 1 < opt.spp;

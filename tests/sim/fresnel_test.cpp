@@ -98,5 +98,25 @@ TEST(Fresnel, GrazingIndexMatchedAndComplexIndex) {
     EXPECT_NEAR(metal.Rs, 1.0, 1e-6);
 }
 
+// Out of a weakly absorbing medium (ink, n = 1.5 + 1e-4 i) into a transparent one the
+// coefficients must tend to the real-index ones at every angle below the critical angle (the
+// transmitted wave's root is chosen by the direction of energy flow, not by the sign of a tiny
+// imaginary part), and TIR must still hold beyond it.
+TEST(Fresnel, OutOfAWeaklyAbsorbingMediumTendsToTheRealIndex) {
+    for (const Complex n2 : {Complex(1.0), Complex(1.5), Complex(1.6), Complex(1.33)}) {
+        for (double cos_i = 1.0; cos_i > 0.01; cos_i -= 0.05) {
+            const FresnelIntensities lossy = fresnel_intensities(cos_i, Complex(1.5, 1e-4), n2);
+            const FresnelIntensities clear = fresnel_intensities(cos_i, Complex(1.5), n2);
+            EXPECT_NEAR(lossy.Rs, clear.Rs, 2e-3) << n2 << " cos " << cos_i;
+            EXPECT_NEAR(lossy.Rp, clear.Rp, 2e-3) << n2 << " cos " << cos_i;
+            const FresnelIntensities into = fresnel_intensities(cos_i, n2, Complex(1.5, 1e-4));
+            const FresnelIntensities into_clear = fresnel_intensities(cos_i, n2, Complex(1.5));
+            if (n2.real() <= 1.5 || cos_i > 0.4) {  // into the ink below the real critical angle
+                EXPECT_NEAR(into.Rs, into_clear.Rs, 2e-3) << n2 << " cos " << cos_i;
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace folio::optics

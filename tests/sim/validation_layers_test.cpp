@@ -177,5 +177,27 @@ TEST(ValidationFigure4, GaussianFormationBelowTheUniformSheet) {
     }
 }
 
+// Layers of a weakly absorbing material given by its imaginary index k are the stack of plates
+// with the Bouguer-Beer coefficient 4 pi k / lambda: the light leaving an absorbing layer into
+// air or into the next layer sees (almost) the real-index Fresnel coefficients.
+TEST(ValidationFigure3, LayersWithAnImaginaryIndexAreTheStackOfPlates) {
+    const double k = 2e-4, lambda_um = 0.67;
+    for (double theta : {0.0, 50.0}) {
+        LayersModel m;
+        m.layers = 5;
+        m.theta_deg = {theta};
+        Json j = test::layers_json(m);
+        j["materials"]["cellulose"] = {{"ior", m.ior}, {"k", k}};
+        const Report r = test::run(j, 30000, 21);
+        m.absorption_per_um = 4 * 3.141592653589793 * k / lambda_um;
+        const theory::LayerRT expected = theory::stack_of_plates(sheet_of(m, theta), Polarization::Unpolarized);
+        const IncidenceResult& inc = r.incidences[0];
+        EXPECT_TRUE(test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_, 3e-3))
+            << theta << " deg: R " << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs " << expected.reflectance;
+        EXPECT_TRUE(test::within(inc.absorptance[0].mean, expected.absorptance, inc.absorptance[0].stderr_, 3e-3))
+            << theta << " deg: A " << inc.absorptance[0].mean << " vs " << expected.absorptance;
+    }
+}
+
 }  // namespace
 }  // namespace folio

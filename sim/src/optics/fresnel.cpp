@@ -18,7 +18,13 @@ FresnelAmplitudes fresnel_amplitudes(double cos_i, Complex n1, Complex n2) {
     const Complex ratio = n1 / n2;
     const Complex sin2_t = ratio * ratio * sin2_i;
     Complex cos_t = std::sqrt(Complex(1.0) - sin2_t);
-    if ((n2 * cos_t).imag() < 0) cos_t = -cos_t;
+    // The root of the transmitted wave: a propagating wave carries energy away from the
+    // interface (Re(n2 cos_t) > 0), an evanescent one decays away from it (Im(n2 cos_t) > 0).
+    // Deciding by the imaginary part alone picks the wrong root out of an absorbing medium into
+    // a transparent one, where Im(cos_t) is tiny and of either sign.
+    const Complex n2ct_root = n2 * cos_t;
+    const bool evanescent = std::fabs(cos_t.imag()) > std::fabs(cos_t.real());
+    if (evanescent ? n2ct_root.imag() < 0 : n2ct_root.real() < 0) cos_t = -cos_t;
     a.cos_t = cos_t;
     // Total internal reflection into a transparent medium, by the real parts of the indices
     // (the direction model of the transport; for real indices the exact condition). Into an
