@@ -16,54 +16,57 @@ MetallicRoughnessMaterial::MetallicRoughnessMaterial(const MaterialDesc& desc, c
     : m_desc(desc), m_colour(colour) {
     if (desc.base_color_texture >= 0) m_base_texture = &scene.textures[static_cast<size_t>(desc.base_color_texture)];
     if (desc.metallic_roughness_texture >= 0) m_mr_texture = &scene.textures[static_cast<size_t>(desc.metallic_roughness_texture)];
+    m_textured = m_base_texture || m_mr_texture;
+    m_constant = params_of(desc.base_color, desc.metallic, desc.roughness);
 }
 
-MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params(const ShadingPoint& sp) const {
-    Params p{m_desc.base_color, m_desc.metallic, m_desc.roughness};
-    if (m_base_texture) {
-        const auto t = m_base_texture->lookup(sp.u, sp.v);
-        for (int c = 0; c < 3; ++c) p.base[static_cast<size_t>(c)] *= t[static_cast<size_t>(c)];
-    }
-    double roughness = m_desc.roughness;
-    if (m_mr_texture) {
-        const auto t = m_mr_texture->lookup(sp.u, sp.v);
-        roughness *= t[1];
-        p.metallic *= t[2];
-    }
-    for (double& b : p.base) b = std::clamp(b, 0.0, 1.0);
-    p.metallic = std::clamp(p.metallic, 0.0, 1.0);
+MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params_of(const Rgb& base_in, double metallic, double roughness) const {
+    Rgb base;
+    for (size_t c = 0; c < 3; ++c) base[c] = std::clamp(base_in[c], 0.0, 1.0);
+    metallic = std::clamp(metallic, 0.0, 1.0);
     roughness = std::clamp(roughness, 0.0, 1.0);
-    p.alpha = std::max(roughness * roughness, 1e-3);
+    const double dielectric_f0 = std::clamp(0.04 * m_desc.specular, 0.0, 1.0);
+    Rgb diffuse, f0;
+    for (size_t c = 0; c < 3; ++c) {
+        diffuse[c] = (1 - metallic) * (1 - dielectric_f0) * base[c];
+        f0[c] = dielectric_f0 * (1 - metallic) + base[c] * metallic;
+    }
+    Params p{m_colour.from_rgb_reflectance(diffuse), m_colour.from_rgb_reflectance(f0), std::max(roughness * roughness, 1e-3), 0};
+    const double f0_lum = luminance(f0), diffuse_lum = luminance(diffuse);
+    if (!(f0_lum > 0)) p.specular_probability = 0;
+    else if (!(diffuse_lum > 0)) p.specular_probability = 1;
+    else p.specular_probability = std::clamp(2 * f0_lum / (f0_lum + diffuse_lum), 0.1, 0.9);  // speculars are peaked: favour them
     return p;
 }
 
-double MetallicRoughnessMaterial::specular_probability(const Params& p) const {
-    if (m_desc.specular <= 0 && p.metallic <= 0) return 0;
-    const double f0 = 0.04 * m_desc.specular * (1 - p.metallic) + p.metallic * luminance(p.base);
-    const double diffuse = (1 - p.metallic) * luminance(p.base);
-    if (!(diffuse > 0)) return 1;
-    return std::clamp(f0 / (f0 + diffuse) * 2, 0.1, 0.9);  // speculars are peaked: favour them
+MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params(const ShadingPoint& sp) const {
+    if (!m_textured) return m_constant;
+    Rgb base = m_desc.base_color;
+    double metallic = m_desc.metallic, roughness = m_desc.roughness;
+    if (m_base_texture) {
+        const auto t = m_base_texture->lookup(sp.u, sp.v);
+        for (size_t c = 0; c < 3; ++c) base[c] *= t[c];
+    }
+    if (m_mr_texture) {
+        const auto t = m_mr_texture->lookup(sp.u, sp.v);
+        roughness *= t[1];
+        metallic *= t[2];
+    }
+    return params_of(base, metallic, roughness);
 }
 
 Channels MetallicRoughnessMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
     const int n = m_colour.channels();
     if (!(wi.z > 0) || !(wo.z > 0)) return Channels(n);
     const Params p = params(sp);
-    Rgb diffuse, f0;
-    const double dielectric_f0 = std::clamp(0.04 * m_desc.specular, 0.0, 1.0);
-    for (size_t c = 0; c < 3; ++c) {
-        diffuse[c] = (1 - p.metallic) * (1 - dielectric_f0) * p.base[c] * kInvPi;
-        f0[c] = dielectric_f0 * (1 - p.metallic) + p.base[c] * p.metallic;
-    }
-    Channels out = m_colour.from_rgb_reflectance({diffuse[0] * kPi, diffuse[1] * kPi, diffuse[2] * kPi}) * kInvPi;
-    if (f0[0] > 0 || f0[1] > 0 || f0[2] > 0) {
+    Channels out = p.diffuse * kInvPi;
+    if (p.specular_probability > 0) {
         const Vec3 h = normalize(wi + wo);
         const double shape = GgxShape(p.alpha, p.alpha).value(wi, wo);
         // Schlick: F = F0 + (1 - F0) (1 - wo.h)^5.
-        const double m = std::pow(std::clamp(1 - dot(wo, h), 0.0, 1.0), 5);
-        Rgb fr;
-        for (size_t c = 0; c < 3; ++c) fr[c] = f0[c] + (1 - f0[c]) * m;
-        out += m_colour.from_rgb_reflectance(fr) * shape;
+        const double x = std::clamp(1 - dot(wo, h), 0.0, 1.0), x2 = x * x;
+        const float m = static_cast<float>(x2 * x2 * x);
+        for (int c = 0; c < n; ++c) out[c] += (p.f0[c] + (1.0f - p.f0[c]) * m) * static_cast<float>(shape);
     }
     return out;
 }
@@ -73,8 +76,7 @@ bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, d
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     const Params p = params(sp);
-    const double ps = specular_probability(p);
-    if (uc < ps) {
+    if (uc < p.specular_probability) {
         if (!GgxShape(p.alpha, p.alpha).sample(wo, u1, u2, wi)) return false;
     } else {
         wi = cosine_hemisphere(u1, u2);
@@ -86,9 +88,8 @@ bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, d
 double MetallicRoughnessMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Params p = params(sp);
-    const double ps = specular_probability(p);
-    double pdf = (1 - ps) * wi.z * kInvPi;
-    if (ps > 0) pdf += ps * GgxShape(p.alpha, p.alpha).pdf(wo, wi);
+    double pdf = (1 - p.specular_probability) * wi.z * kInvPi;
+    if (p.specular_probability > 0) pdf += p.specular_probability * GgxShape(p.alpha, p.alpha).pdf(wo, wi);
     return pdf;
 }
 
@@ -100,8 +101,11 @@ TableMaterial::TableMaterial(std::shared_ptr<const BrdfTable> paper, std::shared
 double TableMaterial::coverage(const ShadingPoint& sp) const {
     if (!m_inked) return 0;
     if (!m_coverage) return 1;
-    const auto t = m_coverage->lookup(sp.u, sp.v);
-    return std::clamp(1.0 - (0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]), 0.0, 1.0);
+    if (sp.coverage < 0) {
+        const auto t = m_coverage->lookup(sp.u, sp.v);
+        sp.coverage = std::clamp(1.0 - (0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]), 0.0, 1.0);
+    }
+    return sp.coverage;
 }
 
 Channels TableMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {

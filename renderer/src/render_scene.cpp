@@ -43,7 +43,7 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     std::string wavelengths_from;
     std::vector<TableBinding> bindings = options.bindings;
     for (const MaterialDesc& d : m_desc.materials) {
-        if (d.default_binding.empty()) continue;
+        if (d.default_binding.empty() || !options.default_bindings) continue;
         bool overridden = false;
         for (const TableBinding& b : bindings) overridden = overridden || b.material == d.name;
         if (overridden) continue;

@@ -127,6 +127,10 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     result.seconds = elapsed();
     result.image = film.image(result.spp);
     result.standard_error = film.standard_error(result.spp);
+    double sq = 0;
+    for (size_t i = 0; i < result.standard_error.rgba.size(); ++i)
+        if (i % 4 != 3) sq += static_cast<double>(result.standard_error.rgba[i]) * static_cast<double>(result.standard_error.rgba[i]);
+    result.pixel_stderr_rms = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, result.standard_error.rgba.size() / 4 * 3)));
     result.rays = rays.load();
     result.invalid_samples = invalid.load();
     const double pixels = static_cast<double>(opt.width) * opt.height;

@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
         j["degenerate_triangles"] = scene.desc().degenerate_triangles;
         j["mean_rgb"] = {r.mean[0], r.mean[1], r.mean[2]};
         j["mean_rgb_stderr"] = {r.mean_stderr[0], r.mean_stderr[1], r.mean_stderr[2]};
+        j["pixel_stderr_rms"] = r.pixel_stderr_rms;
         if (ro.reference) j["rmse_vs_reference"] = r.rmse_vs_reference;
         nlohmann::json progress = nlohmann::json::array();
         for (const ProgressPoint& p : r.progress) {

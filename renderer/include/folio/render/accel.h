@@ -32,6 +32,8 @@ public:
     /// The offset that lifts a ray's origin off the surface at p: relative to the scene's scale,
     /// above Embree's single-precision error.
     double offset(const Vec3& p) const;
+    /// The Embree scene itself (for measuring bare traversal against the renderer).
+    RTCScene rtc_scene() const { return m_rtc; }
 
 private:
     const SceneDesc& m_scene;

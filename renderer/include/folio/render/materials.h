@@ -12,7 +12,8 @@
 namespace folio::render {
 
 struct ShadingPoint {
-    double u = 0, v = 0;  ///< texture coordinates
+    double u = 0, v = 0;            ///< texture coordinates
+    mutable double coverage = -1;   ///< a table material's ink coverage here, once looked up
 };
 
 class Material {
@@ -38,10 +39,17 @@ public:
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
 
 private:
-    struct Params { Rgb base; double metallic, alpha; };
+    struct Params {
+        Channels diffuse;   ///< (1 - metallic)(1 - F0_dielectric) base: the diffuse albedo
+        Channels f0;        ///< Fresnel at normal incidence
+        double alpha;
+        double specular_probability;
+    };
     Params params(const ShadingPoint& sp) const;
-    double specular_probability(const Params& p) const;
+    Params params_of(const Rgb& base, double metallic, double roughness) const;
     MaterialDesc m_desc;
+    bool m_textured = false;
+    Params m_constant;  ///< the parameters when no texture varies them
     const Texture* m_base_texture = nullptr;
     const Texture* m_mr_texture = nullptr;
     const ColorSystem& m_colour;

@@ -43,6 +43,7 @@ struct RenderResult {
     uint64_t invalid_samples = 0;      ///< non-finite or negative samples, dropped (should be 0)
     Rgb mean{0, 0, 0};                 ///< image mean
     Rgb mean_stderr{0, 0, 0};          ///< its Monte Carlo standard error (-1: one sample, unknown)
+    double pixel_stderr_rms = 0;       ///< root mean square over pixels and channels of the pixels' standard errors
     double rmse_vs_reference = -1;
     std::vector<ProgressPoint> progress;
 };
