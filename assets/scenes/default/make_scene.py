@@ -7,7 +7,7 @@ behind the page sends its reflection towards the camera, a dim sky fills in. The
 "paper" binds the simulated tables by default (extras.folio_bind); `folio-render --bind` replaces
 them. Run: /usr/bin/python3 assets/scenes/default/make_scene.py assets/scenes/default
 """
-import base64, json, math, os, struct, sys
+import base64, json, math, os, struct, sys, textwrap
 
 import matplotlib
 matplotlib.use("Agg")
@@ -25,16 +25,17 @@ def coverage_png(path):
     ax.text(0.08, 0.93, "Folio", fontsize=84, weight="bold", va="top", family="serif")
     ax.text(0.08, 0.855, "How paper looks, from its fibres up", fontsize=26, va="top", family="serif", style="italic")
     ax.plot([0.08, 0.92], [0.82, 0.82], color="black", lw=3)
-    words = ("light enters the sheet, meets cell walls, coating pigment and ink, and leaves in directions "
-             "that depend on the grain; a virtual goniospectrophotometer traces it and writes a table ").split()
+    text = ("Light enters the sheet, meets cell walls, coating pigment and ink, and leaves in directions "
+            "that depend on the grain. A virtual goniospectrophotometer traces it through explicit models "
+            "of the fibres and writes a table that a renderer samples. ") * 12
+    lines = textwrap.wrap(text, 34)
+    k = 0
     for col, x0 in enumerate((0.08, 0.52)):
-        y, line = 0.79, ""
-        k = col * 7
-        while y > 0.08:
-            line = " ".join(words[(k + i) % len(words)] for i in range(5))
-            k += 5
-            if not (col == 1 and 0.40 < y < 0.79):
-                ax.text(x0, y, line, fontsize=12, va="top", family="serif")
+        y = 0.79
+        while y > 0.08 and k < len(lines):
+            if not (col == 1 and y > 0.40):
+                ax.text(x0, y, lines[k], fontsize=12, va="top", family="serif")
+                k += 1
             y -= 0.021
     # The picture: the in-plane reflection of an oriented web, drawn as solid ink.
     pic = fig.add_axes([0.52, 0.43, 0.40, 0.35])
