@@ -3,7 +3,8 @@
 #  1. the Figure 3 sheet (10 Scallan-Borch layers) beside its closed-form theory;
 #  2. the default coated sheet, printed (assets/models/default.model.json) and unprinted
 #     (default-paper.model.json): spectral tables with standard errors and run times;
-#  3. the printed page mock-up (assets/scenes/default/) rendered with those tables.
+#  3. the lobes fitted to both tables (folio-fit), with their errors;
+#  4. the printed page mock-up (assets/scenes/default/) rendered with the tables and with the fits.
 set -euo pipefail
 root=$1
 bin=$root/build/release/bin
@@ -45,22 +46,50 @@ for path, what in zip(sys.argv[1:], ("unprinted", "printed")):
               "   +- %.3f" % max(i["reflectance_stderr"]))
 PY
 
-echo
-echo "== 3. The printed page mock-up"
-"$bin/folio-render" "$root/assets/scenes/default/page.gltf" \
-  --bind "paper=$out/default-paper.gbrdf,$out/default.gbrdf,$root/assets/scenes/default/coverage.png" \
-  -o "$out/page.exr" --spp 32 --size 960x640 --report "$out/page.render.json" --quiet
-$py - "$out/page.render.json" <<'PY'
+if [[ -x $bin/folio-fit ]]; then
+  echo
+  echo "== 3. Analytic lobes fitted to the tables"
+  for name in default-paper default; do
+    "$bin/folio-fit" "$out/$name.gbrdf" -o "$out/$name.fit.json" --compare "$out/$name.compare.csv" --quiet
+  done
+  $py - "$out/default-paper.fit.json" "$out/default.fit.json" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1]))
-m, e = r["mean_rgb"], r["mean_rgb_stderr"]
-print("  %dx%d, %d spp in %.1f s (%.3g samples/s, %.3g rays/s); %s" % (r["size"][0], r["size"][1], r["spp"], r["seconds"],
-      r["samples_per_second"], r["rays_per_second"], r["colour"]))
-print("  image mean RGB %.4f %.4f %.4f, standard error %.1e" % (m[0], m[1], m[2], max(e)))
+for path, what in zip(sys.argv[1:], ("unprinted", "printed")):
+    f = json.load(open(path))
+    e, p = f["error"], f["params"]
+    print("  %s: %s in %.1f s; l2_cos %.3f, log_rmse %.4f (%.4f below 80 deg); alpha %.3f, retro alpha %.3f"
+          % (what, f["model"], f["seconds"], e["l2_cos"], e["log_rmse"], e["log_rmse_below_80"], p["alpha_x"], p.get("alpha_r", 0)))
+PY
+fi
+
+echo
+echo "== 4. The printed page mock-up"
+coverage=$root/assets/scenes/default/coverage.png
+"$bin/folio-render" "$root/assets/scenes/default/page.gltf" \
+  --bind "paper=$out/default-paper.gbrdf,$out/default.gbrdf,$coverage" \
+  -o "$out/page.exr" --spp 32 --size 960x640 --report "$out/page.render.json" --quiet
+reports=("$out/page.render.json")
+if [[ -f $out/default.fit.json ]]; then
+  "$bin/folio-render" "$root/assets/scenes/default/page.gltf" \
+    --fit "paper=$out/default-paper.fit.json,$out/default.fit.json,$coverage" --reference "$out/page.exr" \
+    -o "$out/page-fit.exr" --spp 32 --size 960x640 --report "$out/page-fit.render.json" --quiet
+  reports+=("$out/page-fit.render.json")
+fi
+$py - "${reports[@]}" <<'PY'
+import json, sys
+for path, what in zip(sys.argv[1:], ("tables", "fitted lobes")):
+    r = json.load(open(path))
+    m, e = r["mean_rgb"], r["mean_rgb_stderr"]
+    print("  with %s: %dx%d, %d spp in %.1f s (%.3g samples/s); %s" % (what, r["size"][0], r["size"][1], r["spp"],
+          r["seconds"], r["samples_per_second"], r["colour"]))
+    print("    image mean RGB %.4f %.4f %.4f, standard error %.1e, pixel noise %.3f" % (m[0], m[1], m[2], max(e), r["pixel_stderr_rms"]))
+    if "rmse_vs_reference" in r:
+        print("    RMSE against the table render %.4f (same seed: common random numbers, so mostly the fit's error)" % r["rmse_vs_reference"])
 PY
 
 echo
 echo "outputs in $out:"
 echo "  scallan-borch-10.gbrdf, default-paper.gbrdf, default.gbrdf   tables (folio-table info FILE)"
 echo "  *.report.json                                                  simulation reports"
-echo "  page.exr, page.png, page.render.json                           the rendered page and its report"
+echo "  *.fit.json, *.compare.csv/.png                                 fitted lobes, in-plane curves of table and fit"
+echo "  page.exr, page.png, page-fit.exr, page-fit.png, *.render.json  the rendered page (tables, fits) and reports"

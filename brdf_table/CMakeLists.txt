@@ -8,7 +8,8 @@ add_library(folio_table STATIC
   src/brdf_table.cpp
   src/table_builder.cpp
   src/table_merge.cpp
-  src/lobes/ggx.cpp)
+  src/lobes/ggx.cpp
+  src/lobes/fit_model.cpp)
 target_include_directories(folio_table PUBLIC include)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_sanitize)
 
@@ -20,3 +21,4 @@ target_link_libraries(folio_tool INTERFACE CLI11::CLI11)
 add_executable(folio-table tools/folio_table_main.cpp)
 target_compile_definitions(folio-table PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
 target_link_libraries(folio-table PRIVATE folio_table folio_tool nlohmann_json::nlohmann_json folio_warnings)
+add_subdirectory(fit)

@@ -16,7 +16,7 @@ add_library(folio_render STATIC
   src/integrator.cpp
   src/renderer.cpp)
 target_include_directories(folio_render PUBLIC include PRIVATE ${FOLIO_OSD_INCLUDE_DIR} ${FOLIO_STB_INCLUDE_DIR}/..)
-target_link_libraries(folio_render PUBLIC folio_table embree Threads::Threads folio_sanitize
+target_link_libraries(folio_render PUBLIC folio_table folio_fit_io embree Threads::Threads folio_sanitize
                       PRIVATE TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${FOLIO_OSD_CPU_LIBRARY} folio_warnings)
 
 # stb's implementation is third-party code: compiled without Folio's warnings.

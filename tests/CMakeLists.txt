@@ -8,6 +8,7 @@ add_executable(folio_unit_tests
   brdf_table/gbrdf_format_test.cpp
   brdf_table/brdf_table_test.cpp
   brdf_table/gbrdf_regression_test.cpp
+  brdf_table/lobes_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -32,6 +33,16 @@ target_link_libraries(folio_validation_tests PRIVATE folio_sim GTest::gtest_main
 target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(folio_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+
+if(FOLIO_WITH_FIT)
+  add_executable(folio_fit_tests fit/fit_test.cpp)
+  target_link_libraries(folio_fit_tests PRIVATE folio_fit Ceres::ceres GTest::gtest_main folio_warnings)
+  target_include_directories(folio_fit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(folio_fit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(folio_fit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  add_test(NAME cli.folio_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit/cli_fit_test.sh $<TARGET_FILE:folio-fit> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.folio_fit PROPERTIES LABELS unit)
+endif()
 
 if(FOLIO_WITH_RENDERER)
   add_executable(folio_render_unit_tests renderer/color_image_test.cpp renderer/gltf_test.cpp)

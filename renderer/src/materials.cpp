@@ -93,12 +93,12 @@ double MetallicRoughnessMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, co
     return pdf;
 }
 
-TableMaterial::TableMaterial(std::shared_ptr<const BrdfTable> paper, std::shared_ptr<const BrdfTable> inked,
+SheetMaterial::SheetMaterial(std::shared_ptr<const BxDF> paper, std::shared_ptr<const BxDF> inked,
                              std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling)
     : m_paper(std::move(paper)), m_inked(std::move(inked)), m_coverage(std::move(coverage)), m_colour(colour),
       m_cosine(cosine_sampling) {}
 
-double TableMaterial::coverage(const ShadingPoint& sp) const {
+double SheetMaterial::coverage(const ShadingPoint& sp) const {
     if (!m_inked) return 0;
     if (!m_coverage) return 1;
     if (sp.coverage < 0) {
@@ -108,7 +108,7 @@ double TableMaterial::coverage(const ShadingPoint& sp) const {
     return sp.coverage;
 }
 
-Channels TableMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+Channels SheetMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
     const int n = m_colour.channels();
     if (!(wi.z > 0) || !(wo.z > 0)) return Channels(n);
     double values[kMaxBxdfWavelengths];
@@ -125,7 +125,7 @@ Channels TableMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo
     return out;
 }
 
-bool TableMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
+bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
                            double& pdf_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
@@ -144,7 +144,7 @@ bool TableMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, do
     return pdf_out > 0;
 }
 
-double TableMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+double SheetMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     if (m_cosine) return wi.z * kInvPi;
     const double c = coverage(sp);

@@ -4,40 +4,54 @@
 #include <sstream>
 
 #include "folio/error.h"
+#include "folio/fit/fit_json.h"
 #include "folio/render/image.h"
 
 namespace folio::render {
 
-TableBinding parse_binding(const std::string& arg) {
+TableBinding parse_binding(const std::string& arg, bool fit) {
+    const std::string flag = fit ? "--fit " : "--bind ";
+    const std::string shape = fit ? "FIT.json[,INKED.fit.json,COVERAGE.png]" : "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]";
     const size_t eq = arg.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
-        throw Error("--bind " + arg + ": expected MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]");
+    if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) throw Error(flag + arg + ": expected MATERIAL=" + shape);
     TableBinding b;
+    b.fit = fit;
     b.material = arg.substr(0, eq);
     std::vector<std::string> parts;
     std::stringstream rest(arg.substr(eq + 1));
     for (std::string part; std::getline(rest, part, ',');) parts.push_back(part);
     if (parts.empty() || parts.size() > 3 || parts[0].empty())
-        throw Error("--bind " + arg + ": expected one to three files after '=' (TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png])");
+        throw Error(flag + arg + ": expected one to three files after '=' (" + shape + ")");
     b.paper = parts[0];
     if (parts.size() > 1) b.inked = parts[1];
     if (parts.size() > 2) b.coverage = parts[2];
-    if (parts.size() == 3 && b.inked.empty()) throw Error("--bind " + arg + ": a coverage image needs an inked table");
+    if (parts.size() == 3 && b.inked.empty()) throw Error(flag + arg + ": a coverage image needs an inked table");
     return b;
 }
 
 RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_desc(std::move(desc)) {
-    // Tables: only the bound ones are read.
-    std::map<std::string, std::shared_ptr<const BrdfTable>> tables;
-    const auto table = [&](const std::string& path) {
-        auto it = tables.find(path);
-        if (it != tables.end()) return it->second;
-        auto t = std::make_shared<const BrdfTable>(BrdfTable::load(path));
-        tables[path] = t;
+    // Tables and fits: only the bound ones are read.
+    std::map<std::string, std::shared_ptr<const BxDF>> loaded;
+    std::map<const BxDF*, std::vector<double>> wavelengths_of;
+    const auto load = [&](const std::string& path, bool fit) -> std::shared_ptr<const BxDF> {
+        auto it = loaded.find(path);
+        if (it != loaded.end()) return it->second;
+        std::shared_ptr<const BxDF> t;
+        if (fit) {
+            LobeParams p = fit::read_fit(path);
+            auto m = std::make_shared<const FitModel>(std::move(p));
+            wavelengths_of[m.get()] = m->params().wavelengths_nm;
+            t = m;
+        } else {
+            auto b = std::make_shared<const BrdfTable>(BrdfTable::load(path));
+            wavelengths_of[b.get()] = b->data().wavelengths_nm;
+            t = b;
+        }
+        loaded[path] = t;
         m_loaded_tables.push_back(path);
         return t;
     };
-    struct Bound { std::shared_ptr<const BrdfTable> paper, inked; std::shared_ptr<const Texture> coverage; };
+    struct Bound { std::shared_ptr<const BxDF> paper, inked; std::shared_ptr<const Texture> coverage; bool fit; };
     std::map<int, Bound> bound;
     std::vector<double> wavelengths;
     std::string wavelengths_from;
@@ -63,20 +77,22 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                         (names.empty() ? std::string("none") : names) + ")");
         }
         Bound x;
-        x.paper = table(b.paper);
-        if (!b.inked.empty()) x.inked = table(b.inked);
+        x.fit = b.fit;
+        x.paper = load(b.paper, b.fit);
+        if (!b.inked.empty()) x.inked = load(b.inked, b.fit);
         if (!b.coverage.empty()) {
             Texels t = read_8bit_image(b.coverage);
             x.coverage = std::make_shared<const Texture>(t.width, t.height, std::move(t.rgba), false);
         }
         for (const auto& [t, path] : {std::pair{x.paper, b.paper}, std::pair{x.inked, b.inked}}) {
             if (!t) continue;
-            const std::vector<double>& wl = t->data().wavelengths_nm;
+            const std::vector<double>& wl = wavelengths_of[t.get()];
             if (wavelengths_from.empty()) { wavelengths = wl; wavelengths_from = path; }
             else if (wl != wavelengths)
                 throw Error(path + ": its wavelengths differ from those of " + wavelengths_from +
-                            " (every bound table must share one wavelength list)");
+                            " (every bound table and fit must share one wavelength list)");
         }
+        if (bound.count(m)) throw Error(m_desc.source + ": material \"" + b.material + "\" is bound twice (--bind and --fit name one material once)");
         bound[m] = x;
     }
 
@@ -92,10 +108,11 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
 
     for (size_t m = 0; m < m_desc.materials.size(); ++m) {
         auto it = bound.find(static_cast<int>(m));
-        if (it != bound.end())
-            m_materials.push_back(std::make_unique<TableMaterial>(it->second.paper, it->second.inked, it->second.coverage,
+        if (it != bound.end()) {
+            m_materials.push_back(std::make_unique<SheetMaterial>(it->second.paper, it->second.inked, it->second.coverage,
                                                                   m_colour, options.cosine_table_sampling));
-        else
+            ++(it->second.fit ? m_fit_materials : m_table_materials);
+        } else
             m_materials.push_back(std::make_unique<MetallicRoughnessMaterial>(m_desc.materials[m], m_desc, m_colour));
     }
     MaterialDesc grey;

@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("folio-render ") + FOLIO_VERSION);
     std::string scene_path = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
     std::string out = "render.exr", size = "960x640", reference_path, report_path, strategy = "mis", sampling = "table", env;
-    std::vector<std::string> binds;
+    std::vector<std::string> binds, fits;
     int spp = 64, threads = 0, max_depth = 12;
     double time_limit = 0, exposure = 0, env_strength = 1;
     int64_t seed = 1;
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     app.add_option("--time-limit", time_limit, "stop after the pass that crosses S seconds")->check(CLI::NonNegativeNumber);
     app.add_option("--size", size, "image size WxH")->capture_default_str();
     app.add_option("--bind", binds, "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png] (dark coverage = ink)");
+    app.add_option("--fit", fits, "MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]: fitted lobes (folio-fit) instead of tables");
     app.add_option("--reference", reference_path, "OpenEXR reference: RMSE against it over time");
     app.add_option("--report", report_path, "JSON report");
     app.add_option("--seed", seed, "random seed")->check(CLI::NonNegativeNumber);
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         RenderSceneOptions so;
         for (const std::string& b : binds) so.bindings.push_back(parse_binding(b));
+        for (const std::string& b : fits) so.bindings.push_back(parse_binding(b, true));
         so.cosine_table_sampling = sampling == "cosine";
         so.environment_exr = env;
         so.environment_strength = env_strength;
@@ -119,6 +121,8 @@ int main(int argc, char** argv) {
         j["colour"] = scene.colour_note();
         j["wavelengths_nm"] = scene.colour().wavelengths_nm();
         j["tables_loaded"] = scene.loaded_tables();
+        j["table_materials"] = scene.table_materials();
+        j["fit_materials"] = scene.fit_materials();
         j["subdivided_meshes"] = scene.desc().subdivided_meshes;
         j["degenerate_triangles"] = scene.desc().degenerate_triangles;
         j["mean_rgb"] = {r.mean[0], r.mean[1], r.mean[2]};

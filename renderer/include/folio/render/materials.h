@@ -55,13 +55,14 @@ private:
     const ColorSystem& m_colour;
 };
 
-/// A printed paper from simulated tables: f = (1 - c) f_paper + c f_inked, c the ink coverage
-/// at the hit (1 - luminance of the coverage image: dark is ink; c = 0 without inked table).
-/// Sampling draws from the tables' own importance sampling (by reciprocity, with the viewer as
-/// the table's incidence) -- or, for comparison, from the cosine -- mixed with weights 1 - c, c.
-class TableMaterial final : public Material {
+/// A printed paper from simulated tables (or the lobes fitted to them, both BxDFs):
+/// f = (1 - c) f_paper + c f_inked, c the ink coverage at the hit (1 - luminance of the
+/// coverage image: dark is ink; c = 0 without an inked BxDF). Sampling draws from the BxDFs'
+/// own importance sampling (by reciprocity, with the viewer as the incidence) -- or, for
+/// comparison, from the cosine -- mixed with weights 1 - c, c.
+class SheetMaterial final : public Material {
 public:
-    TableMaterial(std::shared_ptr<const BrdfTable> paper, std::shared_ptr<const BrdfTable> inked,
+    SheetMaterial(std::shared_ptr<const BxDF> paper, std::shared_ptr<const BxDF> inked,
                   std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling);
     Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
     bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf) const override;
@@ -70,7 +71,7 @@ public:
     double coverage(const ShadingPoint& sp) const;
 
 private:
-    std::shared_ptr<const BrdfTable> m_paper, m_inked;
+    std::shared_ptr<const BxDF> m_paper, m_inked;
     std::shared_ptr<const Texture> m_coverage;
     const ColorSystem& m_colour;
     bool m_cosine;

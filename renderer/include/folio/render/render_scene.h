@@ -15,12 +15,14 @@
 
 namespace folio::render {
 
-/// `--bind MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]`.
+/// `--bind MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]`, or with `fit` the same shape for
+/// `--fit MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]` (the fitted lobes instead of tables).
 struct TableBinding {
     std::string material, paper, inked, coverage;
+    bool fit = false;
 };
-/// Parses the argument of --bind; throws folio::Error naming what is malformed.
-TableBinding parse_binding(const std::string& argument);
+/// Parses the argument of --bind (or --fit); throws folio::Error naming what is malformed.
+TableBinding parse_binding(const std::string& argument, bool fit = false);
 
 struct RenderSceneOptions {
     std::vector<TableBinding> bindings;
@@ -41,6 +43,9 @@ public:
     const Accel& accel() const { return *m_accel; }
     const LightSet& lights() const { return *m_lights; }
     const Material& material_of_mesh(int mesh) const;
+    /// Materials rendered with tables and with fitted lobes.
+    int table_materials() const { return m_table_materials; }
+    int fit_materials() const { return m_fit_materials; }
     /// Why the render is spectral or RGB, in a sentence.
     const std::string& colour_note() const { return m_colour_note; }
     const std::vector<std::string>& loaded_tables() const { return m_loaded_tables; }
@@ -50,6 +55,7 @@ private:
     ColorSystem m_colour;
     std::string m_colour_note;
     std::vector<std::string> m_loaded_tables;
+    int m_table_materials = 0, m_fit_materials = 0;
     std::vector<std::unique_ptr<Material>> m_materials;  // per glTF material, then the default
     std::unique_ptr<Accel> m_accel;
     std::unique_ptr<Environment> m_environment;
