@@ -1,6 +1,7 @@
 # folio_table: the .gbrdf contract between simulator and renderers. Standard library only.
 add_library(folio_table STATIC
   src/crc32.cpp
+  src/cie.cpp
   src/frame.cpp
   src/geodesic_dome.cpp
   src/spherical_polygon.cpp

@@ -9,6 +9,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "folio/fit/fit_json.h"
+#include "folio/lobes/fit_model.h"
 #include "folio/lobes/ggx.h"
 #include "folio/render/camera.h"
 #include "folio/render/gltf_loader.h"
@@ -22,9 +24,14 @@ using namespace folio::render;
 const std::string kScene = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
 constexpr int kWidth = 160, kHeight = 107;
 
-std::unique_ptr<RenderScene> page(bool tables) {
+const std::string kDefault = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/";
+
+std::unique_ptr<RenderScene> page(bool tables, bool fits = false) {
     SceneDesc d = load_gltf(kScene);
     RenderSceneOptions o;
+    if (fits)
+        o.bindings.push_back(parse_binding("paper=" + kDefault + "paper.fit.json," + kDefault + "inked.fit.json," + kDefault +
+                                           "coverage.png", true));
     if (!tables) {
         o.default_bindings = false;
         const int m = d.find_material("paper");
@@ -34,7 +41,7 @@ std::unique_ptr<RenderScene> page(bool tables) {
     return std::make_unique<RenderScene>(std::move(d), o);
 }
 
-double g_bare_rays_per_second = 0, g_lambert_samples_per_second = 0;
+double g_bare_rays_per_second = 0, g_lambert_samples_per_second = 0, g_table_samples_per_second = 0;
 
 void BM_PageBareEmbree(benchmark::State& state) {
     const std::unique_ptr<RenderScene> scene = page(false);
@@ -116,14 +123,74 @@ void BM_PageTables(benchmark::State& state) {
     }
     state.counters["samples_per_s"] = samples / seconds;
     state.counters["rays_per_s"] = rays / seconds;
+    g_table_samples_per_second = samples / seconds;
     if (g_lambert_samples_per_second > 0)
         state.counters["table_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
     if (g_bare_rays_per_second > 0) state.counters["rays_over_bare_embree"] = rays / seconds / g_bare_rays_per_second;
 }
 
+void BM_PageFits(benchmark::State& state) {
+    const std::unique_ptr<RenderScene> scene = page(true, true);
+    double seconds = 0, samples = 0;
+    for (auto _ : state) {
+        const RenderResult r = one_pass(*scene);
+        seconds += r.seconds;
+        samples += kWidth * kHeight;
+    }
+    state.counters["samples_per_s"] = samples / seconds;
+    if (g_lambert_samples_per_second > 0)
+        state.counters["fit_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
+    if (g_table_samples_per_second > 0) state.counters["table_time_over_fit"] = (samples / seconds) / g_table_samples_per_second;
+}
+
+// One evaluation of the default paper's table against its fitted lobes (8 wavelengths).
+const BrdfTable& paper_table() {
+    static const BrdfTable t = BrdfTable::load(kDefault + "paper.gbrdf");
+    return t;
+}
+const FitModel& paper_fit() {
+    static const FitModel m(fit::read_fit(kDefault + "paper.fit.json"));
+    return m;
+}
+template <class F>
+void evaluate(benchmark::State& state, const BxDF& b) {
+    Rng rng(1, 2);
+    std::vector<Vec3> wi, wo;
+    for (int i = 0; i < 1024; ++i) {
+        wi.push_back(cosine_hemisphere(rng.uniform(), rng.uniform()));
+        wo.push_back(cosine_hemisphere(rng.uniform(), rng.uniform()));
+    }
+    double out[kMaxBxdfWavelengths];
+    size_t i = 0;
+    for (auto _ : state) {
+        F{}(b, wi[i & 1023], wo[i & 1023], out, rng);
+        benchmark::DoNotOptimize(out[0]);
+        ++i;
+    }
+}
+struct EvalF {
+    void operator()(const BxDF& b, const Vec3& wi, const Vec3& wo, double* out, Rng&) const { b.f(wi, wo, out); }
+};
+struct EvalSample {
+    void operator()(const BxDF& b, const Vec3& wi, const Vec3&, double* out, Rng& rng) const {
+        BxdfSample s;
+        b.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s);
+        out[0] = s.pdf;
+    }
+};
+void BM_TableF(benchmark::State& s) { evaluate<EvalF>(s, paper_table()); }
+void BM_FitF(benchmark::State& s) { evaluate<EvalF>(s, paper_fit()); }
+void BM_TableSample(benchmark::State& s) { evaluate<EvalSample>(s, paper_table()); }
+void BM_FitSample(benchmark::State& s) { evaluate<EvalSample>(s, paper_fit()); }
+
 BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTables)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PageFits)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TableF);
+BENCHMARK(BM_FitF);
+BENCHMARK(BM_TableSample);
+BENCHMARK(BM_FitSample);
 
 }  // namespace
 

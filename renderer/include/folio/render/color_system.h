@@ -5,16 +5,7 @@
 // averaged over its wavelengths -- a one-wavelength table renders without any conversion.
 //
 // Spectral mode (bound tables share >= 3 wavelengths spanning the visible): one channel per
-// table wavelength. A spectrum becomes XYZ by quadrature with the CIE 1931 2-degree observer,
-// using the multi-lobe Gaussian fit of Wyman, Sloan & Shirley 2013 ("Simple Analytic
-// Approximations to the CIE XYZ Color Matching Functions", JCGT 2(2)):
-//   xbar = 1.056 g(599.8, 37.9, 31.0) + 0.362 g(442.0, 16.0, 26.7) - 0.065 g(501.1, 20.4, 26.2)
-//   ybar = 0.821 g(568.8, 46.9, 40.5) + 0.286 g(530.9, 16.3, 31.1)
-//   zbar = 1.217 g(437.0, 11.8, 36.0) + 0.681 g(459.0, 26.0, 13.8)
-//   g(mu, s1, s2)(l) = exp(-(l - mu)^2 / (2 s^2)),  s = s1 for l < mu, else s2;
-//   X = sum_i w_i xbar(l_i) S_i / sum_i w_i ybar(l_i)   (trapezoid weights w_i, flat 1 -> Y = 1)
-// then linear sRGB by the IEC 61966-2-1 matrix and a per-channel white balance that maps the
-// flat spectrum to (1, 1, 1) (the equal-energy white is the render's white).
+// table wavelength, converted to linear sRGB with the CIE 1931 observer (folio/cie.h).
 //
 // RGB inputs (glTF colours, textures, lights) become spectra in a three-function basis that is
 // a partition of unity (blue = 1 - s(l; 490), red = s(l; 600), green = 1 - blue - red, s a
