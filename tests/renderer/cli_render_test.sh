@@ -19,6 +19,9 @@ for key in spp seconds samples_per_second progress; do
 done
 expect 0 "" -- "$data/quad.gltf" -o "$out/r.exr" --size 16x12 --spp 3 --quiet --reference "$out/q.exr" --report "$out/r.json"
 grep -q '"rmse_vs_reference"' "$out/r.json" || { echo "FAIL: no rmse_vs_reference"; fails=$((fails+1)); }
+# --time-limit stops after the pass that crosses it, with every pixel at the same sample count.
+expect 0 "" -- "$data/quad.gltf" -o "$out/t.exr" --size 32x24 --spp 1000000 --time-limit 0.3 --quiet --report "$out/t.json"
+grep -q '"stopped_by_time_limit": true' "$out/t.json" || { echo "FAIL: --time-limit did not stop the render"; fails=$((fails+1)); }
 expect 1 "folio-render: error: .*nothing.gltf: no such file" -- "$out/nothing.gltf" -o "$out/x.exr"
 expect 1 "missing-buffer.gltf" -- "$data/missing-buffer.gltf" -o "$out/x.exr"
 expect 1 "no material of that name (the scene has \"paper\")" -- "$data/quad.gltf" --bind ink=x.gbrdf -o "$out/x.exr"

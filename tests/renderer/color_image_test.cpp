@@ -5,7 +5,9 @@
 
 #include "folio/error.h"
 #include "folio/render/color_system.h"
+#include "folio/conventions.h"
 #include "folio/render/distribution.h"
+#include "folio/render/environment.h"
 #include "folio/render/image.h"
 #include "folio/rng.h"
 #include "render_support.h"
@@ -113,6 +115,51 @@ TEST(Distribution, SamplesHaveTheDensityTheyReport) {
         const double p = w[i] / total, sigma = std::sqrt(n * p * (1 - p));
         EXPECT_NEAR(counts[static_cast<size_t>(i)], n * p, 4 * sigma + 1) << i;
     }
+}
+
+}  // namespace
+}  // namespace folio::render
+
+namespace folio::render {
+namespace {
+
+// A latitude-longitude map with a bright sun patch: the sampled density is the density pdf()
+// reports, integrates to 1 over the sphere, and puts most samples on the sun.
+TEST(Environment, ImportanceSamplingIsConsistent) {
+    Image img(64, 32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const bool sun = x >= 40 && x < 44 && y >= 8 && y < 11;
+            for (int c = 0; c < 3; ++c) img.pixel(x, y)[c] = sun ? 500.0f : 0.2f + 0.01f * static_cast<float>(y);
+            img.pixel(x, y)[3] = 1;
+        }
+    const std::string path = test::temp_path("sky.exr");
+    write_exr(path, img);
+    EnvironmentDesc d;
+    d.exr_path = path;
+    const ColorSystem cs = ColorSystem::rgb();
+    const std::unique_ptr<Environment> env = Environment::create(d, cs);
+    ASSERT_TRUE(env);
+    Rng rng(4, 5);
+    int on_sun = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+        Vec3 dir;
+        Channels L;
+        double pdf = 0;
+        ASSERT_TRUE(env->sample(rng.uniform(), rng.uniform(), dir, L, pdf));
+        EXPECT_NEAR(pdf, env->pdf(dir), 1e-6 * pdf);
+        if (L[0] > 100) ++on_sun;
+    }
+    // integral of pdf over the sphere by uniform sampling: E[4 pi pdf] = 1
+    double s = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const double z = 1 - 2 * rng.uniform(), r = std::sqrt(std::max(0.0, 1 - z * z)), ph = 2 * kPi * rng.uniform();
+        s += 4 * kPi * env->pdf({r * std::cos(ph), z, r * std::sin(ph)});
+    }
+    EXPECT_NEAR(s / 200000, 1.0, 0.03);
+    EXPECT_GT(on_sun, n * 0.9);
+    EXPECT_FALSE(Environment::create(EnvironmentDesc{}, cs));  // no environment, nothing built
 }
 
 }  // namespace
