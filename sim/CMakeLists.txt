@@ -10,6 +10,8 @@ add_library(folio_sim STATIC
   src/theory/kubelka_munk.cpp
   src/theory/lambertian_backing.cpp
   src/theory/clear_slab.cpp
+  src/theory/thin_film.cpp
+  src/optics/film_stack.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp
   src/geometry/sample_scene.cpp
@@ -23,6 +25,7 @@ add_library(folio_sim STATIC
   src/geometry/fibres.cpp
   src/geometry/fiber_web.cpp
   src/geometry/ink.cpp
+  src/geometry/film.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp

@@ -18,7 +18,8 @@ add_executable(folio_unit_tests
   sim/transport_unit_test.cpp
   sim/spheres_test.cpp
   sim/fibres_test.cpp
-  sim/ink_test.cpp)
+  sim/ink_test.cpp
+  sim/film_test.cpp)
 target_link_libraries(folio_unit_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
 target_include_directories(folio_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(folio_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,7 @@ std::unique_ptr<Component> parse_spheres(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_fiber_web(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_ink(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_film(JsonReader&, const ComponentContext&);
 
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
@@ -24,6 +25,7 @@ const std::map<std::string, ComponentParser>& parsers() {
         {"coating", parse_coating},
         {"fiber_web", parse_fiber_web},
         {"ink", parse_ink},
+        {"film", parse_film},
     };
     return table;
 }

@@ -69,6 +69,11 @@ class Ink final : public Component {
         const double pw = W / kPatches, ph = H / kPatches;
         double z_top = z_base;
         if (inked_count == total) scene.add_full_plane(z_base, air, ink, m_where);
+        // Full coverage without relief: a flat slab, whose top is a full plane (a film can lie on it).
+        if (inked_count == total && m_rough == 0) {
+            scene.add_full_plane(z_base + m_t, ink, air, m_where);
+            return z_base + m_t;
+        }
         for (int j = 0; j < kPatches; ++j)
             for (int i = 0; i < kPatches; ++i) {
                 if (!inked(i, j)) continue;

@@ -19,6 +19,7 @@ public:
         Vec3 normal;
         double offset;  // plane: dot(normal, x) == offset
         int32_t front, back;
+        int32_t film = -1;
     };
     std::vector<Prim> prims;
 
@@ -32,6 +33,7 @@ public:
         h.normal = p.normal;
         h.front = p.front;
         h.back = p.back;
+        h.film = p.film;
         return h;
     }
 };
@@ -84,6 +86,19 @@ void SceneBuilder::add_full_plane(double z_um, int32_t below, int32_t above, con
     }
 }
 
+void SceneBuilder::add_film(double z_um, int32_t medium, double thickness_nm, bool coherent, const std::string& who) {
+    if (z_um != 0 && !m_full_planes.count(z_um)) {
+        std::ostringstream os;
+        os << m_where << ": " << who << ": a film needs a flat surface below it (layers, a halfspace or nothing), "
+           << "not the top of the component at z = " << z_um << " um";
+        throw Error(os.str());
+    }
+    FilmStackSpec& f = m_films[z_um];
+    f.media.push_back(medium);
+    f.thickness_nm.push_back(thickness_nm);
+    f.coherent.push_back(coherent);
+}
+
 void SceneBuilder::add_quad(const std::array<Vec3, 4>& c, int32_t front, int32_t back) {
     const Vec3 n = cross(c[1] - c[0], c[2] - c[0]);
     if (!(length(n) > 0)) return;  // degenerate
@@ -116,12 +131,20 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
     // Full planes become quads a little larger than the tile, so a ray that wrapped onto the
     // tile's edge still finds them; hits are limited to the tile by the wall distance anyway.
     const double mx = 0.05 * m_tile_x, my = 0.05 * m_tile_y;
+    scene->m_wavelengths_nm = m_wavelengths;
+    std::map<double, int32_t> film_of_plane;
+    for (const auto& [z, f] : m_films) {
+        film_of_plane[z] = static_cast<int32_t>(scene->m_films.size());
+        scene->m_films.push_back(f);
+    }
+    if (film_of_plane.count(0.0)) scene->m_floor_film = film_of_plane[0.0];
     for (const auto& [z, media] : m_full_planes) {
         if (z == 0) continue;  // the floor is analytic
-        if (media.first == media.second) continue;  // index- and material-matched: no interface
+        const bool film = film_of_plane.count(z) > 0;
+        if (media.first == media.second && !film) continue;  // index- and material-matched: no interface
         const std::array<Vec3, 4> up = {Vec3{-mx, -my, z}, Vec3{m_tile_x + mx, -my, z},
                                         Vec3{m_tile_x + mx, m_tile_y + my, z}, Vec3{-mx, m_tile_y + my, z}};
-        m_faces.push_back({up, media.second, media.first});
+        m_faces.push_back({up, media.second, media.first, false, film ? film_of_plane[z] : -1});
     }
 
     scene->m_media = m_media;
@@ -140,7 +163,7 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
         for (int k = 0; k < (f.triangle ? 1 : 2); ++k) {
             const auto& t = tris[k];
             indices.insert(indices.end(), {t[0], t[1], t[2]});
-            triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back});
+            triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back, f.film});
         }
         if (std::fabs(n.z) > 1 - 1e-9) scene->m_orientations.horizontal = true;
         else if (std::fabs(n.z) < 1e-9) scene->m_orientations.vertical = true;

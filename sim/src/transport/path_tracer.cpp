@@ -139,7 +139,7 @@ public:
             attenuate(c, medium, t);
             p = p + d * t;
             if (got) {
-                interface(c, p, d, medium, hit.normal, hit.front, hit.back, offset);
+                interface(c, p, d, medium, hit.normal, hit.front, hit.back, hit.film, offset);
             } else if (t == t_floor && t_floor <= t_wall) {
                 if (!floor(c, p, d, medium, offset, out)) return;
             } else if (t == t_wall) {
@@ -182,19 +182,34 @@ private:
     /// Fresnel interaction at an interface with unit normal `normal` (front medium on its side).
     /// Returns true when the ray was transmitted (it is then in the other medium).
     bool interface(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& normal, int32_t front,
-                   int32_t back, double offset) {
+                   int32_t back, int32_t film, double offset) {
         const double dn = dot(d, normal);
         const Vec3 nf = dn < 0 ? normal : -normal;  // faces the incoming ray
         const int32_t m1 = dn < 0 ? front : back;
         const int32_t m2 = dn < 0 ? back : front;
-        return fresnel(c, p, d, medium, nf, m1, m2, offset);
+        return fresnel(c, p, d, medium, nf, m1, m2, offset, film);
+    }
+
+    /// The thin-film stack `film` as met going from m1 to m2 (nf faces the incoming ray):
+    /// stored bottom up, met top down when the ray travels down.
+    optics::FilmResponse film_at(int32_t film, int l, double cos_i, const Medium& a, const Medium& b, const Vec3& nf) const {
+        const FilmStackSpec& spec = m_scene.films()[static_cast<size_t>(film)];
+        const size_t n = spec.media.size();
+        std::vector<optics::FilmLayerIndex> layers(n);
+        const bool downwards = nf.z > 0;  // the ray comes from above
+        for (size_t k = 0; k < n; ++k) {
+            const size_t j = downwards ? n - 1 - k : k;
+            layers[k] = {m_scene.medium(spec.media[j]).eta[static_cast<size_t>(l)], spec.thickness_nm[j], spec.coherent[j]};
+        }
+        return optics::film_response(layers, a.eta[static_cast<size_t>(l)], b.eta[static_cast<size_t>(l)], cos_i,
+                                     m_scene.wavelengths_nm()[static_cast<size_t>(l)], m_setup.film_mode, m_setup.film_tolerance);
     }
 
     bool fresnel(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& nf, int32_t m1, int32_t m2,
-                 double offset) {
+                 double offset, int32_t film = -1) {
         const Medium& a = m_scene.medium(m1);
         const Medium& b = m_scene.medium(m2);
-        if (Medium::index_matched(a, b)) {  // no interface for the light
+        if (film < 0 && Medium::index_matched(a, b)) {  // no interface for the light
             medium = m2;
             p = p - nf * offset;
             return true;
@@ -203,7 +218,7 @@ private:
         const double eta1 = a.eta[c.first].real(), eta2 = b.eta[c.first].real();
         const double cos_t = optics::snell_cos_t(cos_i, eta1, eta2);
 
-        std::array<double, kMaxWavelengths> R{};
+        std::array<double, kMaxWavelengths> R{}, T{};
         double p_reflect;
         std::array<optics::FresnelMueller, kStokes ? kMaxWavelengths : 1> mr{}, mt{};
         Vec3 e_s = c.e_ref;
@@ -213,33 +228,49 @@ private:
             if (l > 1e-12) e_s = sx / l;
             double c2 = 1, s2 = 0;
             optics::rotation_double_angle(c.e_ref, e_s, d, c2, s2);
-            double total = 0, reflected = 0;
+            double transmitted = 0, reflected = 0;
             for (int i = 0; i < c.count; ++i) {
                 const int l_i = c.first + i;
-                optics::FresnelAmplitudes amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
-                // The ray follows the real-index Snell direction; where that is totally
-                // reflected, so is the power, whatever the complex coefficients say.
-                if (cos_t < 0 && b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
-                const optics::FresnelIntensities f = optics::fresnel_intensities(amp);
+                optics::FresnelAmplitudes amp;
+                optics::FresnelIntensities f;
+                if (film >= 0) {
+                    const optics::FilmResponse fr = film_at(film, l_i, cos_i, a, b, nf);
+                    amp = fr.amp;
+                    f = fr.f;
+                } else {
+                    amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
+                    // The ray follows the real-index Snell direction; where that is totally
+                    // reflected, so is the power, whatever the complex coefficients say.
+                    if (cos_t < 0 && b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
+                    f = optics::fresnel_intensities(amp);
+                }
                 mr[i] = optics::reflection_mueller(amp);
                 mt[i] = optics::transmission_mueller(amp, f);
                 c.s[i] = optics::rotate_stokes(c.s[i], c2, s2);
-                total += c.s[i][0];
                 reflected += mr[i].intensity(c.s[i]);
+                transmitted += mt[i].intensity(c.s[i]);
             }
-            p_reflect = total > 0 ? reflected / total : 1.0;
+            p_reflect = reflected + transmitted > 0 ? reflected / (reflected + transmitted) : 1.0;
         } else {
-            double total = 0, reflected = 0;
+            double transmitted = 0, reflected = 0;
             for (int i = 0; i < c.count; ++i) {
                 const int l_i = c.first + i;
-                const optics::FresnelIntensities f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
+                optics::FresnelIntensities f;
+                if (film >= 0) {
+                    f = film_at(film, l_i, cos_i, a, b, nf).f;
+                } else {
+                    f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
+                }
                 R[i] = m_channel == PolarizationMode::ScalarS   ? f.Rs
                        : m_channel == PolarizationMode::ScalarP ? f.Rp
                                                                 : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
-                total += c.w[i];
+                T[i] = m_channel == PolarizationMode::ScalarS   ? f.Ts
+                       : m_channel == PolarizationMode::ScalarP ? f.Tp
+                                                                : 0.5 * (f.Ts + f.Tp);
                 reflected += c.w[i] * R[i];
+                transmitted += c.w[i] * T[i];
             }
-            p_reflect = total > 0 ? reflected / total : 1.0;
+            p_reflect = reflected + transmitted > 0 ? reflected / (reflected + transmitted) : 1.0;
         }
         const bool transparent_beyond = b.eta[c.first].imag() == 0;
         if (cos_t < 0 && transparent_beyond) p_reflect = 1.0;  // total internal reflection
@@ -252,7 +283,7 @@ private:
                 const optics::Stokes s = (reflect ? mr[i] : mt[i]).apply(c.s[i]);
                 for (int k = 0; k < 4; ++k) c.s[i][k] = s[k] / prob;
             } else {
-                c.w[i] *= (reflect ? R[i] : 1.0 - R[i]) / prob;
+                c.w[i] *= (reflect ? R[i] : T[i]) / prob;
             }
         }
         if (reflect) {
@@ -293,7 +324,7 @@ private:
             }
             default: {
                 const Vec3 up{0, 0, 1};
-                if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset)) {
+                if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset, m_scene.floor_film())) {
                     out.kind = ExitKind::Bottom;
                     out.direction = d;
                     c.copy_to(out, m_energy_factor);

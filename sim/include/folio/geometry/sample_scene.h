@@ -22,6 +22,14 @@ struct SurfaceHit {
     Vec3 normal;          ///< unit geometric normal, pointing into the `front` medium
     int32_t front = 0;    ///< medium on the side the normal points to
     int32_t back = 0;     ///< medium on the other side
+    int32_t film = -1;    ///< index of the thin-film stack on this surface (SampleScene::films), -1: none
+};
+
+/// Thin films on a horizontal interface, listed from the bottom up (film_stack.h).
+struct FilmStackSpec {
+    std::vector<int32_t> media;          ///< each film's medium
+    std::vector<double> thickness_nm;
+    std::vector<bool> coherent;
 };
 
 /// A set of surfaces registered as one Embree geometry. Resolves Embree's single-precision hit
@@ -60,6 +68,10 @@ public:
     double offset_um() const { return m_offset; }
     const SurfaceOrientations& orientations() const { return m_orientations; }
     size_t primitive_count() const { return m_primitives; }
+    const std::vector<FilmStackSpec>& films() const { return m_films; }
+    /// The film stack on the floor (z = 0), or -1.
+    int32_t floor_film() const { return m_floor_film; }
+    const std::vector<double>& wavelengths_nm() const { return m_wavelengths_nm; }
     /// The Embree scene (RTCScene) itself, for measurements against bare traversal.
     void* embree_scene() const { return m_scene; }
 
@@ -76,6 +88,9 @@ private:
     int32_t m_floor_medium = 0;
     SurfaceOrientations m_orientations;
     size_t m_primitives = 0;
+    std::vector<FilmStackSpec> m_films;
+    int32_t m_floor_film = -1;
+    std::vector<double> m_wavelengths_nm;
 };
 
 }  // namespace folio

@@ -49,6 +49,11 @@ public:
     /// A triangle with corners counter-clockwise seen from its front side.
     void add_triangle(const std::array<Vec3, 3>& corners, int32_t front, int32_t back);
 
+    /// A thin film (thickness in nanometres: no extent at the tile's scale) on the horizontal
+    /// interface at height z, above the films already there. It needs a flat surface: a full
+    /// plane at z, or the floor (z = 0). `who` names the component in errors.
+    void add_film(double z_um, int32_t medium, double thickness_nm, bool coherent, const std::string& who);
+
     /// Whether a full plane was added at exactly z.
     bool has_full_plane(double z_um) const { return m_full_planes.count(z_um) > 0; }
 
@@ -65,6 +70,7 @@ private:
         std::array<Vec3, 4> corners;
         int32_t front, back;
         bool triangle = false;
+        int32_t film = -1;
     };
     const std::map<std::string, Material>& m_materials;
     std::vector<double> m_wavelengths;
@@ -74,6 +80,7 @@ private:
     std::vector<Medium> m_media;
     std::map<std::string, int32_t> m_medium_index;
     std::map<double, std::pair<int32_t, int32_t>> m_full_planes;  // z -> (below, above)
+    std::map<double, FilmStackSpec> m_films;                       // z -> films, bottom up
     std::vector<Face> m_faces;
     std::vector<GeometrySource> m_sources;
     int32_t m_floor_medium = kAir;

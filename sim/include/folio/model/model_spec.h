@@ -23,6 +23,8 @@ struct CaptureSpec {
     bool transmission = false;
     int max_depth = 5;
     double target_rel_error = 0.05;
+    std::string film_mode = "analytic";  ///< thin-film stacks: "analytic" (Rouard) or "branch" (partial waves)
+    double film_tolerance = 1e-6;        ///< branch mode: the smallest partial-wave amplitude followed
 };
 
 struct ModelSpec {

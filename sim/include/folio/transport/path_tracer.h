@@ -9,6 +9,7 @@
 #include "folio/geometry/sample_scene.h"
 #include "folio/model/model_spec.h"
 #include "folio/optics/mueller.h"
+#include "folio/optics/film_stack.h"
 #include "folio/rng.h"
 
 namespace folio {
@@ -37,6 +38,8 @@ struct PathSetup {
     PolarizationMode mode = PolarizationMode::Stokes;
     int wavelengths = 1;        ///< number of wavelengths in the model
     bool dispersive = false;    ///< refractive indices vary with wavelength: one wavelength per ray
+    optics::FilmMode film_mode = optics::FilmMode::Analytic;  ///< how thin-film stacks are evaluated
+    double film_tolerance = 1e-6;                              ///< branch mode: smallest partial wave followed
     TransportLimits limits;
 };
 
