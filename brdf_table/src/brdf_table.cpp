@@ -283,6 +283,18 @@ double BrdfTable::pdf(const Vec3& wi, const Vec3& wo) const {
     return density(q, m_data.reflection.dome.locate(to_frame(q, wo)), total);
 }
 
+double BrdfTable::f_pdf(const Vec3& wi, const Vec3& wo, double* out) const {
+    const size_t W = m_data.wavelength_count();
+    std::fill(out, out + W, 0.0);
+    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+    const Query q = query(wi);
+    const int32_t leaf = m_data.reflection.dome.locate(to_frame(q, wo));
+    blend(q, leaf, out);
+    double total = 0;
+    for (int c = 0; c < q.count; ++c) total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    return total > 0 ? density(q, leaf, total) : 0.0;
+}
+
 double BrdfTable::density(const Query& q, int32_t leaf, double total) const {
     const TaggedDome& d = m_data.reflection;
     double p = 0;

@@ -84,13 +84,14 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
             if (lights.sample(hit.p, ul, u1, u2, ls) && dot(ls.wi, ng) > 0) {
                 const Vec3 wi = frame.to_local(ls.wi);
                 if (wi.z > 0) {
-                    const Channels f = material.f(sp, wi, wo);
+                    double material_pdf = 0;
+                    const Channels f = material.f_pdf(sp, wi, wo, material_pdf);
                     if (!f.is_black()) {
                         const double tmax = std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p) : 1e30;
                         ++stats.rays;
                         if (tmax > 0 && !scene.accel().occluded(origin, ls.wi, tmax)) {
                             const double w = (ls.delta || options.strategy == Strategy::LightOnly)
-                                                 ? 1.0 : power_heuristic(ls.pdf, material.pdf(sp, wi, wo));
+                                                 ? 1.0 : power_heuristic(ls.pdf, material_pdf);
                             radiance += beta * f * ls.radiance * (wi.z * w / ls.pdf);
                         }
                     }
@@ -101,11 +102,11 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         // Material sampling: the next ray.
         Vec3 wi;
         double pdf = 0;
+        Channels f;
         const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-        if (!material.sample(sp, wo, uc, u1, u2, wi, pdf) || !(pdf > 0)) break;
+        if (!material.sample(sp, wo, uc, u1, u2, wi, pdf, f) || !(pdf > 0)) break;
         const Vec3 wi_world = frame.to_world(wi);
         if (!(dot(wi_world, ng) > 0)) break;  // below the geometric surface
-        const Channels f = material.f(sp, wi, wo);
         beta *= f * (wi.z / pdf);
         if (!beta.is_valid() || beta.is_black()) break;
         prev_pdf = pdf;

@@ -72,7 +72,7 @@ Channels MetallicRoughnessMaterial::f(const ShadingPoint& sp, const Vec3& wi, co
 }
 
 bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
-                                       double& pdf_out) const {
+                                       double& pdf_out, Channels& f_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     const Params p = params(sp);
@@ -82,6 +82,7 @@ bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, d
         wi = cosine_hemisphere(u1, u2);
     }
     pdf_out = pdf(sp, wi, wo);
+    f_out = f(sp, wi, wo);
     return pdf_out > 0;
 }
 
@@ -109,38 +110,58 @@ double SheetMaterial::coverage(const ShadingPoint& sp) const {
 }
 
 Channels SheetMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+    double unused;
+    return f_pdf(sp, wi, wo, unused);
+}
+
+Channels SheetMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const {
     const int n = m_colour.channels();
+    pdf_out = 0;
     if (!(wi.z > 0) || !(wo.z > 0)) return Channels(n);
     double values[kMaxBxdfWavelengths];
     const double c = coverage(sp);
     Channels out(n);
+    double pdf = 0;
     if (c < 1) {
-        m_paper->f(wi, wo, values);
+        pdf += (1 - c) * m_paper->f_pdf(wo, wi, values);
         out = m_colour.from_table(values, m_paper->wavelength_count()) * (1 - c);
     }
     if (c > 0) {
-        m_inked->f(wi, wo, values);
+        pdf += c * m_inked->f_pdf(wo, wi, values);
         out += m_colour.from_table(values, m_inked->wavelength_count()) * c;
     }
+    pdf_out = m_cosine ? wi.z * kInvPi : (std::isfinite(pdf) ? pdf : 0.0);
     return out;
 }
 
-bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
-                           double& pdf_out) const {
+bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf_out,
+                           Channels& f_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     if (m_cosine) {
         wi = cosine_hemisphere(u1, u2);
-    } else {
-        const double c = coverage(sp);
-        // The table samples "wo given wi"; with the viewer as its incidence it draws the light.
-        const bool inked = uc < c;
-        const double uc2 = inked ? uc / c : (uc - c) / (1 - c);
-        BxdfSample s;
-        if (!(inked ? m_inked : m_paper)->sample_f(wo, std::clamp(uc2, 0.0, std::nextafter(1.0, 0.0)), u1, u2, s)) return false;
-        wi = s.wo;
+        f_out = f_pdf(sp, wi, wo, pdf_out);
+        return pdf_out > 0;
     }
-    pdf_out = pdf(sp, wi, wo);
+    const double c = coverage(sp);
+    // The table samples "wo given wi"; with the viewer as its incidence it draws the light.
+    const bool inked = uc < c;
+    const double uc2 = inked ? uc / c : (uc - c) / (1 - c);
+    BxdfSample s;
+    const BxDF& chosen = inked ? *m_inked : *m_paper;
+    if (!chosen.sample_f(wo, std::clamp(uc2, 0.0, std::nextafter(1.0, 0.0)), u1, u2, s)) return false;
+    wi = s.wo;
+    const double w_chosen = inked ? c : 1 - c;
+    Channels f = m_colour.from_table(s.f.data(), chosen.wavelength_count()) * w_chosen;
+    double pdf = w_chosen * s.pdf;
+    if (c > 0 && c < 1) {  // the other BxDF's share at wi
+        double values[kMaxBxdfWavelengths];
+        const BxDF& other = inked ? *m_paper : *m_inked;
+        pdf += (1 - w_chosen) * other.f_pdf(wo, wi, values);
+        f += m_colour.from_table(values, other.wavelength_count()) * (1 - w_chosen);
+    }
+    pdf_out = std::isfinite(pdf) ? pdf : 0.0;
+    f_out = f;
     return pdf_out > 0;
 }
 

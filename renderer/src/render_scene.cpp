@@ -97,6 +97,10 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     }
 
     std::string why;
+    if (wavelengths.empty() && !options.wavelengths_nm.empty()) {
+        wavelengths = options.wavelengths_nm;
+        wavelengths_from = "the options";
+    }
     if (!wavelengths.empty() && ColorSystem::can_carry_colour(wavelengths, &why)) {
         m_colour = ColorSystem::spectral(wavelengths);
         m_colour_note = "spectral: " + std::to_string(wavelengths.size()) + " wavelengths of " + wavelengths_from;

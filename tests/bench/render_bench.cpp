@@ -23,7 +23,6 @@ using namespace folio::render;
 
 const std::string kScene = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
 constexpr int kWidth = 160, kHeight = 107;
-
 const std::string kDefault = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/";
 
 std::unique_ptr<RenderScene> page(bool tables, bool fits = false) {
@@ -34,6 +33,7 @@ std::unique_ptr<RenderScene> page(bool tables, bool fits = false) {
                                            "coverage.png", true));
     if (!tables) {
         o.default_bindings = false;
+        o.wavelengths_nm = BrdfTable::load(kDefault + "paper.gbrdf").data().wavelengths_nm;  // same channels
         const int m = d.find_material("paper");
         d.materials[static_cast<size_t>(m)].specular = 0;   // pure Lambertian
         d.materials[static_cast<size_t>(m)].base_color = {0.65, 0.65, 0.65};

@@ -68,13 +68,12 @@ TEST(RenderValidation, LambertianSphereUnderADirectionalLight) {
 
 // White furnace: a page with a table lit by a uniform environment of radiance 1. The camera sees
 // the page at 45 deg within a 2 deg field of view, so every pixel is L = int f(wi, wo) cos dwi,
-// which by reciprocity of the captured model is the table's own directional albedo at the 45 deg
-// incidence. A non-absorbing Lambertian table must return 1; a Lambert + GGX one its albedo, up
-// to the facets' averaging of the lobe (f(wi, wo) for varying wi samples other facets than the
-// albedo's sum did: 1 % allowed).
+// and the renderer evaluates the table with the viewer as its incidence (reciprocity), so that
+// integral is the table's own directional albedo at the 45 deg incidence: a non-absorbing
+// Lambertian table returns (its estimate of) 1, a Lambert + GGX one its albedo.
 TEST(RenderValidation, WhiteFurnaceReturnsTheTableAlbedo) {
     struct Case { double kd, ks, floor; };
-    for (const Case& k : {Case{1.0, 0.0, 0.002}, Case{0.55, 0.4, 0.01}}) {
+    for (const Case& k : {Case{1.0, 0.0, 0.002}, Case{0.55, 0.4, 0.002}}) {
         test::AnalyticBrdf brdf;
         brdf.kd = k.kd;
         brdf.ks = k.ks;
@@ -82,8 +81,11 @@ TEST(RenderValidation, WhiteFurnaceReturnsTheTableAlbedo) {
         const TableData td = test::capture_analytic(brdf, {0, 15, 30, 45, 60, 75, 85}, {0}, 200000, 5);
         const std::string table = test::temp_path("furnace.gbrdf");
         write_gbrdf(td, table);
-        const double albedo = k.ks == 0 ? 1.0 : td.incidences[3].albedo[0];
-        const double albedo_err = k.ks == 0 ? 0.0 : td.incidences[3].albedo_stderr[0];
+        const double albedo = td.incidences[3].albedo[0];
+        const double albedo_err = td.incidences[3].albedo_stderr[0];
+        if (k.ks == 0) {
+            EXPECT_NEAR(albedo, 1.0, 4 * albedo_err + 1e-3);  // non-absorbing
+        }
         ASSERT_DOUBLE_EQ(td.incidences[3].theta_deg, 45);
 
         for (const bool cosine : {false, true}) {

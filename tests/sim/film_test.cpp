@@ -223,5 +223,18 @@ TEST(Film, NeedsAFlatSurfaceBelowIt) {
     EXPECT_GT(r.incidences[0].reflectance[0].mean, 0.0);
 }
 
+// Out of a weakly absorbing medium (light coming up through ink) the stack must tend to the
+// lossless result: the exit medium's wave root is chosen by the direction of energy flow.
+TEST(Film, OutOfAWeaklyAbsorbingMediumTendsToTheLosslessResult) {
+    const std::vector<FilmLayerIndex> l = {{2.3, 350, true}};
+    for (double theta : {0.0, 20.0, 35.0, 41.0}) {
+        const optics::FilmResponse lossy = respond(l, Complex(1.5, 1e-4), 1.0, theta, 450);
+        const optics::FilmResponse clear = respond(l, Complex(1.5), 1.0, theta, 450);
+        EXPECT_NEAR(lossy.f.Rs, clear.f.Rs, 1e-3) << theta;
+        EXPECT_NEAR(lossy.f.Tp, clear.f.Tp, 1e-3) << theta;
+        EXPECT_GT(clear.f.Ts, 0.0) << theta;
+    }
+}
+
 }  // namespace
 }  // namespace folio

@@ -34,6 +34,8 @@ public:
     void f(const Vec3& wi, const Vec3& wo, double* out) const override;
     bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
     double pdf(const Vec3& wi, const Vec3& wo) const override;
+    /// f and pdf from one lookup of wi's neighbours and one location of wo.
+    double f_pdf(const Vec3& wi, const Vec3& wo, double* out) const override;
 
     /// f of one sampled incidence k in its own frame, no blending: what the capture stored for
     /// the exit wo (at theta_i = 0 this tells the azimuths apart, e.g. for s light on an

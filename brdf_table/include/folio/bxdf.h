@@ -27,6 +27,11 @@ public:
     virtual bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const = 0;
     /// Solid-angle density with which sample_f produces wo for wi.
     virtual double pdf(const Vec3& wi, const Vec3& wo) const = 0;
+    /// f(wi, wo) into out and pdf(wi, wo) returned, in one go (tables share their lookup).
+    virtual double f_pdf(const Vec3& wi, const Vec3& wo, double* out) const {
+        f(wi, wo, out);
+        return pdf(wi, wo);
+    }
 };
 
 }  // namespace folio

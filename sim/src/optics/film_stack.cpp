@@ -15,7 +15,10 @@ struct Wave {  // per medium: N cos(theta) and the admittance for s and p
 Wave wave_in(Complex n, Complex n_in, double cos_i) {
     const Complex s0 = n_in * std::sqrt(std::max(0.0, 1 - cos_i * cos_i));
     Complex nc = std::sqrt(n * n - s0 * s0);
-    if (nc.imag() < 0 || (nc.imag() == 0 && nc.real() < 0)) nc = -nc;
+    // A propagating wave carries energy away (Re > 0), an evanescent one decays (Im > 0); the
+    // sign of a tiny imaginary part alone (an absorbing incidence medium) must not decide.
+    const bool evanescent = std::fabs(nc.imag()) > std::fabs(nc.real());
+    if (evanescent ? nc.imag() < 0 : nc.real() < 0) nc = -nc;
     return {nc, nc, n * n / nc};
 }
 

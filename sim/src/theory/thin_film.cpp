@@ -11,7 +11,10 @@ constexpr double kTwoPi = 6.283185307179586;
 Complex n_cos(Complex n, double n0, double cos_theta0) {
     const double s0 = n0 * std::sqrt(std::max(0.0, 1 - cos_theta0 * cos_theta0));
     Complex nc = std::sqrt(n * n - s0 * s0);
-    if (nc.imag() < 0 || (nc.imag() == 0 && nc.real() < 0)) nc = -nc;
+    // A propagating wave carries energy away (Re > 0), an evanescent one decays (Im > 0); the
+    // sign of a tiny imaginary part alone (an absorbing incidence medium) must not decide.
+    const bool evanescent = std::fabs(nc.imag()) > std::fabs(nc.real());
+    if (evanescent ? nc.imag() < 0 : nc.real() < 0) nc = -nc;
     return nc;
 }
 

@@ -20,10 +20,15 @@ class Material {
 public:
     virtual ~Material() = default;
     virtual Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const = 0;
-    /// Draws wi for the viewer direction wo with solid-angle density pdf(sp, wi, wo).
+    /// Draws wi for the viewer direction wo with solid-angle density pdf(sp, wi, wo), and f there.
     virtual bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
-                        double& pdf) const = 0;
+                        double& pdf, Channels& f) const = 0;
     virtual double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const = 0;
+    /// f and pdf together (what next-event estimation needs).
+    virtual Channels f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const {
+        pdf_out = pdf(sp, wi, wo);
+        return f(sp, wi, wo);
+    }
     /// Whether the material has a grain: its frame's x must follow the surface's u direction.
     virtual bool anisotropic() const { return false; }
 };
@@ -35,7 +40,8 @@ class MetallicRoughnessMaterial final : public Material {
 public:
     MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour);
     Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
-    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf,
+                Channels& f) const override;
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
 
 private:
@@ -57,16 +63,20 @@ private:
 
 /// A printed paper from simulated tables (or the lobes fitted to them, both BxDFs):
 /// f = (1 - c) f_paper + c f_inked, c the ink coverage at the hit (1 - luminance of the
-/// coverage image: dark is ink; c = 0 without an inked BxDF). Sampling draws from the BxDFs'
-/// own importance sampling (by reciprocity, with the viewer as the incidence) -- or, for
-/// comparison, from the cosine -- mixed with weights 1 - c, c.
+/// coverage image: dark is ink; c = 0 without an inked BxDF). The BRDF is reciprocal, so it is
+/// evaluated with the viewer as the table's incidence, f(wi, wo) = f_table(wo, wi): then one
+/// lookup of the viewer's neighbouring incidences serves evaluation, density and sampling,
+/// which draws from the tables' own importance sampling -- or, for comparison, from the
+/// cosine -- mixed with weights 1 - c, c.
 class SheetMaterial final : public Material {
 public:
     SheetMaterial(std::shared_ptr<const BxDF> paper, std::shared_ptr<const BxDF> inked,
                   std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling);
     Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
-    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf,
+                Channels& f) const override;
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+    Channels f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const override;
     bool anisotropic() const override { return true; }
     double coverage(const ShadingPoint& sp) const;
 

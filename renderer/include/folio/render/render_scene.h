@@ -27,6 +27,7 @@ TableBinding parse_binding(const std::string& argument, bool fit = false);
 struct RenderSceneOptions {
     std::vector<TableBinding> bindings;
     bool default_bindings = true;        ///< honour materials' extras.folio_bind
+    std::vector<double> wavelengths_nm;  ///< spectral channels when no table or fit sets them (comparisons)
     bool cosine_table_sampling = false;  ///< sample tables by the cosine instead of their own distribution
     std::string environment_exr;         ///< overrides the scene's environment when set
     double environment_strength = 1;
