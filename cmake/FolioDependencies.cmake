@@ -20,28 +20,31 @@ if(FOLIO_WITH_FIT)
   endif()
 endif()
 
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(FOLIO_STB QUIET IMPORTED_TARGET stb)          # libstb-dev: stb's implementation as a library
+endif()
+
 if(FOLIO_WITH_RENDERER)
   find_package(OpenEXR 3 QUIET)            # libopenexr-dev 3.1
   find_package(TinyGLTF QUIET)             # libtinygltf-dev 2.7
   # OpenSubdiv 3.5's CMake config names a static library Debian does not ship: locate it by hand.
   find_library(FOLIO_OSD_CPU_LIBRARY NAMES osdCPU)
   find_path(FOLIO_OSD_INCLUDE_DIR NAMES opensubdiv/far/topologyRefiner.h)
-  find_path(FOLIO_STB_INCLUDE_DIR NAMES stb_image.h PATH_SUFFIXES stb)
   if(NOT OpenEXR_FOUND)
     folio_optional_off(FOLIO_WITH_RENDERER "OpenEXR not found (apt-get install libopenexr-dev)")
   elseif(NOT TinyGLTF_FOUND)
     folio_optional_off(FOLIO_WITH_RENDERER "tinygltf not found (apt-get install libtinygltf-dev)")
   elseif(NOT FOLIO_OSD_CPU_LIBRARY OR NOT FOLIO_OSD_INCLUDE_DIR)
     folio_optional_off(FOLIO_WITH_RENDERER "OpenSubdiv osdCPU not found (apt-get install libosd-dev)")
-  elseif(NOT FOLIO_STB_INCLUDE_DIR)
-    folio_optional_off(FOLIO_WITH_RENDERER "stb not found (apt-get install libstb-dev)")
+  elseif(NOT FOLIO_STB_FOUND)
+    folio_optional_off(FOLIO_WITH_RENDERER "stb not found (apt-get install libstb-dev pkg-config)")
   endif()
 endif()
 
 if(FOLIO_WITH_VIEWER)
   find_package(glfw3 3.3 QUIET)            # libglfw3-dev
   find_package(OpenGL QUIET)
-  find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
     pkg_check_modules(FOLIO_IMGUI QUIET IMPORTED_TARGET imgui)   # libimgui-dev 1.86
   endif()
@@ -51,6 +54,8 @@ if(FOLIO_WITH_VIEWER)
     folio_optional_off(FOLIO_WITH_VIEWER "OpenGL not found (apt-get install libgl-dev)")
   elseif(NOT FOLIO_IMGUI_FOUND)
     folio_optional_off(FOLIO_WITH_VIEWER "Dear ImGui not found (apt-get install libimgui-dev)")
+  elseif(NOT FOLIO_STB_FOUND)
+    folio_optional_off(FOLIO_WITH_VIEWER "stb not found (apt-get install libstb-dev)")
   endif()
 endif()
 

@@ -2,7 +2,6 @@
 add_library(folio_render STATIC
   src/color_system.cpp
   src/image.cpp
-  src/stb_io.cpp
   src/texture.cpp
   src/distribution.cpp
   src/gltf_loader.cpp
@@ -15,12 +14,9 @@ add_library(folio_render STATIC
   src/render_scene.cpp
   src/integrator.cpp
   src/renderer.cpp)
-target_include_directories(folio_render PUBLIC include PRIVATE ${FOLIO_OSD_INCLUDE_DIR} ${FOLIO_STB_INCLUDE_DIR}/..)
+target_include_directories(folio_render PUBLIC include PRIVATE ${FOLIO_OSD_INCLUDE_DIR})
 target_link_libraries(folio_render PUBLIC folio_table folio_fit_io embree Threads::Threads folio_sanitize
-                      PRIVATE TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${FOLIO_OSD_CPU_LIBRARY} folio_warnings)
-
-# stb's implementation is third-party code: compiled without Folio's warnings.
-set_source_files_properties(src/stb_io.cpp PROPERTIES COMPILE_OPTIONS "-w")
+                      PRIVATE TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${FOLIO_OSD_CPU_LIBRARY} PkgConfig::FOLIO_STB folio_warnings)
 
 add_executable(folio-render tools/folio_render_main.cpp)
 target_compile_definitions(folio-render PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -47,7 +47,7 @@ endif()
 
 if(FOLIO_WITH_VIEWER)
   add_executable(folio_view_tests viewer/view_pixel_test.cpp)
-  target_link_libraries(folio_view_tests PRIVATE folio_view_preview folio_fit_io PkgConfig::FOLIO_IMGUI GTest::gtest_main folio_warnings)
+  target_link_libraries(folio_view_tests PRIVATE folio_view_preview folio_fit_io PkgConfig::FOLIO_STB GTest::gtest_main folio_warnings)
   target_compile_definitions(folio_view_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOLIO_VIEW="$<TARGET_FILE:folio-view>")
   add_dependencies(folio_view_tests folio-view)
   gtest_discover_tests(folio_view_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)

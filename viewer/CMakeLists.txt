@@ -3,7 +3,7 @@
 add_executable(folio-view tools/folio_view_main.cpp src/lobe_shader.cpp src/preview.cpp)
 target_include_directories(folio-view PRIVATE src)
 target_compile_definitions(folio-view PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(folio-view PRIVATE folio_fit_io folio_tool glfw OpenGL::GL PkgConfig::FOLIO_IMGUI folio_warnings)
+target_link_libraries(folio-view PRIVATE folio_fit_io folio_tool glfw OpenGL::GL PkgConfig::FOLIO_IMGUI PkgConfig::FOLIO_STB folio_warnings)
 
 # The preview's layout and colours, for the pixel test's CPU reference.
 add_library(folio_view_preview STATIC src/preview.cpp)

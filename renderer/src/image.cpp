@@ -14,7 +14,8 @@
 
 #include "folio/error.h"
 
-#include "stb_io.h"
+#include <stb_image.h>
+#include <stb_image_write.h>
 
 namespace folio::render {
 namespace {
@@ -107,7 +108,7 @@ void write_png(const std::string& path, const Image& img, double exposure_stops)
             bytes[i * 3 + static_cast<size_t>(c)] = static_cast<unsigned char>(std::lround(v * 255.0));
         }
     const std::string tmp = temporary_name(path);
-    if (!stb_write_rgb8_png(tmp, img.width, img.height, bytes.data())) {
+    if (!stbi_write_png(tmp.c_str(), img.width, img.height, 3, bytes.data(), img.width * 3)) {
         std::error_code ec;
         std::filesystem::remove(tmp, ec);
         throw Error(path + ": cannot write PNG");
@@ -118,15 +119,15 @@ void write_png(const std::string& path, const Image& img, double exposure_stops)
 Texels read_8bit_image(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
     int w = 0, h = 0, c = 0;
-    std::string why;
-    const std::vector<unsigned char> data = stb_load_rgba8(path, w, h, c, why);
-    if (data.empty()) throw Error(path + ": not a readable image (" + why + ")");
+    unsigned char* data = stbi_load(path.c_str(), &w, &h, &c, 4);
+    if (!data) throw Error(path + ": not a readable image (" + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") + ")");
     Texels t;
     t.width = w;
     t.height = h;
     t.channels = c;
-    t.rgba.resize(data.size());
+    t.rgba.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 4);
     for (size_t i = 0; i < t.rgba.size(); ++i) t.rgba[i] = data[i] / 255.0f;
+    stbi_image_free(data);
     return t;
 }
 
