@@ -9,6 +9,24 @@
 namespace folio::render {
 namespace {
 
+// An Embree ray o + t d, t in (0, tmax], in single precision.
+RTCRay embree_ray(const Vec3& o, const Vec3& d, double tmax) {
+    RTCRay ray;
+    ray.org_x = static_cast<float>(o.x);
+    ray.org_y = static_cast<float>(o.y);
+    ray.org_z = static_cast<float>(o.z);
+    ray.dir_x = static_cast<float>(d.x);
+    ray.dir_y = static_cast<float>(d.y);
+    ray.dir_z = static_cast<float>(d.z);
+    ray.tnear = 0.0f;
+    ray.tfar = static_cast<float>(std::min(tmax, 3.0e38));
+    ray.mask = 0xFFFFFFFFu;
+    ray.flags = 0;
+    ray.time = 0;
+    ray.id = 0;
+    return ray;
+}
+
 void embree_error(void*, RTCError code, const char* message) {
     if (code != RTC_ERROR_NONE) throw Error(std::string("Embree: ") + (message ? message : "unknown error"));
 }
@@ -58,25 +76,19 @@ double Accel::offset(const Vec3& p) const {
     return 1e-5 * scale;
 }
 
-bool Accel::intersect(const Vec3& o, const Vec3& d, double tmax, SurfaceHit& hit) const {
+bool Accel::closest_hit(const Vec3& o, const Vec3& d, double tmax, RTCRayHit& rh) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRayHit rh;
-    rh.ray.org_x = static_cast<float>(o.x);
-    rh.ray.org_y = static_cast<float>(o.y);
-    rh.ray.org_z = static_cast<float>(o.z);
-    rh.ray.dir_x = static_cast<float>(d.x);
-    rh.ray.dir_y = static_cast<float>(d.y);
-    rh.ray.dir_z = static_cast<float>(d.z);
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = static_cast<float>(std::min(tmax, 3.0e38));
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.ray.time = 0;
+    rh.ray = embree_ray(o, d, tmax);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(m_rtc, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+}
+
+bool Accel::intersect(const Vec3& o, const Vec3& d, double tmax, SurfaceHit& hit) const {
+    RTCRayHit rh;
+    if (!closest_hit(o, d, tmax, rh)) return false;
     const MeshDesc& mesh = m_scene.meshes[rh.hit.geomID];
     const auto& tri = mesh.triangles[rh.hit.primID];
     const double b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1 - b1 - b2;
@@ -117,18 +129,7 @@ bool Accel::intersect(const Vec3& o, const Vec3& d, double tmax, SurfaceHit& hit
 bool Accel::occluded(const Vec3& o, const Vec3& d, double tmax) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRay ray;
-    ray.org_x = static_cast<float>(o.x);
-    ray.org_y = static_cast<float>(o.y);
-    ray.org_z = static_cast<float>(o.z);
-    ray.dir_x = static_cast<float>(d.x);
-    ray.dir_y = static_cast<float>(d.y);
-    ray.dir_z = static_cast<float>(d.z);
-    ray.tnear = 0.0f;
-    ray.tfar = static_cast<float>(std::min(tmax, 3.0e38));
-    ray.mask = 0xFFFFFFFFu;
-    ray.flags = 0;
-    ray.time = 0;
+    RTCRay ray = embree_ray(o, d, tmax);
     rtcOccluded1(m_rtc, &ctx, &ray);
     return ray.tfar < 0;
 }

@@ -65,23 +65,8 @@ void BM_PageBareEmbree(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     for (auto _ : state) {
         for (size_t i = 0; i < org.size(); ++i) {
-            RTCIntersectContext ctx;
-            rtcInitIntersectContext(&ctx);
             RTCRayHit rh;
-            rh.ray.org_x = static_cast<float>(org[i].x);
-            rh.ray.org_y = static_cast<float>(org[i].y);
-            rh.ray.org_z = static_cast<float>(org[i].z);
-            rh.ray.dir_x = static_cast<float>(dir[i].x);
-            rh.ray.dir_y = static_cast<float>(dir[i].y);
-            rh.ray.dir_z = static_cast<float>(dir[i].z);
-            rh.ray.tnear = 0;
-            rh.ray.tfar = 1e30f;
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.ray.flags = 0;
-            rh.ray.time = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(accel.rtc_scene(), &ctx, &rh);
-            benchmark::DoNotOptimize(rh.hit.geomID);
+            benchmark::DoNotOptimize(accel.closest_hit(org[i], dir[i], 1e30, rh));
         }
         rays += org.size();
     }

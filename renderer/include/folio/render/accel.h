@@ -32,8 +32,9 @@ public:
     /// The offset that lifts a ray's origin off the surface at p: relative to the scene's scale,
     /// above Embree's single-precision error.
     double offset(const Vec3& p) const;
-    /// The Embree scene itself (for measuring bare traversal against the renderer).
-    RTCScene rtc_scene() const { return m_rtc; }
+    /// Embree's closest hit alone, without resolving the surface (bare traversal, for measuring
+    /// the renderer against it).
+    bool closest_hit(const Vec3& o, const Vec3& d, double tmax, RTCRayHit& hit) const;
 
 private:
     const SceneDesc& m_scene;
