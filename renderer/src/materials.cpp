@@ -39,7 +39,7 @@ MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params_of(const Rgb
     return p;
 }
 
-MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params(const ShadingPoint& sp) const {
+const MetallicRoughnessMaterial::Params& MetallicRoughnessMaterial::params(const ShadingPoint& sp, Params& scratch) const {
     if (!m_textured) return m_constant;
     Rgb base = m_desc.base_color;
     double metallic = m_desc.metallic, roughness = m_desc.roughness;
@@ -52,13 +52,30 @@ MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params(const Shadin
         roughness *= t[1];
         metallic *= t[2];
     }
-    return params_of(base, metallic, roughness);
+    scratch = params_of(base, metallic, roughness);
+    return scratch;
 }
 
 Channels MetallicRoughnessMaterial::f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+    Params scratch;
+    return f_of(params(sp, scratch), wi, wo);
+}
+
+double MetallicRoughnessMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+    Params scratch;
+    return pdf_of(params(sp, scratch), wi, wo);
+}
+
+Channels MetallicRoughnessMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const {
+    Params scratch;
+    const Params& p = params(sp, scratch);
+    pdf_out = pdf_of(p, wi, wo);
+    return f_of(p, wi, wo);
+}
+
+Channels MetallicRoughnessMaterial::f_of(const Params& p, const Vec3& wi, const Vec3& wo) const {
     const int n = m_colour.channels();
     if (!(wi.z > 0) || !(wo.z > 0)) return Channels(n);
-    const Params p = params(sp);
     Channels out = p.diffuse * kInvPi;
     if (p.specular_probability > 0) {
         const Vec3 h = normalize(wi + wo);
@@ -75,20 +92,20 @@ bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, d
                                        double& pdf_out, Channels& f_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
-    const Params p = params(sp);
+    Params scratch;
+    const Params& p = params(sp, scratch);
     if (uc < p.specular_probability) {
         if (!GgxShape(p.alpha, p.alpha).sample(wo, u1, u2, wi)) return false;
     } else {
         wi = cosine_hemisphere(u1, u2);
     }
-    pdf_out = pdf(sp, wi, wo);
-    f_out = f(sp, wi, wo);
+    pdf_out = pdf_of(p, wi, wo);
+    f_out = f_of(p, wi, wo);
     return pdf_out > 0;
 }
 
-double MetallicRoughnessMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const {
+double MetallicRoughnessMaterial::pdf_of(const Params& p, const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
-    const Params p = params(sp);
     double pdf = (1 - p.specular_probability) * wi.z * kInvPi;
     if (p.specular_probability > 0) pdf += p.specular_probability * GgxShape(p.alpha, p.alpha).pdf(wo, wi);
     return pdf;

@@ -43,6 +43,7 @@ public:
     bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf,
                 Channels& f) const override;
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
+    Channels f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const override;
 
 private:
     struct Params {
@@ -51,8 +52,11 @@ private:
         double alpha;
         double specular_probability;
     };
-    Params params(const ShadingPoint& sp) const;
+    /// The parameters at sp: the constant ones, or those of the textures written into scratch.
+    const Params& params(const ShadingPoint& sp, Params& scratch) const;
     Params params_of(const Rgb& base, double metallic, double roughness) const;
+    Channels f_of(const Params& p, const Vec3& wi, const Vec3& wo) const;
+    double pdf_of(const Params& p, const Vec3& wi, const Vec3& wo) const;
     MaterialDesc m_desc;
     bool m_textured = false;
     Params m_constant;  ///< the parameters when no texture varies them
