@@ -63,16 +63,12 @@ void parse_pair(const std::string& s, double& a, double& b, const char* flag) {
 
 struct Curves {
     std::vector<float> table, fit;
-    double theta = -1, phi = -1;
 };
 
-// In-plane luminance curves, exit -89..89 deg, for the incidence (theta, phi).
-void update_curves(Curves& c, const FitModel& model, const BrdfTable* table, const SpectralWeights& w, double theta, double phi) {
-    if (c.theta == theta && c.phi == phi && !c.fit.empty()) return;
-    c.theta = theta;
-    c.phi = phi;
-    c.table.clear();
-    c.fit.clear();
+// In-plane luminance curves, exit -89..89 deg, for the incidence (theta, phi); recomputed each
+// frame (358 evaluations), since lobe toggles change the fit's.
+Curves in_plane_curves(const FitModel& model, const BrdfTable* table, const SpectralWeights& w, double theta, double phi) {
+    Curves c;
     const Vec3 wi = direction_deg(theta, phi);
     std::vector<double> f(w.y.size());
     const auto lum = [&] { double y = 0; for (size_t i = 0; i < f.size(); ++i) y += w.y[i] * f[i]; return y; };
@@ -85,6 +81,7 @@ void update_curves(Curves& c, const FitModel& model, const BrdfTable* table, con
             c.table.push_back(static_cast<float>(lum()));
         }
     }
+    return c;
 }
 
 // Both curves on one log axis, drawn with ImGui's draw list.
@@ -152,7 +149,6 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
         ImGui_ImplGlfw_InitForOpenGL(window, true);
         ImGui_ImplOpenGL3_Init("#version 330 core");
     }
-    Curves curves;
     double last_x = 0, last_y = 0;
     bool dragging = false;
     int frame = 0;
@@ -236,9 +232,7 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
             float it = static_cast<float>(inc_theta), ip = static_cast<float>(inc_phi);
             if (ImGui::SliderFloat("incidence theta", &it, 0, 89)) inc_theta = it;
             if (ImGui::SliderFloat("incidence phi", &ip, 0, 360)) inc_phi = ip;
-            update_curves(curves, model, table.get(), weights, inc_theta, inc_phi);
-            curves.theta = -1;  // lobe toggles change the fit's curve: recompute each frame (cheap)
-            plot_curves(curves);
+            plot_curves(in_plane_curves(model, table.get(), weights, inc_theta, inc_phi));
             ImGui::Text("%.1f frames/s", static_cast<double>(ImGui::GetIO().Framerate));
             ImGui::End();
             ImGui::Render();
