@@ -11,9 +11,10 @@ namespace folio::render {
 
 LightSet::LightSet(const SceneDesc& scene, const ColorSystem& colour, const Accel& accel, const Environment* environment)
     : m_scene(scene), m_environment(environment), m_area_of_mesh(scene.meshes.size(), -1), m_channels(colour.channels()) {
-    m_scene_radius = std::max(1e-6, 0.5 * length(accel.bounds_max() - accel.bounds_min()));
+    // Power estimates: directional lights and the environment light the scene's bounding disk.
+    const double radius = std::max(1e-6, 0.5 * length(accel.bounds_max() - accel.bounds_min()));
     std::vector<double> power;
-    const double disk = kPi * m_scene_radius * m_scene_radius;
+    const double disk = kPi * radius * radius;
     for (const PunctualLightDesc& l : scene.lights) {
         Rgb c = l.color;
         for (double& x : c) x *= l.intensity;

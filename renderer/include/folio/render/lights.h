@@ -55,7 +55,6 @@ private:
     std::vector<Entry> m_entries;
     Distribution1D m_select;
     int m_environment_entry = -1;
-    double m_scene_radius = 1;
     int m_channels = 3;
 };
 
