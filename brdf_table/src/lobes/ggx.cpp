@@ -21,12 +21,24 @@ double GgxShape::lambda(const Vec3& w) const {
     return a / (2 * (1 + std::sqrt(1 + a)));
 }
 
-double GgxShape::value(const Vec3& wi, const Vec3& wo) const {
-    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+namespace {
+
+// The half vector of two directions above the surface; false when either is below (or they
+// cancel).
+bool half_vector(const Vec3& wi, const Vec3& wo, Vec3& h) {
+    if (!(wi.z > 0) || !(wo.z > 0)) return false;
     const Vec3 sum = wi + wo;
     const double l = length(sum);
-    if (!(l > 0)) return 0;
-    const Vec3 h = sum / l;
+    if (!(l > 0)) return false;
+    h = sum / l;
+    return true;
+}
+
+}  // namespace
+
+double GgxShape::value(const Vec3& wi, const Vec3& wo) const {
+    Vec3 h;
+    if (!half_vector(wi, wo, h)) return 0;
     const double g2 = 1.0 / (1 + lambda(wi) + lambda(wo));
     const double v = distribution(h) * g2 / (4 * wi.z * wo.z);
     return std::isfinite(v) ? v : 0.0;
@@ -44,11 +56,8 @@ bool GgxShape::sample(const Vec3& wi, double u1, double u2, Vec3& wo) const {
 }
 
 double GgxShape::pdf(const Vec3& wi, const Vec3& wo) const {
-    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
-    const Vec3 sum = wi + wo;
-    const double l = length(sum);
-    if (!(l > 0)) return 0;
-    const Vec3 h = sum / l;
+    Vec3 h;
+    if (!half_vector(wi, wo, h)) return 0;
     const double wh = dot(wi, h);
     if (!(wh > 0)) return 0;
     const double p = distribution(h) * h.z / (4 * wh);
