@@ -9,6 +9,7 @@ add_executable(folio_unit_tests
   brdf_table/brdf_table_test.cpp
   brdf_table/gbrdf_regression_test.cpp
   brdf_table/lobes_test.cpp
+  brdf_table/running_stats_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -27,6 +28,7 @@ gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 
 add_executable(folio_validation_tests
   sim/validation_layers_test.cpp
+  sim/validation_dispersive_test.cpp
   sim/validation_kubelka_munk_test.cpp
   sim/validation_table_test.cpp
   sim/validation_paper_test.cpp)

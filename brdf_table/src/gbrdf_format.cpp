@@ -156,7 +156,8 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     Writer w;
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
     w.put<uint32_t>(kGbrdfVersion);
-    w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) | (static_cast<uint32_t>(t.polarization & 3) << 8));
+    w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) | (t.isotropy_assumed ? 4u : 0u) |
+                    (static_cast<uint32_t>(t.polarization & 3) << 8));
     w.put<uint32_t>(static_cast<uint32_t>(W));
     w.put<uint32_t>(static_cast<uint32_t>(t.incidences.size()));
     for (const TaggedDome* d : {&t.reflection, &t.transmission}) {
@@ -212,7 +213,8 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     if (version != kGbrdfVersion)
         r.fail("unknown format version " + std::to_string(version) + " (this reader knows version " + std::to_string(kGbrdfVersion) + ")");
     const uint32_t flags = r.get<uint32_t>();
-    if (flags & ~0x303u) r.fail("unknown flags");
+    if (flags & ~0x307u) r.fail("unknown flags");
+    if ((flags & 4u) && !(flags & 1u)) r.fail("isotropy assumed on an anisotropic table");
     const uint32_t W = r.get<uint32_t>(), I = r.get<uint32_t>();
     uint32_t counts[2][3];
     for (auto& c : counts)
@@ -247,6 +249,7 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
 
     TableData t;
     t.isotropic = flags & 1u;
+    t.isotropy_assumed = flags & 4u;
     t.has_transmission = transmission;
     t.polarization = static_cast<int>((flags >> 8) & 3u);
     if (t.polarization == 3) r.fail("unknown polarisation code 3");

@@ -154,25 +154,26 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
         const auto& v = d.dome.leaf(l).v;
         for (size_t k = 0; k < I; ++k) {
             const DomeTally& t = tallies[k];
-            if (t.sum.empty()) continue;
+            if (t.stats.empty()) continue;
             bool any = false;
-            for (size_t w = 0; w < W; ++w) any = any || t.sum[static_cast<size_t>(l) * W + w] != 0;
+            for (size_t w = 0; w < W; ++w) any = any || t.stats[static_cast<size_t>(l) * W + w].n > 0;
             if (!any) continue;
             const Vec3 up = frame(k, transmitted).to_frame(Vec3{0, 0, transmitted ? -1.0 : 1.0});
             const double omega_p = projected_solid_angle_above(v[0], v[1], v[2], up);
-            const double n = static_cast<double>(std::max<uint64_t>(1, m_results[k].rays));
+            const auto trials = [&](size_t w) {
+                return std::max<int64_t>(1, t.trials.empty() ? static_cast<int64_t>(m_results[k].rays) : t.trials[w]);
+            };
             if (!(omega_p > 0)) {
-                for (size_t w = 0; w < W; ++w) m_dropped += t.sum[static_cast<size_t>(l) * W + w] / n;
+                for (size_t w = 0; w < W; ++w) m_dropped += t.stats[static_cast<size_t>(l) * W + w].with_zeros(trials(w)).mean;
                 continue;
             }
             d.tag.push_back(static_cast<uint16_t>(k));
             for (size_t w = 0; w < W; ++w) {
-                const size_t i = static_cast<size_t>(l) * W + w;
-                // BRDF averaged over the facet: f = E / (N Op), E the energy through it.
-                const double mean = t.sum[i] / n;
-                const double var = n > 1 ? std::max(0.0, (t.sum_sq[i] / n - mean * mean) / (n - 1)) : 0.0;
-                d.value.push_back(mean / omega_p);
-                d.stderr_.push_back(std::sqrt(var) / omega_p);
+                // BRDF averaged over the facet: f = E / (N Op), E the energy through it; its
+                // standard error from the variance of the rays' contributions (zeros included).
+                const RunningStats all = t.stats[static_cast<size_t>(l) * W + w].with_zeros(trials(w));
+                d.value.push_back(all.mean / omega_p);
+                d.stderr_.push_back(std::sqrt(all.variance() / static_cast<double>(all.n)) / omega_p);
             }
         }
         d.leaf_begin[static_cast<size_t>(l) + 1] = static_cast<uint32_t>(d.tag.size());
@@ -180,12 +181,14 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
     return d;
 }
 
-TableData TableBuilder::finish(const std::string& name, uint64_t seed, int polarization, bool isotropic) const {
+TableData TableBuilder::finish(const std::string& name, uint64_t seed, int polarization, bool isotropic,
+                               bool isotropy_assumed) const {
     TableData t;
     t.name = name;
     t.seed = seed;
     t.polarization = polarization;
     t.isotropic = isotropic;
+    t.isotropy_assumed = isotropic && isotropy_assumed;
     t.has_transmission = m_settings.transmission;
     t.max_depth = m_settings.max_depth;
     t.wavelengths_nm = m_wavelengths;

@@ -48,6 +48,7 @@ int info(const std::string& path, bool json) {
     j["name"] = d.name;
     j["wavelengths_nm"] = d.wavelengths_nm;
     j["isotropic"] = d.isotropic;
+    j["isotropy_assumed"] = d.isotropy_assumed;
     j["transmission"] = d.has_transmission;
     j["polarization"] = d.polarization == 1 ? "s" : d.polarization == 2 ? "p" : "unpolarized";
     j["facets"] = d.reflection.dome.leaf_count();
@@ -71,7 +72,9 @@ int info(const std::string& path, bool json) {
     }
     std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << folio::kGbrdfVersion << "\n"
               << "  " << d.wavelengths_nm.size() << " wavelengths, " << d.incidences.size() << " incidences, "
-              << (d.isotropic ? "isotropic" : "anisotropic") << (d.has_transmission ? ", with transmission" : "")
+              << (d.isotropic ? (d.isotropy_assumed ? "isotropic (assumed by the model: capture.assume_isotropic)" : "isotropic")
+                              : "anisotropic")
+              << (d.has_transmission ? ", with transmission" : "")
               << ", " << j["polarization"].get<std::string>() << "\n"
               << "  " << d.reflection.dome.leaf_count() << " facets (depth <= " << d.reflection.dome.max_leaf_depth()
               << "), " << d.reflection.entries() << " tagged values\n";

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "folio/error.h"
+#include "folio/running_stats.h"
 #include "folio/render/camera.h"
 
 namespace folio::render {
@@ -15,19 +16,21 @@ namespace {
 
 constexpr int kTile = 16;
 
+/// Per pixel and channel the running statistics of the samples (running_stats.h: Welford, so
+/// the standard error stays right where the spread is tiny against the mean). Dropped
+/// non-finite samples count as zeros of the pass they belong to.
 struct Film {
     int width, height;
-    std::vector<double> sum, sum_sq;  // 3 per pixel
-    Film(int w, int h) : width(w), height(h), sum(static_cast<size_t>(w) * static_cast<size_t>(h) * 3, 0.0), sum_sq(sum) {}
+    std::vector<RunningStats> stats;  // 3 per pixel
+    Film(int w, int h) : width(w), height(h), stats(static_cast<size_t>(w) * static_cast<size_t>(h) * 3) {}
+
+    RunningStats at(size_t i, int spp) const { return stats[i].with_zeros(spp); }
 
     Image standard_error(int spp) const {
         Image img(width, height);
-        const double n = spp;
         for (size_t p = 0, np = static_cast<size_t>(width) * static_cast<size_t>(height); p < np && spp > 1; ++p) {
-            for (size_t c = 0; c < 3; ++c) {
-                const double m = sum[p * 3 + c] / n;
-                img.rgba[p * 4 + c] = static_cast<float>(std::sqrt(std::max(0.0, sum_sq[p * 3 + c] / n - m * m) / (n - 1)));
-            }
+            for (size_t c = 0; c < 3; ++c)
+                img.rgba[p * 4 + c] = static_cast<float>(std::sqrt(at(p * 3 + c, spp).variance() / spp));
             img.rgba[p * 4 + 3] = 1.0f;
         }
         return img;
@@ -35,9 +38,8 @@ struct Film {
 
     Image image(int spp) const {
         Image img(width, height);
-        const double inv = spp > 0 ? 1.0 / spp : 0.0;
         for (size_t p = 0, n = static_cast<size_t>(width) * static_cast<size_t>(height); p < n; ++p) {
-            for (size_t c = 0; c < 3; ++c) img.rgba[p * 4 + c] = static_cast<float>(sum[p * 3 + c] * inv);
+            for (size_t c = 0; c < 3; ++c) img.rgba[p * 4 + c] = static_cast<float>(at(p * 3 + c, spp).mean);
             img.rgba[p * 4 + 3] = 1.0f;
         }
         return img;
@@ -91,10 +93,7 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
                         camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
                         const Rgb c = scene.colour().to_rgb(trace_path(scene, opt.integrator, o, d, rng, stats));
                         if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) { ++bad; continue; }
-                        for (size_t k = 0; k < 3; ++k) {
-                            film.sum[pixel * 3 + k] += c[k];
-                            film.sum_sq[pixel * 3 + k] += c[k] * c[k];
-                        }
+                        for (size_t k = 0; k < 3; ++k) film.stats[pixel * 3 + k].add(c[k]);
                     }
             }
             rays += stats.rays;
@@ -137,16 +136,17 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     result.samples_per_second = pixels * result.spp / std::max(result.seconds, 1e-9);
     result.rays_per_second = static_cast<double>(result.rays) / std::max(result.seconds, 1e-9);
     // Image mean and its standard error: var(mean) = sum over pixels of var(pixel) / P^2.
-    const double n = result.spp;
+    const int n = result.spp;
+    result.mean_stderr_known = n > 1;
     for (size_t c = 0; c < 3; ++c) {
         double mean = 0, var = 0;
         for (size_t p = 0, np = static_cast<size_t>(pixels); p < np; ++p) {
-            const double m = film.sum[p * 3 + c] / n;
-            mean += m;
-            if (n > 1) var += std::max(0.0, film.sum_sq[p * 3 + c] / n - m * m) / (n - 1);
+            const RunningStats s = film.at(p * 3 + c, n);
+            mean += s.mean;
+            var += s.variance() / n;
         }
         result.mean[c] = mean / pixels;
-        result.mean_stderr[c] = n > 1 ? std::sqrt(var) / pixels : -1.0;  // unknown from one sample
+        result.mean_stderr[c] = std::sqrt(var) / pixels;  // 0 and not known from one sample
     }
     if (opt.reference) result.rmse_vs_reference = rmse(result.image, *opt.reference);
     return result;

@@ -126,8 +126,11 @@ int main(int argc, char** argv) {
         j["subdivided_meshes"] = scene.desc().subdivided_meshes;
         j["degenerate_triangles"] = scene.desc().degenerate_triangles;
         j["mean_rgb"] = {r.mean[0], r.mean[1], r.mean[2]};
-        j["mean_rgb_stderr"] = {r.mean_stderr[0], r.mean_stderr[1], r.mean_stderr[2]};
-        j["pixel_stderr_rms"] = r.pixel_stderr_rms;
+        // One sample per pixel cannot estimate its own spread: null ("n/a"), never 0.
+        j["mean_rgb_stderr"] = r.mean_stderr_known
+                                   ? nlohmann::json{r.mean_stderr[0], r.mean_stderr[1], r.mean_stderr[2]}
+                                   : nlohmann::json{nullptr, nullptr, nullptr};
+        j["pixel_stderr_rms"] = r.mean_stderr_known ? nlohmann::json(r.pixel_stderr_rms) : nlohmann::json(nullptr);
         if (ro.reference) j["rmse_vs_reference"] = r.rmse_vs_reference;
         nlohmann::json progress = nlohmann::json::array();
         for (const ProgressPoint& p : r.progress) {
@@ -145,8 +148,10 @@ int main(int argc, char** argv) {
             std::printf("folio-render: %s -> %s (+ %s)\n", scene_path.c_str(), out.c_str(), png.c_str());
             std::printf("  %dx%d, %d spp in %.2f s (+ %.2f s loading), %.3g samples/s, %.3g rays/s, %d threads\n", ro.width,
                         ro.height, r.spp, r.seconds, load_seconds, r.samples_per_second, r.rays_per_second, r.threads);
-            std::printf("  %s; image mean RGB %.4g %.4g %.4g (+- %.2g)\n", scene.colour_note().c_str(), r.mean[0], r.mean[1],
-                        r.mean[2], r.mean_stderr[1]);
+            char stderr_text[32] = "n/a at 1 spp";
+            if (r.mean_stderr_known) std::snprintf(stderr_text, sizeof stderr_text, "%.2g", r.mean_stderr[1]);
+            std::printf("  %s; image mean RGB %.4g %.4g %.4g (+- %s)\n", scene.colour_note().c_str(), r.mean[0], r.mean[1],
+                        r.mean[2], stderr_text);
             if (ro.reference) std::printf("  RMSE against %s: %.4g\n", reference_path.c_str(), r.rmse_vs_reference);
             if (r.invalid_samples) std::printf("  warning: %llu non-finite samples dropped\n", static_cast<unsigned long long>(r.invalid_samples));
         }

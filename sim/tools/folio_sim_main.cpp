@@ -70,6 +70,9 @@ void print_summary(const folio::Report& r, std::ostream& os) {
                           inc.lost[l].mean,
                           folio::to_string(inc.mode));
             os << line;
+            if (inc.reflectance[l].bounded || inc.transmittance[l].bounded)
+                os << "    (no variation seen in " << inc.tally.rays_carrying(static_cast<int>(l))
+                   << " rays: the +- is the 95 % bound on what they did not show)\n";
         }
     }
 }

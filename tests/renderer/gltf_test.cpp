@@ -7,6 +7,7 @@
 #include "folio/render/gltf_loader.h"
 #include "folio/render/render_scene.h"
 #include "render_support.h"
+#include "support/analytic_table.h"
 
 namespace folio::render {
 namespace {
@@ -93,6 +94,35 @@ TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
     EXPECT_THROW(parse_binding("paper"), Error);
     EXPECT_THROW(parse_binding("paper=a.gbrdf,,c.png"), Error);
     EXPECT_THROW(parse_binding("paper=a,b,c,d"), Error);
+}
+
+// An s- or p-polarised table is not reciprocal: binding it is refused, naming its polarisation
+// and the fix.
+TEST(Gltf, APolarisedTableIsRefused) {
+    test::GltfBuilder b;
+    const int m = b.material("paper", {0.8, 0.8, 0.8}, 0.0, 0.9);
+    b.mesh("page", test::quad_xz(1, 1), m);
+    const std::string path = test::temp_path("polarised.gltf");
+    b.write(path);
+    for (int pol : {1, 2}) {
+        TableData t = test::capture_analytic({}, {0, 45}, {0}, 4000, 3);
+        t.polarization = pol;
+        const std::string table = test::temp_path("polarised-" + std::to_string(pol) + ".gbrdf");
+        write_gbrdf(t, table);
+        RenderSceneOptions o;
+        o.bindings.push_back(parse_binding("paper=" + table));
+        const std::string msg = error_of([&] { RenderScene s(load_gltf(path), o); });
+        EXPECT_NE(msg.find(table + ": the table was simulated with " + (pol == 1 ? "s" : "p") + "-polarised light"),
+                  std::string::npos)
+            << msg;
+        EXPECT_NE(msg.find("\"polarization\": \"unpolarized\""), std::string::npos) << msg;
+    }
+    TableData t = test::capture_analytic({}, {0, 45}, {0}, 4000, 3);
+    const std::string table = test::temp_path("unpolarised.gbrdf");
+    write_gbrdf(t, table);
+    RenderSceneOptions o;
+    o.bindings.push_back(parse_binding("paper=" + table));
+    EXPECT_NO_THROW(RenderScene s(load_gltf(path), o));
 }
 
 TEST(Gltf, DegenerateTrianglesAreDropped) {

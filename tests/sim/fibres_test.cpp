@@ -18,6 +18,7 @@ Json web_model(const Json& web, double tile_x, double tile_y) {
     Json j = test::layers_json({});
     j["sample"]["tile_um"] = {tile_x, tile_y};
     j["sample"]["components"] = Json::array({web});
+    j["capture"] = {{"assume_isotropic", true}};  // these tests look at R and T, not at the table's azimuths
     return j;
 }
 

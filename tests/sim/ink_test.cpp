@@ -22,6 +22,7 @@ Json inked_web(double coverage, bool with_ink) {
         comps.push_back({{"type", "ink"}, {"thickness_um", 2}, {"material", "ink"}, {"coverage", coverage},
                          {"roughness_um", 0.3}});
     j["sample"]["components"] = comps;
+    j["capture"] = {{"assume_isotropic", true}};  // these tests look at R and T, not at the table's azimuths
     return j;
 }
 

@@ -129,3 +129,53 @@ TEST(ModelSpec, HalfspaceMustBeLowest) {
 
 }  // namespace
 }  // namespace folio
+
+namespace folio {
+namespace {
+
+Json aligned_web_model(const std::vector<double>& phi_deg) {
+    Json j = test::layers_json({});
+    j["incidence"]["phi_deg"] = phi_deg;
+    j["sample"]["tile_um"] = {150, 150};
+    j["sample"]["components"] = Json::array({{{"type", "fiber_web"}, {"fibers_per_layer", 4}, {"layers", 1},
+                                              {"length_um", 100}, {"outer_diameter_um", 20}, {"lumen_diameter_um", 10},
+                                              {"flatten", 0.5}, {"orientation", "aligned"}, {"material", "cellulose"}}});
+    return j;
+}
+
+// One azimuth writes an isotropic table: refused for an anisotropic sample, naming the component
+// and the fix, unless the model assumes isotropy -- which the table then records.
+TEST(ModelSpec, AnisotropicSampleWithOneAzimuthIsRefused) {
+    expect_error(aligned_web_model({0}), "sample.components[0].type: fiber_web is anisotropic (its fibres are aligned)");
+    expect_error(aligned_web_model({0}), "sample phi_deg over [0, 360)");
+    expect_error(aligned_web_model({0}), "\"assume_isotropic\": true");
+    Json rough_ink = test::layers_json({});
+    rough_ink["materials"]["ink"] = {{"ior", 1.5}, {"k", 0.08}};
+    rough_ink["sample"]["components"].push_back(
+        {{"type", "ink"}, {"thickness_um", 2}, {"material", "ink"}, {"coverage", 1}, {"roughness_um", 0.3}});
+    expect_error(rough_ink, "sample.components[1].type: ink is anisotropic");
+    // Flat ink, random webs, layers: isotropic, accepted.
+    rough_ink["sample"]["components"][1]["roughness_um"] = 0;
+    EXPECT_EQ(error_of(rough_ink), "");
+
+    SimOptions o;
+    o.rays = 200;
+    o.threads = 1;
+    o.capture_table = true;
+    Json assumed = aligned_web_model({0});
+    assumed["capture"] = {{"assume_isotropic", true}};
+    const Report r = simulate(parse_model(assumed, "assumed.model.json"), o);
+    ASSERT_TRUE(r.table);
+    EXPECT_TRUE(r.table->isotropic);
+    EXPECT_TRUE(r.table->isotropy_assumed);
+    const std::vector<uint8_t> bytes = encode_gbrdf(*r.table);
+    const TableData back = decode_gbrdf(bytes.data(), bytes.size(), "assumed");
+    EXPECT_TRUE(back.isotropy_assumed);
+
+    const Report sampled = simulate(parse_model(aligned_web_model({0, 90, 180, 270}), "sampled.model.json"), o);
+    EXPECT_FALSE(sampled.table->isotropic);
+    EXPECT_FALSE(sampled.table->isotropy_assumed);
+}
+
+}  // namespace
+}  // namespace folio

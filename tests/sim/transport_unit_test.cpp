@@ -70,7 +70,31 @@ TEST(Transport, IndexMatchedLayersReflectNothing) {
     for (const IncidenceResult& inc : r.incidences) {
         EXPECT_EQ(inc.reflectance[0].mean, 0.0);
         EXPECT_EQ(inc.transmittance[0].mean, 1.0);
-        EXPECT_EQ(inc.reflectance[0].stderr_, 0.0);
+        // Never reflected in 2000 rays: not "0 +- 0" but the 95 % bound on what went unseen.
+        EXPECT_TRUE(inc.reflectance[0].bounded);
+        EXPECT_NEAR(inc.reflectance[0].stderr_, 3.0 / 2000, 1e-5);
+        EXPECT_TRUE(inc.transmittance[0].bounded);
+    }
+}
+
+// One ray cannot estimate its own spread, and a strongly absorbing halfspace that reflects every
+// ray it sees (k = 1e3 at 60 deg) is not "R 1 +- 0".
+TEST(Transport, ErrorBarsAreNeverZero) {
+    LayersModel m;
+    m.theta_deg = {0, 60};
+    for (int64_t rays : {1, 2, 3}) {
+        const Report r = test::run(test::layers_json(m), rays);
+        for (const IncidenceResult& inc : r.incidences)
+            for (const Estimate* e : {&inc.reflectance[0], &inc.transmittance[0], &inc.absorptance[0]})
+                EXPECT_GT(e->stderr_, 0.0) << rays << " rays";
+    }
+    Json j = test::layers_json(m);
+    j["materials"]["metal"] = {{"ior", 1.5}, {"k", 1e3}};
+    j["sample"]["components"] = Json::array({{{"type", "halfspace"}, {"material", "metal"}}});
+    const Report r = test::run(j, 1000);
+    for (const IncidenceResult& inc : r.incidences) {
+        EXPECT_GT(inc.reflectance[0].mean, 0.99);
+        EXPECT_GT(inc.reflectance[0].stderr_, 0.0);
     }
 }
 

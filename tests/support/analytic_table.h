@@ -56,21 +56,18 @@ inline TableData capture_analytic(const AnalyticBrdf& brdf, const std::vector<do
     for (size_t k = 0; k < incs.size(); ++k) {
         Rng rng(seed, 2000 + k);
         DomeTally t;
-        t.sum.assign(static_cast<size_t>(dome.leaf_count()), 0.0);
-        t.sum_sq = t.sum;
-        double sum = 0, sum_sq = 0;
+        t.stats.assign(static_cast<size_t>(dome.leaf_count()), RunningStats{});
+        RunningStats albedo;
         for (int64_t r = 0; r < rays; ++r) {
             Vec3 wo;
             const double w = exit(k, rng, wo);
             if (!(w > 0)) continue;
             const int32_t leaf = dome.locate(builder.frame(k, false).to_frame(wo));
-            t.sum[leaf] += w;
-            t.sum_sq[leaf] += w * w;
-            sum += w;
-            sum_sq += w * w;
+            t.stats[static_cast<size_t>(leaf)].add(w);
+            albedo.add(w);
         }
-        const double n = static_cast<double>(rays), mean = sum / n;
-        const double err = std::sqrt(std::max(0.0, (sum_sq / n - mean * mean) / (n - 1)));
+        const Estimate a = estimate(albedo, rays, rays);
+        const double mean = a.mean, err = a.stderr_;
         builder.set_result(k, static_cast<uint64_t>(rays), t, nullptr, {mean}, {err}, {0.0}, {0.0});
     }
     return builder.finish("analytic", seed, 0, phis.size() == 1);

@@ -3,7 +3,8 @@
 //
 // Layout, little-endian, version 1:
 //   header (68 bytes): magic "FOLIOGBR", u32 version, u32 flags (bit 0 isotropic, bit 1
-//     transmission, bits 8-9 polarisation 0 unpolarised / 1 s / 2 p), u32 wavelengths W,
+//     transmission, bit 2 isotropy assumed by the user rather than given by the sample, bits 8-9
+//     polarisation 0 unpolarised / 1 s / 2 p), u32 wavelengths W,
 //     u32 incidences I, then for the reflection and the transmission dome u32 nodes, u32 leaves,
 //     u32 entries; u32 name bytes, u32 max_depth, u64 seed, u32 reserved
 //   name (UTF-8), wavelengths (f64 x W)
@@ -53,6 +54,7 @@ struct TableData {
     uint64_t seed = 0;
     int polarization = 0;  ///< 0 unpolarised, 1 s, 2 p
     bool isotropic = true;
+    bool isotropy_assumed = false;  ///< isotropic because the model said so (capture.assume_isotropic)
     bool has_transmission = false;
     int max_depth = 0;
     std::vector<double> wavelengths_nm;

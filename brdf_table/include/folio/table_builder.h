@@ -18,6 +18,7 @@
 
 #include "folio/frame.h"
 #include "folio/gbrdf_format.h"
+#include "folio/running_stats.h"
 
 namespace folio {
 
@@ -28,9 +29,12 @@ struct CaptureSettings {
     bool transmission = false;
 };
 
-/// Tallies of one incidence on one dome: sums and sums of squares per leaf and wavelength.
+/// Tallies of one incidence on one dome: the running statistics of the non-zero exit weights
+/// per leaf and wavelength, and per wavelength the rays that carried it (the ones that missed
+/// a leaf contribute zeros to it).
 struct DomeTally {
-    std::vector<double> sum, sum_sq;  ///< leaf * W + wavelength
+    std::vector<RunningStats> stats;  ///< leaf * W + wavelength
+    std::vector<int64_t> trials;      ///< per wavelength; empty: every ray of the incidence
 };
 
 class TableBuilder {
@@ -59,7 +63,8 @@ public:
 
     /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
     /// counted in dropped_energy().
-    TableData finish(const std::string& name, uint64_t seed, int polarization, bool isotropic) const;
+    TableData finish(const std::string& name, uint64_t seed, int polarization, bool isotropic,
+                     bool isotropy_assumed = false) const;
     double dropped_energy() const { return m_dropped; }
 
 private:

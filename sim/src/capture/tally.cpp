@@ -4,58 +4,47 @@
 
 namespace folio {
 
-Estimate estimate(double sum, double sum_sq, int64_t n) {
-    Estimate e;
-    if (n <= 0) return e;
-    const double nd = static_cast<double>(n);
-    e.mean = sum / nd;
-    if (n > 1) e.stderr_ = std::sqrt(std::max(0.0, (sum_sq / nd - e.mean * e.mean) / (nd - 1)));
-    return e;
-}
-
 IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bottom)
     : m_wavelengths(wavelengths), m_top(top), m_bottom(bottom) {
-    for (auto* v : {&m_r, &m_r2, &m_t, &m_t2, &m_l, &m_l2, &m_a, &m_a2}) v->assign(wavelengths, 0.0);
+    const size_t W = static_cast<size_t>(wavelengths);
+    m_carried.assign(W, 0);
+    for (auto* v : {&m_r, &m_t, &m_l, &m_a}) v->assign(W, RunningStats{});
     for (auto [capture, tally] : {std::pair{&m_top, &m_dome_top}, std::pair{&m_bottom, &m_dome_bottom}}) {
         if (!capture->dome) continue;
-        const size_t n = static_cast<size_t>(capture->dome->leaf_count()) * wavelengths;
-        tally->sum.assign(n, 0.0);
-        tally->sum_sq.assign(n, 0.0);
+        tally->stats.assign(static_cast<size_t>(capture->dome->leaf_count()) * W, RunningStats{});
+        tally->trials.assign(W, 0);
     }
 }
 
 void IncidenceTally::add(const PathOutcome& o) {
     ++m_rays;
     m_segments += o.segments;
-    std::vector<double>* sum = nullptr;
-    std::vector<double>* sq = nullptr;
-    if (o.kind == ExitKind::Top) { sum = &m_r; sq = &m_r2; }
-    else if (o.kind == ExitKind::Bottom) { sum = &m_t; sq = &m_t2; }
-    else if (o.kind == ExitKind::Lost) { sum = &m_l; sq = &m_l2; }
-    // Absorbed energy of this ray per wavelength: what it brought in minus what left or was
-    // lost. A ray carrying one wavelength of a dispersive model brings `wavelengths` to it.
-    const bool single = o.wavelength_count == 1 && m_wavelengths > 1;
-    for (int l = 0; l < m_wavelengths; ++l) {
-        const double brought = !single ? 1.0 : (l == o.first_wavelength ? static_cast<double>(m_wavelengths) : 0.0);
-        const int i = l - o.first_wavelength;
-        double left = 0;
-        if (sum && i >= 0 && i < o.wavelength_count) {
-            left = o.weight[i];
-            (*sum)[l] += left;
-            (*sq)[l] += left * left;
-        }
-        const double absorbed = brought - left;
-        m_a[l] += absorbed;
-        m_a2[l] += absorbed * absorbed;
+    std::vector<RunningStats>* left_to = o.kind == ExitKind::Top      ? &m_r
+                                         : o.kind == ExitKind::Bottom ? &m_t
+                                         : o.kind == ExitKind::Lost   ? &m_l
+                                                                      : nullptr;
+    // A ray brings energy 1 to each wavelength it carries (all of them, or one of a dispersive
+    // model's); each wavelength's estimates are means over the rays that carried it.
+    for (int i = 0; i < o.wavelength_count; ++i) {
+        const size_t l = static_cast<size_t>(o.first_wavelength + i);
+        ++m_carried[l];
+        if (!m_dome_top.trials.empty()) ++m_dome_top.trials[l];
+        if (!m_dome_bottom.trials.empty()) ++m_dome_bottom.trials[l];
+        const double left = left_to ? o.weight[static_cast<size_t>(i)] : 0.0;
+        if (left_to && left != 0) (*left_to)[l].add(left);
+        const double absorbed = 1.0 - left;
+        if (absorbed != 0) m_a[l].add(absorbed);
     }
     const DomeCapture* capture = o.kind == ExitKind::Top ? &m_top : o.kind == ExitKind::Bottom ? &m_bottom : nullptr;
     if (capture && capture->dome) {
         DomeTally& t = o.kind == ExitKind::Top ? m_dome_top : m_dome_bottom;
         const int32_t leaf = capture->dome->locate(capture->frame.to_frame(o.direction));
         for (int i = 0; i < o.wavelength_count; ++i) {
-            const size_t k = static_cast<size_t>(leaf) * m_wavelengths + o.first_wavelength + i;
-            t.sum[k] += o.weight[i];
-            t.sum_sq[k] += o.weight[i] * o.weight[i];
+            const double w = o.weight[static_cast<size_t>(i)];
+            if (w == 0) continue;
+            t.stats[static_cast<size_t>(leaf) * static_cast<size_t>(m_wavelengths) +
+                    static_cast<size_t>(o.first_wavelength + i)]
+                .add(w);
         }
     }
 }
@@ -63,22 +52,28 @@ void IncidenceTally::add(const PathOutcome& o) {
 void IncidenceTally::merge(const IncidenceTally& other) {
     m_rays += other.m_rays;
     m_segments += other.m_segments;
-    const auto add = [](std::vector<double>& a, const std::vector<double>& b) {
-        for (size_t i = 0; i < a.size() && i < b.size(); ++i) a[i] += b[i];
+    for (size_t l = 0; l < m_carried.size() && l < other.m_carried.size(); ++l) m_carried[l] += other.m_carried[l];
+    const auto add = [](std::vector<RunningStats>& a, const std::vector<RunningStats>& b) {
+        for (size_t i = 0; i < a.size() && i < b.size(); ++i) a[i].merge(b[i]);
     };
-    add(m_r, other.m_r); add(m_r2, other.m_r2);
-    add(m_t, other.m_t); add(m_t2, other.m_t2);
-    add(m_l, other.m_l); add(m_l2, other.m_l2);
-    add(m_a, other.m_a); add(m_a2, other.m_a2);
-    add(m_dome_top.sum, other.m_dome_top.sum);
-    add(m_dome_top.sum_sq, other.m_dome_top.sum_sq);
-    add(m_dome_bottom.sum, other.m_dome_bottom.sum);
-    add(m_dome_bottom.sum_sq, other.m_dome_bottom.sum_sq);
+    add(m_r, other.m_r);
+    add(m_t, other.m_t);
+    add(m_l, other.m_l);
+    add(m_a, other.m_a);
+    add(m_dome_top.stats, other.m_dome_top.stats);
+    add(m_dome_bottom.stats, other.m_dome_bottom.stats);
+    for (DomeTally* t : {&m_dome_top, &m_dome_bottom}) {
+        const DomeTally& o = t == &m_dome_top ? other.m_dome_top : other.m_dome_bottom;
+        for (size_t l = 0; l < t->trials.size() && l < o.trials.size(); ++l) t->trials[l] += o.trials[l];
+    }
 }
 
-Estimate IncidenceTally::reflectance(int l) const { return estimate(m_r[l], m_r2[l], m_rays); }
-Estimate IncidenceTally::transmittance(int l) const { return estimate(m_t[l], m_t2[l], m_rays); }
-Estimate IncidenceTally::absorptance(int l) const { return estimate(m_a[l], m_a2[l], m_rays); }
-Estimate IncidenceTally::lost(int l) const { return estimate(m_l[l], m_l2[l], m_rays); }
+Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {
+    return estimate(v[static_cast<size_t>(l)], rays_carrying(l), rays_carrying(l));
+}
+Estimate IncidenceTally::reflectance(int l) const { return of(m_r, l); }
+Estimate IncidenceTally::transmittance(int l) const { return of(m_t, l); }
+Estimate IncidenceTally::absorptance(int l) const { return of(m_a, l); }
+Estimate IncidenceTally::lost(int l) const { return of(m_l, l); }
 
 }  // namespace folio

@@ -222,6 +222,11 @@ class FiberWeb final : public Component {
   public:
     FiberWeb(WebSpec s, std::string where) : m_s(std::move(s)), m_where(std::move(where)) {}
     const char* type() const override { return "fiber_web"; }
+    std::string anisotropy() const override {
+        if (m_s.orientation == Orientation::Random) return {};
+        return m_s.orientation == Orientation::Aligned ? "its fibres are aligned"
+                                                       : "its fibres are oriented (orientation mean_deg/spread_deg)";
+    }
 
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const double W = scene.tile_x_um(), H = scene.tile_y_um();

@@ -24,6 +24,12 @@ class Ink final : public Component {
         : m_t(thickness), m_material(std::move(material)), m_coverage(coverage), m_rough(roughness),
           m_where(std::move(where)) {}
     const char* type() const override { return "ink"; }
+    std::string anisotropy() const override {
+        // The relief is a sum of 12 plane waves of random directions: one realisation has a
+        // few preferred slope directions, not an isotropic slope distribution.
+        return m_rough > 0 ? "its relief (roughness_um > 0) is a sum of a few plane waves with preferred directions"
+                           : std::string();
+    }
 
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const double W = scene.tile_x_um(), H = scene.tile_y_um();

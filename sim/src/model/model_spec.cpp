@@ -133,9 +133,22 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
                 capture.fail("film_mode", "expected \"analytic\" or \"branch\", got \"" + m.capture.film_mode + "\"");
         }
         m.capture.film_tolerance = capture.positive("film_tolerance", m.capture.film_tolerance);
+        m.capture.assume_isotropic = capture.boolean("assume_isotropic", false);
         capture.finish();
     }
     top.finish();
+    // One azimuth makes an isotropic table: refuse it for a sheet that is not, unless the user
+    // says to assume it.
+    if (m.isotropic() && !m.capture.assume_isotropic) {
+        for (size_t i = 0; i < m.components.size(); ++i) {
+            const std::string why = m.components[i]->anisotropy();
+            if (why.empty()) continue;
+            components[i].fail("type", std::string(m.components[i]->type()) + " is anisotropic (" + why +
+                                           ") but incidence.phi_deg has one azimuth, which writes an isotropic table; "
+                                           "sample phi_deg over [0, 360) (e.g. [0, 45, 90, 135, 180, 225, 270, 315]) "
+                                           "or set \"capture\": {\"assume_isotropic\": true}");
+        }
+    }
     return m;
 }
 

@@ -175,7 +175,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                     if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
                     double w = 0;
                     for (int i = 0; i < o.wavelength_count; ++i) w += o.weight[i];
-                    exits.push_back({o.direction, w / nl, o.kind == ExitKind::Bottom});
+                    exits.push_back({o.direction, w / o.wavelength_count, o.kind == ExitKind::Bottom});
                 }
                 return exits;
             },
@@ -256,7 +256,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
     }
     if (table) {
         const int pol = model.polarization == Polarization::S ? 1 : model.polarization == Polarization::P ? 2 : 0;
-        report.table = table->finish(model.name, report.seed, pol, model.isotropic());
+        report.table = table->finish(model.name, report.seed, pol, model.isotropic(), model.isotropy_assumed());
         report.dropped_energy = table->dropped_energy();
     }
     report.seconds = seconds_since(t0);
@@ -316,6 +316,17 @@ Json Report::to_json() const {
         e["absorptance"] = means(r.absorptance);
         e["absorptance_stderr"] = errors(r.absorptance);
         e["lost"] = means(r.lost);
+        // Where no variation was seen the *_stderr value is the rule-of-three bound
+        // (running_stats.h), named here so a reader can tell it from a sample standard error.
+        Json bounded = Json::array();
+        for (const auto& [name, v] : {std::pair{"reflectance", &r.reflectance}, std::pair{"transmittance", &r.transmittance},
+                                      std::pair{"absorptance", &r.absorptance}})
+            for (const Estimate& x : *v)
+                if (x.bounded) {
+                    bounded.push_back(name);
+                    break;
+                }
+        if (!bounded.empty()) e["stderr_is_bound"] = bounded;
         e["rays"] = r.tally.rays();
         e["segments"] = r.tally.segments();
         list.push_back(e);

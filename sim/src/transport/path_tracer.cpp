@@ -52,10 +52,8 @@ struct Carrier {
     void scale_all(double f) {
         for (int i = 0; i < count; ++i) scale(i, f);
     }
-    void copy_to(PathOutcome& out, double factor) const {
-        out.first_wavelength = first;
-        out.wavelength_count = count;
-        for (int i = 0; i < count; ++i) out.weight[i] = intensity(i) * factor;
+    void copy_to(PathOutcome& out) const {
+        for (int i = 0; i < count; ++i) out.weight[i] = intensity(i);
     }
 };
 
@@ -81,17 +79,22 @@ public:
 
     void run(int64_t ray_index, PathOutcome& out) {
         Carrier<kStokes> c;
+        // Which wavelength and which polarisation a ray carries. Dispersive: ray r carries
+        // wavelength r mod W; unpolarised light as s and p traced separately alternates s and p
+        // over consecutive rays *of the same wavelength* (r div W even: s), so every
+        // wavelength gets s and p in equal shares for any W, any chunking and any thread count.
+        const int64_t wavelengths = m_setup.wavelengths;
+        int64_t rank_in_wavelength = ray_index;
         if (m_setup.dispersive) {
-            c.first = static_cast<int>(ray_index % m_setup.wavelengths);
+            c.first = static_cast<int>(ray_index % wavelengths);
             c.count = 1;
-            m_energy_factor = static_cast<double>(m_setup.wavelengths);
+            rank_in_wavelength = ray_index / wavelengths;
         } else {
             c.first = 0;
-            c.count = m_setup.wavelengths;
-            m_energy_factor = 1.0;
+            c.count = static_cast<int>(wavelengths);
         }
         if (m_setup.mode == PolarizationMode::ScalarSP)
-            m_channel = (ray_index % 2 == 0) ? PolarizationMode::ScalarS : PolarizationMode::ScalarP;
+            m_channel = (rank_in_wavelength % 2 == 0) ? PolarizationMode::ScalarS : PolarizationMode::ScalarP;
         else
             m_channel = m_setup.mode;
         for (int i = 0; i < c.count; ++i) {
@@ -106,17 +109,21 @@ public:
         int32_t medium = SceneBuilder::kAir;
         int64_t wraps = 0;
         out = PathOutcome();
+        // The wavelengths this ray carries, whatever ends it (an exit, a loss, the roulette or
+        // the black backing), so the tally books its energy to them alone.
+        out.first_wavelength = c.first;
+        out.wavelength_count = c.count;
 
         for (;;) {
             if (out.segments >= m_setup.limits.max_segments || wraps > m_setup.limits.max_wraps) {
                 out.kind = ExitKind::Lost;
-                c.copy_to(out, m_energy_factor);
+                c.copy_to(out);
                 return;
             }
             if (d.z > 0 && p.z >= m_scene.z_top_um() && medium == SceneBuilder::kAir) {
                 out.kind = ExitKind::Top;
                 out.direction = d;
-                c.copy_to(out, m_energy_factor);
+                c.copy_to(out);
                 return;
             }
             // Distances to the tile's side walls and to the floor.
@@ -133,7 +140,7 @@ public:
             const double t = got ? hit.t : t_limit;
             if (!std::isfinite(t)) {  // horizontal ray with no wall ahead: cannot leave
                 out.kind = ExitKind::Lost;
-                c.copy_to(out, m_energy_factor);
+                c.copy_to(out);
                 return;
             }
             attenuate(c, medium, t);
@@ -327,7 +334,7 @@ private:
                 if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset, m_scene.floor_film())) {
                     out.kind = ExitKind::Bottom;
                     out.direction = d;
-                    c.copy_to(out, m_energy_factor);
+                    c.copy_to(out);
                     return false;
                 }
                 p.z = std::max(p.z, offset);
@@ -340,7 +347,6 @@ private:
     const PathSetup& m_setup;
     Rng& m_rng;
     PolarizationMode m_channel = PolarizationMode::Stokes;
-    double m_energy_factor = 1.0;
 };
 
 }  // namespace

@@ -42,7 +42,8 @@ struct RenderResult {
     bool stopped_by_time_limit = false;
     uint64_t invalid_samples = 0;      ///< non-finite or negative samples, dropped (should be 0)
     Rgb mean{0, 0, 0};                 ///< image mean
-    Rgb mean_stderr{0, 0, 0};          ///< its Monte Carlo standard error (-1: one sample, unknown)
+    Rgb mean_stderr{0, 0, 0};          ///< its Monte Carlo standard error, when mean_stderr_known
+    bool mean_stderr_known = false;    ///< false at 1 spp: one sample per pixel has no spread to estimate
     double pixel_stderr_rms = 0;       ///< root mean square over pixels and channels of the pixels' standard errors
     double rmse_vs_reference = -1;
     std::vector<ProgressPoint> progress;

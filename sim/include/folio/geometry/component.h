@@ -25,6 +25,10 @@ public:
     virtual Json realised() const { return Json::object(); }
     /// True when the component only works as the bottom of the stack (a halfspace).
     virtual bool must_be_lowest() const { return false; }
+    /// Why the component's reflection depends on the azimuth of the light (e.g. "its fibres are
+    /// oriented"), or empty when it is statistically isotropic about the sheet normal. A model
+    /// with one incidence azimuth may only make an isotropic table of isotropic components.
+    virtual std::string anisotropy() const { return {}; }
 };
 
 /// What a component's parser may check against: the model's materials ("air" is built in).

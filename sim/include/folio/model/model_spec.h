@@ -25,6 +25,9 @@ struct CaptureSpec {
     double target_rel_error = 0.05;
     std::string film_mode = "analytic";  ///< thin-film stacks: "analytic" (Rouard) or "branch" (partial waves)
     double film_tolerance = 1e-6;        ///< branch mode: the smallest partial-wave amplitude followed
+    /// The user asserts that the sheet is isotropic about its normal although a component says
+    /// otherwise: a one-azimuth model then writes an isotropic table that records the assumption.
+    bool assume_isotropic = false;
 };
 
 struct ModelSpec {
@@ -43,7 +46,10 @@ struct ModelSpec {
 
     /// Every (theta, phi) pair, theta varying fastest within each phi.
     std::vector<Incidence> incidences() const;
+    /// One incidence azimuth: the table is isotropic (checked against the components at parse).
     bool isotropic() const { return phi_deg.size() == 1; }
+    /// The table's isotropy rests on capture.assume_isotropic, not on the components.
+    bool isotropy_assumed() const { return isotropic() && capture.assume_isotropic; }
 };
 
 /// The largest ray count per incidence a model or --rays may ask for.

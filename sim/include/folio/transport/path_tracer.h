@@ -48,8 +48,10 @@ enum class ExitKind { Top, Bottom, Absorbed, Lost };
 struct PathOutcome {
     ExitKind kind = ExitKind::Absorbed;
     Vec3 direction;                        ///< exit direction (Top, Bottom)
-    int first_wavelength = 0, wavelength_count = 0;  ///< the wavelengths the weights belong to
-    std::array<double, kMaxWavelengths> weight{};    ///< energy per wavelength (exit or lost)
+    int first_wavelength = 0, wavelength_count = 0;  ///< the wavelengths the ray carried
+    /// Energy per carried wavelength that left (Top, Bottom) or was lost, of the 1 each carried
+    /// wavelength brought in; 0 when the ray was absorbed.
+    std::array<double, kMaxWavelengths> weight{};
     int64_t segments = 0;                  ///< ray-scene queries
 };
 
