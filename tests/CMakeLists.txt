@@ -10,6 +10,7 @@ add_executable(folio_unit_tests
   brdf_table/gbrdf_regression_test.cpp
   brdf_table/lobes_test.cpp
   brdf_table/running_stats_test.cpp
+  brdf_table/table_check_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp

@@ -12,6 +12,7 @@
 #include "folio/brdf_table.h"
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
+#include "folio/table_check.h"
 #include "folio/table_merge.h"
 #include "folio/tool_main.h"
 
@@ -130,69 +131,20 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
     return 0;
 }
 
-int check(const std::string& path, double reciprocity_tolerance) {
+int check(const std::string& path) {
     const folio::BrdfTable table = folio::BrdfTable::load(path);  // finite, non-negative, checksummed
-    const folio::TableData& d = table.data();
-    bool ok = true;
-    double worst_energy = 0;
-    for (size_t k = 0; k < d.incidences.size(); ++k) {
-        for (size_t l = 0; l < d.wavelength_count(); ++l) {
-            const double a = d.incidences[k].albedo[l], s = d.incidences[k].albedo_stderr[l];
-            const double integral = table.table_albedo(static_cast<uint16_t>(k), static_cast<int>(l));
-            worst_energy = std::max(worst_energy, a);
-            if (a - 4 * s > 1.0) {
-                std::printf("FAIL energy: incidence %zu (theta %.1f) albedo %.5f +- %.5f above 1\n", k,
-                            d.incidences[k].theta_deg, a, s);
-                ok = false;
-            }
-            if (integral - 4 * s > 1.0 + 1e-3) {
-                std::printf("FAIL energy: incidence %zu the table integrates to %.5f\n", k, integral);
-                ok = false;
-            }
-        }
-    }
-    std::printf("energy: largest albedo %.5f %s\n", worst_energy, ok ? "(ok)" : "");
-    // Reciprocity, f(wi, wo) = f(wo, wi), over the sampled incidences and their mirror sides. A
-    // pair agrees when |f(a, b) - f(b, a)| <= 4 sigma + tolerance * mean (sigma from both
-    // values' standard errors): Monte Carlo noise alone never fails a table, and the tolerance
-    // absorbs the facets' averaging, which differs between the two directions' frames.
-    const size_t W = d.wavelength_count();
-    std::vector<double> fa(W), fb(W), sa(W), sb(W);
-    std::vector<folio::Vec3> dirs;
-    for (const folio::TableIncidence& inc : d.incidences) {
-        if (inc.theta_deg <= 0) continue;
-        dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg));
-        dirs.push_back(folio::direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
-    }
-    size_t pairs = 0, disagree = 0;
-    std::vector<double> relative;
-    for (size_t a = 0; a < dirs.size(); ++a) {
-        for (size_t b = a + 1; b < dirs.size(); ++b) {
-            table.f(dirs[a], dirs[b], fa.data());
-            table.f(dirs[b], dirs[a], fb.data());
-            table.f_stderr(dirs[a], dirs[b], sa.data());
-            table.f_stderr(dirs[b], dirs[a], sb.data());
-            for (size_t l = 0; l < W; ++l) {
-                const double mean = 0.5 * (fa[l] + fb[l]);
-                if (!(mean > 0)) continue;
-                ++pairs;
-                relative.push_back(std::fabs(fa[l] - fb[l]) / mean);
-                if (std::fabs(fa[l] - fb[l]) > 4 * std::hypot(sa[l], sb[l]) + reciprocity_tolerance * mean) ++disagree;
-            }
-        }
-    }
-    double median = 0;
-    if (!relative.empty()) {
-        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2), relative.end());
-        median = relative[relative.size() / 2];
-    }
-    const double fraction = pairs ? static_cast<double>(disagree) / static_cast<double>(pairs) : 0.0;
-    const bool reciprocal = fraction <= 0.1;
-    std::printf("reciprocity: %zu of %zu direction pairs differ by more than 4 sigma + %.0f%% (%.1f%%, at most 10%% allowed); "
+    const folio::EnergyCheck energy = folio::check_energy(table);
+    for (const std::string& f : energy.failures) std::printf("FAIL energy: %s\n", f.c_str());
+    std::printf("energy: largest albedo %.5f %s\n", energy.largest_albedo, energy.passed() ? "(ok)" : "");
+    const folio::ReciprocityCheck r = folio::check_reciprocity(table);
+    std::printf("reciprocity: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
+                "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f sigma; "
                 "median relative deviation %.3f %s\n",
-                disagree, pairs, 100 * reciprocity_tolerance, 100 * fraction, median, reciprocal ? "(ok)" : "FAIL");
+                r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs), r.p_value,
+                folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma, r.largest_z,
+                r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
     std::printf("values: finite and non-negative (ok)\n");
-    return ok && reciprocal ? 0 : 1;
+    return energy.passed() && r.passed() ? 0 : 1;
 }
 
 int merge(const std::string& a, const std::string& b, const std::string& out) {
@@ -211,7 +163,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     std::string file, wi, wo, out, second;
     bool json = false;
-    double step = 1.0, reciprocity = 0.25;
+    double step = 1.0;
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
     c_info->add_option("file", file, "table (.gbrdf)")->required();
@@ -228,7 +180,6 @@ int main(int argc, char** argv) {
     c_slice->add_option("-o,--output", out, "CSV file (default stdout)");
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
-    c_check->add_option("--reciprocity-tolerance", reciprocity, "relative allowance beyond 4 sigma for f(a,b) vs f(b,a)");
     CLI::App* c_merge = app.add_subcommand("merge", "merge two tables of one model (different seeds)");
     c_merge->add_option("first", file, "table (.gbrdf)")->required();
     c_merge->add_option("second", second, "table (.gbrdf)")->required();
@@ -237,7 +188,7 @@ int main(int argc, char** argv) {
         if (c_info->parsed()) return info(file, json);
         if (c_eval->parsed()) return eval(file, wi, wo, json);
         if (c_slice->parsed()) return slice(file, wi, step, out);
-        if (c_check->parsed()) return check(file, reciprocity);
+        if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(file, second, out);
         return 0;
     });

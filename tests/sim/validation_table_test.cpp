@@ -6,6 +6,7 @@
 
 #include "folio/brdf_table.h"
 #include "folio/spherical_polygon.h"
+#include "folio/table_check.h"
 #include "folio/theory/clear_slab.h"
 #include "support/models.h"
 
@@ -130,6 +131,31 @@ TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {
         const double diffuse = kSlab.diffuse_brdf(theta, theta, Polarization::Unpolarized) * omega_p;
         const double expected = kSlab.specular(theta, Polarization::Unpolarized) + diffuse;
         EXPECT_NEAR(energy, expected, 4 * sigma + 0.02 * diffuse + 1e-3) << k;
+    }
+}
+
+// Simulated tables are reciprocal within their errors; made non-reciprocal on purpose (each
+// incidence's values scaled by 1 + 0.5 sin theta_i) the same table fails the check.
+TEST(ValidationTable, SimulatedTablesPassTheReciprocityCheckAndBrokenOnesFail) {
+    ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
+    m.theta_deg = {0, 15, 30, 45, 60, 75, 85};
+    for (int64_t rays : {20000, 200000}) {
+        SimOptions o;
+        o.rays = rays;
+        o.threads = 2;
+        o.capture_table = true;
+        const Report r = simulate(m, o);
+        const ReciprocityCheck ok = check_reciprocity(BrdfTable(*r.table));
+        EXPECT_TRUE(ok.passed()) << rays << " rays: " << ok.beyond_4_sigma << " of " << ok.pairs
+                                 << " beyond 4 sigma, largest " << ok.largest_z;
+        TableData broken = *r.table;
+        for (size_t e = 0; e < broken.reflection.entries(); ++e)
+            broken.reflection.value[e] *= 1 + 0.5 * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
+        const ReciprocityCheck bad = check_reciprocity(BrdfTable(broken));
+        if (rays >= 200000) EXPECT_FALSE(bad.passed());
+        std::printf("%lld rays: simulated %zu/%zu beyond 4 sigma (largest %.1f), broken %zu/%zu (largest %.1f, p %.2g)\n",
+                    static_cast<long long>(rays), ok.beyond_4_sigma, ok.pairs, ok.largest_z, bad.beyond_4_sigma, bad.pairs,
+                    bad.largest_z, bad.p_value);
     }
 }
 

@@ -1,0 +1,144 @@
+#include "folio/table_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "folio/conventions.h"
+
+namespace folio {
+
+EnergyCheck check_energy(const BrdfTable& table) {
+    const TableData& d = table.data();
+    EnergyCheck c;
+    char line[200];
+    for (size_t k = 0; k < d.incidences.size(); ++k) {
+        for (size_t l = 0; l < d.wavelength_count(); ++l) {
+            const double a = d.incidences[k].albedo[l], s = d.incidences[k].albedo_stderr[l];
+            const double integral = table.table_albedo(static_cast<uint16_t>(k), static_cast<int>(l));
+            c.largest_albedo = std::max(c.largest_albedo, a);
+            if (a - 4 * s > 1.0) {
+                std::snprintf(line, sizeof line, "incidence %zu (theta %.1f) albedo %.5f +- %.5f above 1", k,
+                              d.incidences[k].theta_deg, a, s);
+                c.failures.push_back(line);
+            }
+            if (integral - 4 * s > 1.0 + 1e-3) {
+                std::snprintf(line, sizeof line, "incidence %zu the table integrates to %.5f", k, integral);
+                c.failures.push_back(line);
+            }
+        }
+    }
+    return c;
+}
+
+double binomial_upper_tail(size_t k, size_t n, double p) {
+    if (k == 0) return 1.0;
+    if (k > n || !(p > 0)) return 0.0;
+    if (!(p < 1)) return 1.0;
+    const double nd = static_cast<double>(n), lp = std::log(p), lq = std::log1p(-p);
+    double tail = 0;
+    for (size_t i = k; i <= n; ++i) {
+        const double id = static_cast<double>(i);
+        const double log_term = std::lgamma(nd + 1) - std::lgamma(id + 1) - std::lgamma(nd - id + 1) + id * lp + (nd - id) * lq;
+        const double term = std::exp(log_term);
+        tail += term;
+        if (term < tail * 1e-17 && id > nd * p) break;  // the rest cannot change the sum
+    }
+    return std::min(1.0, tail);
+}
+
+namespace {
+
+/// The BRDF at the point (wi, wo) estimated from the table, with its uncertainty. A facet of the
+/// piecewise-constant table holds the average of f over the facet, not f at wo: comparing two
+/// facet averages at mirrored positions (as reciprocity does) compares different points. Along
+/// a tangent axis e at the facet's centroid c, with x the tangent coordinate from c and
+/// f = f_c + g x + k x^2 / 2, the facet holds f_0 = f_c + k <x^2> / 2 and the facets on either
+/// side (sampled at x = +-h, h the facet's circumradius) f_+- = f_c +- g h + k (h^2 + <x^2>) / 2.
+/// So the slope g = (f_+ - f_-) / 2h, the curvature term S = f_+ + f_- - 2 f_0 = k h^2, and
+///   f(wo) = f_0 + g o + (k / 2) (o^2 - <x^2>),  o = (v - c) . e  (v the dome direction of wo).
+/// The first-order term is applied; the second, with <x^2> unknown, is bounded by
+/// |S| (o^2 / h^2 + 1/4) / 2 and counted as an uncertainty, less the part of |S| that noise
+/// explains (var S = s_+^2 + s_-^2 + 4 s_0^2). The Monte Carlo errors propagate:
+///   var = s_0^2 + (o / 2h)^2 (s_+^2 + s_-^2) + max(0, S^2 - var S) ((o^2 / h^2 + 1/4) / 2)^2.
+struct PointEstimate {
+    std::vector<double> value, sigma, plus, minus, s_plus, s_minus;
+    explicit PointEstimate(size_t W) : value(W), sigma(W), plus(W), minus(W), s_plus(W), s_minus(W) {}
+
+    void at(const BrdfTable& table, const Vec3& wi, const Vec3& wo) {
+        table.f(wi, wo, value.data());
+        table.f_stderr(wi, wo, sigma.data());
+        const std::vector<double> f0 = value, s0 = sigma;
+        for (double& s : sigma) s *= s;
+        const GeodesicDome& dome = table.data().reflection.dome;
+        const Vec3 v = table.dome_direction(wi, wo);
+        const auto& corners = dome.leaf(dome.locate(v)).v;
+        const Vec3 c = normalize(corners[0] + corners[1] + corners[2]);
+        double h = 0;
+        for (const Vec3& corner : corners) h = std::max(h, std::acos(std::clamp(dot(corner, c), -1.0, 1.0)));
+        if (!(h > 0)) return;
+        const Basis basis(c);
+        for (const Vec3& e : {basis.s, basis.t}) {
+            const Vec3 wp = table.sheet_direction(wi, normalize(c * std::cos(h) + e * std::sin(h)));
+            const Vec3 wm = table.sheet_direction(wi, normalize(c * std::cos(h) - e * std::sin(h)));
+            if (!(wp.z > 0) || !(wm.z > 0)) continue;
+            table.f(wi, wp, plus.data());
+            table.f(wi, wm, minus.data());
+            table.f_stderr(wi, wp, s_plus.data());
+            table.f_stderr(wi, wm, s_minus.data());
+            const double o = dot(v - c, e) / std::sin(h);  // offset in units of h
+            const double second = (o * o + 0.25) / 2;
+            for (size_t l = 0; l < value.size(); ++l) {
+                const double noise_pm = s_plus[l] * s_plus[l] + s_minus[l] * s_minus[l];
+                value[l] += 0.5 * o * (plus[l] - minus[l]);
+                const double S = plus[l] + minus[l] - 2 * f0[l];
+                const double bias2 = std::max(0.0, S * S - (noise_pm + 4 * s0[l] * s0[l]));
+                sigma[l] += 0.25 * o * o * noise_pm + bias2 * second * second;
+            }
+        }
+        for (double& x : value) x = std::max(0.0, x);
+        for (double& s : sigma) s = std::sqrt(s);
+    }
+};
+
+}  // namespace
+
+ReciprocityCheck check_reciprocity(const BrdfTable& table) {
+    const TableData& d = table.data();
+    const size_t W = d.wavelength_count();
+    PointEstimate ea(W), eb(W);
+    std::vector<Vec3> dirs;
+    for (const TableIncidence& inc : d.incidences) {
+        if (inc.theta_deg <= 0) continue;
+        dirs.push_back(direction_deg(inc.theta_deg, inc.phi_deg));
+        dirs.push_back(direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
+    }
+    ReciprocityCheck c;
+    std::vector<double> relative;
+    for (size_t a = 0; a < dirs.size(); ++a) {
+        for (size_t b = a + 1; b < dirs.size(); ++b) {
+            ea.at(table, dirs[a], dirs[b]);
+            eb.at(table, dirs[b], dirs[a]);
+            for (size_t l = 0; l < W; ++l) {
+                const double mean = 0.5 * (ea.value[l] + eb.value[l]);
+                if (!(mean > 0)) continue;
+                ++c.pairs;
+                const double diff = std::fabs(ea.value[l] - eb.value[l]);
+                relative.push_back(diff / mean);
+                const double sigma = std::hypot(ea.sigma[l], eb.sigma[l]);
+                const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
+                c.largest_z = std::max(c.largest_z, z);
+                if (z > 4) ++c.beyond_4_sigma;
+                if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
+            }
+        }
+    }
+    if (!relative.empty()) {
+        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2), relative.end());
+        c.median_relative_deviation = relative[relative.size() / 2];
+    }
+    c.p_value = binomial_upper_tail(c.beyond_4_sigma, c.pairs, kReciprocityTailProbability);
+    return c;
+}
+
+}  // namespace folio
