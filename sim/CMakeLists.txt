@@ -11,6 +11,7 @@ add_library(folio_sim STATIC
   src/theory/lambertian_backing.cpp
   src/theory/clear_slab.cpp
   src/theory/thin_film.cpp
+  src/theory/sphere_scattering.cpp
   src/optics/film_stack.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp

@@ -13,6 +13,7 @@
 #include "folio/fit/lobe_fit.h"
 #include "folio/lobes/lobe_math.h"
 #include "folio/rng.h"
+#include "support/analytic_table.h"
 
 namespace folio::fit {
 namespace {
@@ -77,39 +78,42 @@ LobeParams truth() {
     return p;
 }
 
-TEST(Fit, RecoversTheParametersOfItsOwnModel) {
+// Parameters recovered from a table *captured* by Monte Carlo from the model (facet averages
+// with noise, through the same TableBuilder as the simulator's exits), not from the model
+// evaluated at the very facet centres the fit evaluates. The achieved errors at 10^5 and 10^6
+// rays per incidence are printed and bounded.
+TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
     const LobeParams t = truth();
-    const BrdfTable table = table_of(FitModel(t), {0, 20, 40, 60, 75}, {0, 90}, 0.0);
-    FitOptions o;
-    const FitResult r = fit_table(table, o);
-    std::printf("exact: alpha %.5f %.5f retro %.5f, log_rmse %.2e, %.2f s\n", r.params.alpha_x, r.params.alpha_y,
-                r.params.alpha_r, r.errors.log_rmse, r.seconds);
-    EXPECT_NEAR(r.params.alpha_x, t.alpha_x, 1e-3);
-    EXPECT_NEAR(r.params.alpha_y, t.alpha_y, 1e-3);
-    EXPECT_NEAR(r.params.alpha_r, t.alpha_r, 1e-3);
-    for (size_t l = 0; l < 3; ++l) {
-        EXPECT_NEAR(r.params.kd[l], t.kd[l], 1e-3);
-        EXPECT_NEAR(r.params.ks[l], t.ks[l], 1e-3);
-        EXPECT_NEAR(r.params.kr[l], t.kr[l], 1e-3);
-    }
-    EXPECT_LT(r.errors.log_rmse, 1e-4);
-}
-
-TEST(Fit, RecoversThemThroughNoise) {
-    const LobeParams t = truth();
-    const BrdfTable table = table_of(FitModel(t), {0, 20, 40, 60, 75}, {0, 90}, 0.05);
-    FitOptions o;
-    o.robust = true;
-    const FitResult r = fit_table(table, o);
-    std::printf("5%% noise: alpha %.4f %.4f retro %.4f, kd %.4f ks %.4f kr %.4f, log_rmse %.4f\n", r.params.alpha_x,
-                r.params.alpha_y, r.params.alpha_r, r.params.kd[1], r.params.ks[1], r.params.kr[1], r.errors.log_rmse);
-    EXPECT_NEAR(r.params.alpha_x, t.alpha_x, 0.05 * t.alpha_x);
-    EXPECT_NEAR(r.params.alpha_y, t.alpha_y, 0.05 * t.alpha_y);
-    EXPECT_NEAR(r.params.alpha_r, t.alpha_r, 0.1 * t.alpha_r);
-    for (size_t l = 0; l < 3; ++l) {
-        EXPECT_NEAR(r.params.kd[l], t.kd[l], 0.03 * t.kd[l]);
-        EXPECT_NEAR(r.params.ks[l], t.ks[l], 0.05 * t.ks[l]);
-        EXPECT_NEAR(r.params.kr[l], t.kr[l], 0.15 * t.kr[l]);
+    const FitModel model(t);
+    struct Bound {
+        int64_t rays;
+        double alpha, retro, kd, ks, kr;
+    };
+    for (const Bound& b : {Bound{100000, 0.10, 0.12, 0.03, 0.06, 0.12}, Bound{1000000, 0.03, 0.06, 0.01, 0.015, 0.05}}) {
+        CaptureSettings settings;
+        settings.max_depth = 6;
+        const BrdfTable table(test::capture_bxdf(model, t.wavelengths_nm, {0, 20, 40, 60, 75}, {0, 90}, b.rays, 8, settings));
+        FitOptions o;
+        o.robust = true;
+        const FitResult r = fit_table(table, o);
+        const auto rel = [](double x, double truth) { return std::fabs(x - truth) / truth; };
+        double kd = 0, ks = 0, kr = 0;
+        for (size_t l = 0; l < 3; ++l) {
+            kd = std::max(kd, rel(r.params.kd[l], t.kd[l]));
+            ks = std::max(ks, rel(r.params.ks[l], t.ks[l]));
+            kr = std::max(kr, rel(r.params.kr[l], t.kr[l]));
+        }
+        std::printf("captured, %lld rays: alpha %.4f %.4f (%.1f%%, %.1f%%) retro %.4f (%.1f%%), worst kd %.1f%% ks %.1f%% "
+                    "kr %.1f%%, log_rmse %.4f, %.2f s\n",
+                    static_cast<long long>(b.rays), r.params.alpha_x, r.params.alpha_y, 100 * rel(r.params.alpha_x, t.alpha_x),
+                    100 * rel(r.params.alpha_y, t.alpha_y), r.params.alpha_r, 100 * rel(r.params.alpha_r, t.alpha_r), 100 * kd,
+                    100 * ks, 100 * kr, r.errors.log_rmse, r.seconds);
+        EXPECT_LT(rel(r.params.alpha_x, t.alpha_x), b.alpha) << b.rays;
+        EXPECT_LT(rel(r.params.alpha_y, t.alpha_y), b.alpha) << b.rays;
+        EXPECT_LT(rel(r.params.alpha_r, t.alpha_r), b.retro) << b.rays;
+        EXPECT_LT(kd, b.kd) << b.rays;
+        EXPECT_LT(ks, b.ks) << b.rays;
+        EXPECT_LT(kr, b.kr) << b.rays;
     }
 }
 

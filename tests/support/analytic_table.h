@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "folio/bxdf.h"
 #include "folio/conventions.h"
 #include "folio/lobes/ggx.h"
 #include "folio/table_builder.h"
@@ -21,33 +22,61 @@ struct AnalyticBrdf {
     }
 };
 
-inline TableData capture_analytic(const AnalyticBrdf& brdf, const std::vector<double>& thetas,
-                                  const std::vector<double>& phis, int64_t rays, uint64_t seed,
-                                  CaptureSettings settings = {}) {
+/// The Lambert + GGX BRDF as a BxDF, sampled by the 50/50 mixture of the two lobes.
+class AnalyticBxdf final : public BxDF {
+public:
+    explicit AnalyticBxdf(const AnalyticBrdf& b) : m_brdf(b), m_ggx(b.alpha_x, b.alpha_y, {1.0}), m_lambert({1.0}) {}
+    int wavelength_count() const override { return 1; }
+    void f(const Vec3& wi, const Vec3& wo, double* out) const override { out[0] = m_brdf.f(wi, wo); }
+    bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& s) const override {
+        const bool ok = uc < 0.5 ? m_lambert.sample_f(wi, 0, u1, u2, s) : m_ggx.sample_f(wi, 0, u1, u2, s);
+        if (!ok) return false;
+        s.pdf = pdf(wi, s.wo);
+        s.f[0] = m_brdf.f(wi, s.wo);
+        return true;
+    }
+    double pdf(const Vec3& wi, const Vec3& wo) const override { return 0.5 * m_lambert.pdf(wi, wo) + 0.5 * m_ggx.pdf(wi, wo); }
+
+private:
+    AnalyticBrdf m_brdf;
+    GgxLobe m_ggx;
+    LambertLobe m_lambert;
+};
+
+/// A table captured by Monte Carlo from any BxDF, as the simulator captures a sheet: each "ray"
+/// of incidence k leaves in a direction the BxDF samples, with weight f cos / pdf per
+/// wavelength, and goes through the same TableBuilder (pilot, refinement, tallies). The facet
+/// values are then facet averages with Monte Carlo noise, like a simulated table's.
+inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavelengths_nm, const std::vector<double>& thetas,
+                              const std::vector<double>& phis, int64_t rays, uint64_t seed, CaptureSettings settings = {}) {
     std::vector<std::pair<double, double>> incs;
     for (double p : phis)
         for (double t : thetas) incs.emplace_back(t, p);
-    TableBuilder builder({670.0}, incs, settings);
-    const GgxLobe ggx(brdf.alpha_x, brdf.alpha_y, {1.0});
-    const LambertLobe lambert({1.0});
-    // One exit of incidence k: a direction from the 50/50 mixture, weight f cos / pdf.
-    const auto exit = [&](size_t k, Rng& rng, Vec3& wo) {
+    TableBuilder builder(wavelengths_nm, incs, settings);
+    const size_t W = wavelengths_nm.size();
+    // One exit of incidence k: its direction and weights; false when it carries no energy.
+    const auto exit = [&](size_t k, Rng& rng, Vec3& wo, double* w) {
         const Vec3 wi = direction_deg(incs[k].first, incs[k].second);
         BxdfSample s;
-        const bool ok = rng.uniform() < 0.5 ? lambert.sample_f(wi, 0, rng.uniform(), rng.uniform(), s)
-                                            : ggx.sample_f(wi, 0, rng.uniform(), rng.uniform(), s);
-        if (!ok) return 0.0;
+        if (!bxdf.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s) || !(s.pdf > 0) || !(s.wo.z > 0)) return false;
         wo = s.wo;
-        const double pdf = 0.5 * lambert.pdf(wi, wo) + 0.5 * ggx.pdf(wi, wo);
-        return pdf > 0 ? brdf.f(wi, wo) * wo.z / pdf : 0.0;
+        bool any = false;
+        for (size_t l = 0; l < W; ++l) {
+            w[l] = s.f[l] * wo.z / s.pdf;
+            any = any || w[l] > 0;
+        }
+        return any;
     };
+    std::vector<double> w(W);
     const int64_t pilot = std::max<int64_t>(rays / 10, 2000);
     for (size_t k = 0; k < incs.size(); ++k) {
         Rng rng(seed, 1000 + k);
         for (int64_t r = 0; r < pilot; ++r) {
             Vec3 wo;
-            const double w = exit(k, rng, wo);
-            if (w > 0) builder.add_pilot(k, false, wo, w);
+            if (!exit(k, rng, wo, w.data())) continue;
+            double mean = 0;
+            for (double x : w) mean += x / static_cast<double>(W);
+            builder.add_pilot(k, false, wo, mean);
         }
     }
     builder.set_ray_counts(static_cast<uint64_t>(pilot), static_cast<uint64_t>(rays));
@@ -56,21 +85,34 @@ inline TableData capture_analytic(const AnalyticBrdf& brdf, const std::vector<do
     for (size_t k = 0; k < incs.size(); ++k) {
         Rng rng(seed, 2000 + k);
         DomeTally t;
-        t.stats.assign(static_cast<size_t>(dome.leaf_count()), RunningStats{});
-        RunningStats albedo;
+        t.stats.assign(static_cast<size_t>(dome.leaf_count()) * W, RunningStats{});
+        std::vector<RunningStats> albedo(W);
         for (int64_t r = 0; r < rays; ++r) {
             Vec3 wo;
-            const double w = exit(k, rng, wo);
-            if (!(w > 0)) continue;
-            const int32_t leaf = dome.locate(builder.frame(k, false).to_frame(wo));
-            t.stats[static_cast<size_t>(leaf)].add(w);
-            albedo.add(w);
+            if (!exit(k, rng, wo, w.data())) continue;
+            const size_t leaf = static_cast<size_t>(dome.locate(builder.frame(k, false).to_frame(wo)));
+            for (size_t l = 0; l < W; ++l) {
+                if (!(w[l] > 0)) continue;
+                t.stats[leaf * W + l].add(w[l]);
+                albedo[l].add(w[l]);
+            }
         }
-        const Estimate a = estimate(albedo, rays, rays);
-        const double mean = a.mean, err = a.stderr_;
-        builder.set_result(k, static_cast<uint64_t>(rays), t, nullptr, {mean}, {err}, {0.0}, {0.0});
+        std::vector<double> mean(W), err(W), zero(W, 0.0);
+        for (size_t l = 0; l < W; ++l) {
+            const Estimate a = estimate(albedo[l], rays, rays);
+            mean[l] = a.mean;
+            err[l] = a.stderr_;
+        }
+        builder.set_result(k, static_cast<uint64_t>(rays), t, nullptr, mean, err, zero, zero);
     }
-    return builder.finish("analytic", seed, 0, phis.size() == 1);
+    return builder.finish("captured", seed, 0, phis.size() == 1);
+}
+
+/// A one-wavelength (670 nm) capture of the Lambert + GGX BRDF.
+inline TableData capture_analytic(const AnalyticBrdf& brdf, const std::vector<double>& thetas,
+                                  const std::vector<double>& phis, int64_t rays, uint64_t seed,
+                                  CaptureSettings settings = {}) {
+    return capture_bxdf(AnalyticBxdf(brdf), {670.0}, thetas, phis, rays, seed, settings);
 }
 
 }  // namespace folio::test
