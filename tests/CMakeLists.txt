@@ -30,6 +30,7 @@ gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_executable(folio_validation_tests
   sim/validation_layers_test.cpp
   sim/validation_dispersive_test.cpp
+  sim/validation_stokes_test.cpp
   sim/validation_kubelka_munk_test.cpp
   sim/validation_table_test.cpp
   sim/validation_paper_test.cpp)

@@ -234,7 +234,7 @@ private:
             const double l = length(sx);
             if (l > 1e-12) e_s = sx / l;
             double c2 = 1, s2 = 0;
-            optics::rotation_double_angle(c.e_ref, e_s, d, c2, s2);
+            if (m_setup.rotate_stokes) optics::rotation_double_angle(c.e_ref, e_s, d, c2, s2);
             double transmitted = 0, reflected = 0;
             for (int i = 0; i < c.count; ++i) {
                 const int l_i = c.first + i;

@@ -41,6 +41,9 @@ struct PathSetup {
     optics::FilmMode film_mode = optics::FilmMode::Analytic;  ///< how thin-film stacks are evaluated
     double film_tolerance = 1e-6;                              ///< branch mode: smallest partial wave followed
     TransportLimits limits;
+    /// Stokes mode: turn the Stokes vector into each interface's plane of incidence (always, for
+    /// physics). False only in the validation test that shows what ignoring the turn costs.
+    bool rotate_stokes = true;
 };
 
 enum class ExitKind { Top, Bottom, Absorbed, Lost };
