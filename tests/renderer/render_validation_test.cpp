@@ -164,8 +164,9 @@ TEST(RenderValidation, MisMaterialOnlyAndLightOnlyAgree) {
             EXPECT_NEAR(half_mean(r[0], left), half_mean(r[k], left), 4 * sigma + 1e-4) << k << (left ? " left" : " right");
         }
     }
-    // MIS should be the least noisy of the three.
+    // MIS is the least noisy of the three.
     EXPECT_LT(r[0].mean_stderr[1], r[1].mean_stderr[1]);
+    EXPECT_LT(r[0].mean_stderr[1], r[2].mean_stderr[1]);
 }
 
 TEST(Render, SameImageForAnyThreadCount) {

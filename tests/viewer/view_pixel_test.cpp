@@ -71,7 +71,8 @@ TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
                     const double expected = 255 * srgb(rgb[static_cast<size_t>(k)] * std::max(0.0, wi.z) * std::exp2(0.5));
                     const double got = img[(static_cast<size_t>(y) * W + static_cast<size_t>(x)) * 3 + static_cast<size_t>(k)];
                     worst = std::max(worst, std::fabs(got - expected));
-                    EXPECT_NEAR(got, expected, 2.0 + 0.01 * expected) << fit_name << " pixel " << x << "," << y << " channel " << k;
+                    // One code value: the 8-bit rounding (0.5) plus the GPU's float arithmetic.
+                    EXPECT_NEAR(got, expected, 1.0) << fit_name << " pixel " << x << "," << y << " channel " << k;
                 }
                 ++compared;
             }
