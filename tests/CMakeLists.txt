@@ -11,6 +11,7 @@ add_executable(folio_unit_tests
   brdf_table/lobes_test.cpp
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
+  brdf_table/output_file_test.cpp
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -21,7 +22,8 @@ add_executable(folio_unit_tests
   sim/spheres_test.cpp
   sim/fibres_test.cpp
   sim/ink_test.cpp
-  sim/film_test.cpp)
+  sim/film_test.cpp
+  sim/model_regression_test.cpp)
 target_link_libraries(folio_unit_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
 target_include_directories(folio_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(folio_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -58,8 +60,10 @@ if(FOLIO_WITH_VIEWER)
 endif()
 
 if(FOLIO_WITH_RENDERER)
-  add_executable(folio_render_unit_tests renderer/color_image_test.cpp renderer/gltf_test.cpp)
+  add_executable(folio_render_unit_tests renderer/color_image_test.cpp renderer/gltf_test.cpp
+                 renderer/gltf_regression_test.cpp)
   target_link_libraries(folio_render_unit_tests PRIVATE folio_render nlohmann_json::nlohmann_json GTest::gtest_main folio_warnings)
+  target_compile_definitions(folio_render_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(folio_render_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(folio_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -98,16 +102,24 @@ if(FOLIO_WITH_BENCHMARKS)
   set_tests_properties(bench.smoke bench.table_smoke PROPERTIES LABELS slow)
 endif()
 
-# Every input the fuzzer found (and the seed corpus) is decoded by ctest: a table or a clear error.
+# Every input the fuzzers found (and their seed corpora) is read again by ctest: a table, a
+# model or a scene, or a clear error.
 add_test(NAME gbrdf.fuzz_regressions COMMAND folio_unit_tests --gtest_filter=GbrdfRegression.*)
 set_tests_properties(gbrdf.fuzz_regressions PROPERTIES LABELS unit
                      ENVIRONMENT "FOLIO_GBRDF_CORPUS=${CMAKE_CURRENT_SOURCE_DIR}/data/gbrdf_corpus")
 
 if(FOLIO_FUZZ)
-  add_executable(gbrdf_reader_fuzz fuzz/gbrdf_reader_fuzz.cpp)
-  target_compile_options(gbrdf_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(gbrdf_reader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(gbrdf_reader_fuzz PRIVATE folio_table)
+  function(folio_fuzz_target name library)
+    add_executable(${name} fuzz/${name}.cpp)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE ${library})
+  endfunction()
+  folio_fuzz_target(gbrdf_reader_fuzz folio_table)
+  folio_fuzz_target(model_parser_fuzz folio_sim)
+  if(FOLIO_WITH_RENDERER)
+    folio_fuzz_target(gltf_loader_fuzz folio_render)
+  endif()
 endif()
 
 add_test(NAME cli.folio_table

@@ -8,6 +8,7 @@
 
 #include "folio/crc32.h"
 #include "folio/error.h"
+#include "folio/output_file.h"
 #include "folio/log_quantizer.h"
 
 namespace folio {
@@ -187,21 +188,7 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
 
 void write_gbrdf(const TableData& table, const std::string& path) {
     const std::vector<uint8_t> bytes = encode_gbrdf(table);
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw Error(path + ": cannot write");
-        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw Error(path + ": write failed");
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw Error(path + ": cannot move the table into place");
-    }
+    write_output_bytes(path, bytes.data(), bytes.size());
 }
 
 TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name) {

@@ -12,6 +12,7 @@
 #include "folio/brdf_table.h"
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
+#include "folio/output_file.h"
 #include "folio/table_check.h"
 #include "folio/table_merge.h"
 #include "folio/tool_main.h"
@@ -125,8 +126,7 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
     if (out_path.empty()) {
         std::cout << csv.str();
     } else {
-        std::ofstream out(out_path);
-        if (!(out << csv.str())) throw folio::Error(out_path + ": cannot write");
+        folio::write_output_text(out_path, csv.str());
     }
     return 0;
 }

@@ -3,6 +3,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfOutputFile.h>
 
@@ -13,23 +14,13 @@
 #include <limits>
 
 #include "folio/error.h"
+#include "folio/output_file.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 namespace folio::render {
 namespace {
-
-std::string temporary_name(const std::string& path) { return path + ".tmp"; }
-
-void commit(const std::string& tmp, const std::string& path) {
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(path + ": cannot write (rename failed)");
-    }
-}
 
 }  // namespace
 
@@ -65,12 +56,35 @@ Image read_exr(const std::string& path) {
     }
 }
 
+namespace {
+
+/// OpenEXR's output into memory: the file is then written through write_output, which checks
+/// every byte (OpenEXR's own file stream does not report a full disk).
+class MemoryOStream final : public Imf::OStream {
+public:
+    explicit MemoryOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
+    void write(const char c[], int n) override {
+        const size_t end = m_pos + static_cast<size_t>(n);
+        if (end > bytes.size()) bytes.resize(end);
+        std::copy(c, c + n, bytes.begin() + static_cast<long>(m_pos));
+        m_pos = end;
+    }
+    uint64_t tellp() override { return m_pos; }
+    void seekp(uint64_t pos) override { m_pos = static_cast<size_t>(pos); }
+    std::vector<char> bytes;
+
+private:
+    size_t m_pos = 0;
+};
+
+}  // namespace
+
 void write_exr(const std::string& path, const Image& img) {
-    const std::string tmp = temporary_name(path);
+    MemoryOStream stream(path);
     try {
         Imf::Header header(img.width, img.height);
         for (const char* name : {"R", "G", "B", "A"}) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-        Imf::OutputFile file(tmp.c_str(), header);
+        Imf::OutputFile file(stream, header);
         Imf::FrameBuffer fb;
         char* base = const_cast<char*>(reinterpret_cast<const char*>(img.rgba.data()));
         const size_t xs = 4 * sizeof(float), ys = xs * static_cast<size_t>(img.width);
@@ -79,11 +93,9 @@ void write_exr(const std::string& path, const Image& img) {
         file.setFrameBuffer(fb);
         file.writePixels(img.height);
     } catch (const std::exception& e) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw Error(path + ": cannot write OpenEXR (" + e.what() + ")");
+        throw Error(path + ": cannot encode OpenEXR (" + e.what() + ")");
     }
-    commit(tmp, path);
+    write_output_bytes(path, stream.bytes.data(), stream.bytes.size());
 }
 
 // sRGB transfer curve, IEC 61966-2-1: 12.92 x below 0.0031308, else 1.055 x^(1/2.4) - 0.055.
@@ -107,13 +119,15 @@ void write_png(const std::string& path, const Image& img, double exposure_stops)
             const double v = srgb_encode(static_cast<double>(img.rgba[i * 4 + static_cast<size_t>(c)]) * scale);
             bytes[i * 3 + static_cast<size_t>(c)] = static_cast<unsigned char>(std::lround(v * 255.0));
         }
-    const std::string tmp = temporary_name(path);
-    if (!stbi_write_png(tmp.c_str(), img.width, img.height, 3, bytes.data(), img.width * 3)) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw Error(path + ": cannot write PNG");
-    }
-    commit(tmp, path);
+    // stb encodes in memory; the bytes go out through write_output (errors with their reason).
+    std::vector<unsigned char> png;
+    const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<unsigned char>*>(context);
+        out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+    };
+    if (!stbi_write_png_to_func(append, &png, img.width, img.height, 3, bytes.data(), img.width * 3))
+        throw Error(path + ": cannot encode PNG");
+    write_output_bytes(path, png.data(), png.size());
 }
 
 Texels read_8bit_image(const std::string& path) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "folio/error.h"
+#include "folio/output_file.h"
 #include "folio/render/gltf_loader.h"
 #include "folio/render/renderer.h"
 #include "folio/tool_main.h"
@@ -17,7 +18,12 @@ namespace {
 
 using namespace folio::render;
 
+/// The PNG preview beside the EXR; none when the EXR goes to a device or pipe (/dev/null), where
+/// a file beside it would land in /dev.
 std::string preview_path(const std::string& exr) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(exr, ec);
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) return {};
     std::filesystem::path p(exr);
     return p.replace_extension(".png").string();
 }
@@ -99,7 +105,7 @@ int main(int argc, char** argv) {
         const RenderResult r = render(scene, ro);
         write_exr(out, r.image);
         const std::string png = preview_path(out);
-        write_png(png, r.image, exposure);
+        if (!png.empty()) write_png(png, r.image, exposure);
 
         nlohmann::json j;
         j["scene"] = scene_path;
@@ -139,11 +145,7 @@ int main(int argc, char** argv) {
             progress.push_back(e);
         }
         j["progress"] = progress;
-        if (!report_path.empty()) {
-            std::ofstream f(report_path);
-            f << j.dump(2) << "\n";
-            if (!f) throw folio::Error(report_path + ": cannot write the report");
-        }
+        if (!report_path.empty()) folio::write_output_text(report_path, j.dump(2) + "\n");
         if (!quiet) {
             std::printf("folio-render: %s -> %s (+ %s)\n", scene_path.c_str(), out.c_str(), png.c_str());
             std::printf("  %dx%d, %d spp in %.2f s (+ %.2f s loading), %.3g samples/s, %.3g rays/s, %d threads\n", ro.width,

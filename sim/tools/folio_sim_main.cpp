@@ -19,6 +19,7 @@
 #include "folio/run/simulate.h"
 #include "folio/conventions.h"
 #include "folio/theory/clear_slab.h"
+#include "folio/output_file.h"
 #include "folio/tool_main.h"
 #include "folio/theory/stack_of_plates.h"
 
@@ -103,15 +104,7 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     folio::Json j = report.to_json();
     if (report.table) j["table"]["file"] = table_path;
     if (!report_path.empty()) {
-        const std::string tmp = report_path + ".tmp";
-        {
-            std::ofstream out(tmp);
-            if (!out) throw folio::Error(report_path + ": cannot write the report");
-            out << j.dump(2) << "\n";
-            if (!out) throw folio::Error(report_path + ": write failed");
-        }
-        if (std::rename(tmp.c_str(), report_path.c_str()) != 0)
-            throw folio::Error(report_path + ": cannot move the report into place");
+        folio::write_output_text(report_path, j.dump(2) + "\n");
     }
     if (print_json) std::cout << j.dump(2) << "\n";
     else if (!quiet) print_summary(report, std::cout);
@@ -199,11 +192,7 @@ int experiment(const std::string& name, const std::string& out_dir, int64_t rays
     const folio::BrdfTable table = folio::BrdfTable::load(table_path);
     const std::vector<folio::InPlaneCurve> curves = folio::in_plane_curves(table, 1.0);
     const std::string csv = dir + "/" + stem + ".inplane.csv";
-    {
-        std::ofstream out(csv);
-        out << folio::curves_csv(curves);
-        if (!out) throw folio::Error(csv + ": cannot write");
-    }
+    folio::write_output_text(csv, folio::curves_csv(curves));
     std::printf("\nexperiment %s: in-plane curves (670 nm sweep -90..80 deg) in %s\n", stem.c_str(), csv.c_str());
     std::printf("  theta   phi    mirror f(+theta)   retro f(-theta)   retro/mirror\n");
     for (const folio::InPlaneCurve& c : curves)

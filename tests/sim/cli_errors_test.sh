@@ -20,6 +20,18 @@ expect 1 "folio-sim: error: $tmp/missing.json: cannot open file" run "$tmp/missi
 sed 's/"gap_um": 5/"gap_um": -5/' "$src/assets/models/scallan-borch-10.model.json" > "$tmp/neg.json"
 expect 1 "sample.components[0].gap_um: expected a number >= 0, got -5" run "$tmp/neg.json"
 expect 1 "above the limit" run "$src/assets/models/scallan-borch-10.model.json" --rays 100000000000 --quiet
+# Outputs that cannot be written: a clear error, no partial file, the device untouched.
+expect 1 "folio-sim: error: $tmp/no/such/t.gbrdf: cannot write: no such directory" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o "$tmp/no/such/t.gbrdf"
+expect 1 "folio-sim: error: /dev/full: cannot write: No space left on device" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o /dev/full
+[[ -c /dev/full && ! -e /dev/full.tmp ]] || { echo "FAIL: /dev/full replaced or a temporary left"; fails=$((fails+1)); }
+expect 1 "folio-sim: error: $tmp/none/r.json: cannot write: no such directory" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o "$tmp/t.gbrdf" --report "$tmp/none/r.json"
+# A sample that cannot fit in memory is refused before it is built, with the estimate.
+cat > "$tmp/huge.json" <<'JSON'
+{"name": "huge", "light": {"wavelengths_nm": [550]}, "incidence": {"theta_deg": [0]}, "materials": {"c": {"ior": 1.6}},
+ "sample": {"tile_um": [1000, 1000], "components": [{"type": "spheres", "radius_um": 0.1, "volume_fraction": 0.3,
+  "thickness_um": 100, "material": "c"}]}}
+JSON
+expect 1 "sample.components[0].type: the sample needs an estimated 1.43e+03 GB to build, most of it for spheres (7.2e+09 spheres" run "$tmp/huge.json"
 expect 2 "" run
 expect 2 "" run "$src/assets/models/scallan-borch-10.model.json" --rays -5
 expect 2 "" frobnicate

@@ -21,6 +21,7 @@
 #include "folio/brdf_table.h"
 #include "folio/error.h"
 #include "folio/fit/fit_json.h"
+#include "folio/output_file.h"
 #include "folio/tool_main.h"
 #include "lobe_shader.h"
 #include "preview.h"
@@ -248,7 +249,13 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
             for (int y = 0; y < fh; ++y)
                 std::copy(px.begin() + static_cast<long>(static_cast<size_t>(fh - 1 - y) * row),
                           px.begin() + static_cast<long>(static_cast<size_t>(fh - y) * row), flipped.begin() + static_cast<long>(static_cast<size_t>(y) * row));
-            if (!stbi_write_png(screenshot.c_str(), fw, fh, 3, flipped.data(), fw * 3)) throw Error(screenshot + ": cannot write PNG");
+            std::vector<unsigned char> png;  // encoded in memory, written through write_output
+            if (!stbi_write_png_to_func([](void* out, void* data, int size) {
+                    auto* v = static_cast<std::vector<unsigned char>*>(out);
+                    v->insert(v->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+                }, &png, fw, fh, 3, flipped.data(), fw * 3))
+                throw Error(screenshot + ": cannot encode PNG");
+            write_output_bytes(screenshot, png.data(), png.size());
             std::printf("folio-view: %d frames, wrote %s (%dx%d)\n", frame, screenshot.c_str(), fw, fh);
             break;
         }

@@ -11,6 +11,7 @@
 #include "folio/error.h"
 #include "folio/fit/fit_json.h"
 #include "folio/fit/lobe_fit.h"
+#include "folio/output_file.h"
 #include "folio/tool_main.h"
 
 namespace {
@@ -24,7 +25,7 @@ nlohmann::json errors_json(const fit::FitErrors& e) {
 // In-plane curves of table and fit for every sampled incidence: exit -90..90 deg.
 void write_compare(const std::string& path, const BrdfTable& table, const FitModel& model, double step) {
     const TableData& d = table.data();
-    std::ofstream f(path);
+    std::ostringstream f;
     f << "theta_i,phi_i,exit_deg";
     for (double w : d.wavelengths_nm) f << ",table_" << w;
     for (double w : d.wavelengths_nm) f << ",fit_" << w;
@@ -42,7 +43,7 @@ void write_compare(const std::string& path, const BrdfTable& table, const FitMod
             f << "\n";
         }
     }
-    if (!f) throw Error(path + ": cannot write");
+    write_output_text(path, f.str());
 }
 
 }  // namespace
@@ -102,13 +103,7 @@ int main(int argc, char** argv) {
         for (const fit::FitStart& s : r.starts)
             st.push_back({{"model", s.model}, {"initial_roughness", s.initial_roughness}, {"cost", s.cost}, {"iterations", s.iterations}});
         j["starts"] = st;
-        const std::string tmp = out + ".tmp";
-        {
-            std::ofstream f(tmp);
-            f << j.dump(2) << "\n";
-            if (!f) throw Error(out + ": cannot write");
-        }
-        std::filesystem::rename(tmp, out);
+        write_output_text(out, j.dump(2) + "\n");
         if (!compare.empty()) {
             write_compare(compare, table, FitModel(r.params), step);
             const std::string script = std::string(FOLIO_SOURCE_DIR) + "/brdf_table/fit/plot_compare.py";

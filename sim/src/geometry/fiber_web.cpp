@@ -222,6 +222,12 @@ class FiberWeb final : public Component {
   public:
     FiberWeb(WebSpec s, std::string where) : m_s(std::move(s)), m_where(std::move(where)) {}
     const char* type() const override { return "fiber_web"; }
+    MemoryEstimate memory_estimate(double, double) const override {
+        // Each fibre with up to 9 periodic copies of its wall and lumen (kBytesPerFibre in all).
+        constexpr double kBytesPerFibre = 2000;
+        const double n = static_cast<double>(m_s.per_layer) * static_cast<double>(m_s.layers);
+        return {n * kBytesPerFibre, std::to_string(static_cast<int64_t>(n)) + " fibres"};
+    }
     std::string anisotropy() const override {
         if (m_s.orientation == Orientation::Random) return {};
         return m_s.orientation == Orientation::Aligned ? "its fibres are aligned"

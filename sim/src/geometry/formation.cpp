@@ -27,6 +27,16 @@ public:
         m_stack.gap_um = gap_um;
     }
     const char* type() const override { return "formation"; }
+    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override {
+        // Per cell its count, and per wall of the mean stack a top and a bottom quad and about
+        // two side quads (kBytesPerQuad each: corners, media and Embree's copy).
+        constexpr double kBytesPerQuad = 160;
+        const double cells = std::max(1.0, tile_x / m_cell) * std::max(1.0, tile_y / m_cell);
+        std::ostringstream os;
+        os.precision(2);
+        os << cells << " formation cells";
+        return {cells * (8 + 4 * (m_mean + 1) * kBytesPerQuad), os.str()};
+    }
 
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const int64_t nx = cells_along(scene.tile_x_um(), "x");

@@ -77,11 +77,26 @@ PigmentSpec parse_pigment(JsonReader& r) {
     return p;
 }
 
+// Bytes per sphere, measured (peak resident memory over sphere count of a 1e6-sphere pack):
+// the centre and radius, periodic copies, Embree's point and BVH, the packing grid.
+constexpr double kBytesPerSphere = 200;
+
+double sphere_count(const PigmentSpec& p, double tile_x, double tile_y) {
+    return p.volume_fraction * tile_x * tile_y * p.thickness_um / (4.0 / 3.0 * kPi * std::pow(p.radius_um, 3));
+}
+
+Component::MemoryEstimate sphere_memory(const PigmentSpec& p, double tile_x, double tile_y) {
+    const double n = sphere_count(p, tile_x, tile_y);
+    std::ostringstream os;
+    os.precision(2);
+    os << n << " spheres";
+    return {n * kBytesPerSphere, os.str()};
+}
+
 PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_base, uint64_t seed, const std::string& where) {
     const double tile_min = std::min(scene.tile_x_um(), scene.tile_y_um());
     if (tile_min < 2 * p.radius_um) throw Error(where + ": radius_um is larger than half the tile");
-    const double count = p.volume_fraction * scene.tile_x_um() * scene.tile_y_um() * p.thickness_um /
-                         (4.0 / 3.0 * kPi * std::pow(p.radius_um, 3));
+    const double count = sphere_count(p, scene.tile_x_um(), scene.tile_y_um());
     if (count > 2e7) {
         std::ostringstream os;
         os << where << ": " << static_cast<int64_t>(count) << " spheres are more than 2e7; use a smaller tile or larger spheres";
@@ -104,6 +119,7 @@ public:
     Spheres(PigmentSpec p, std::string material, std::string where)
         : m_p(p), m_material(std::move(material)), m_where(std::move(where)) {}
     const char* type() const override { return "spheres"; }
+    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override { return sphere_memory(m_p, tile_x, tile_y); }
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
         m_count = packed.spheres.size();
@@ -129,6 +145,7 @@ public:
     Coating(PigmentSpec p, std::string pigment, std::string binder, double fill, std::string where)
         : m_p(p), m_pigment(std::move(pigment)), m_binder(std::move(binder)), m_fill(fill), m_where(std::move(where)) {}
     const char* type() const override { return "coating"; }
+    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override { return sphere_memory(m_p, tile_x, tile_y); }
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
         m_count = packed.spheres.size();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "folio/error.h"
 
 namespace folio {
@@ -54,6 +56,40 @@ Material parse_material(JsonReader& r, const std::string& name) {
     if (r.has("absorption_per_um")) m.absorption_per_um = parse_spectrum(r, "absorption_per_um", "a", false);
     r.finish();
     return m;
+}
+
+/// Physical memory of this machine (bytes).
+double physical_memory_bytes() {
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 8e9;
+}
+
+/// The geometry's estimated memory against what the machine has: refused before anything is
+/// allocated, with the estimate and its largest part named.
+void refuse_what_cannot_fit(const ModelSpec& m, std::vector<JsonReader>& components, const JsonReader& sample) {
+    constexpr double kUsableShare = 0.75;  // of physical memory, for the geometry
+    double total = 0, largest = 0;
+    size_t largest_index = 0;
+    std::string largest_what;
+    for (size_t i = 0; i < m.components.size(); ++i) {
+        const Component::MemoryEstimate e = m.components[i]->memory_estimate(m.tile_x_um, m.tile_y_um);
+        total += e.bytes;
+        if (e.bytes > largest) {
+            largest = e.bytes;
+            largest_index = i;
+            largest_what = e.what;
+        }
+    }
+    const double budget = kUsableShare * physical_memory_bytes();
+    if (!(total > budget)) return;
+    std::ostringstream os;
+    os.precision(3);
+    os << "the sample needs an estimated " << total / 1e9 << " GB to build, most of it for "
+       << m.components[largest_index]->type() << " (" << largest_what << ", " << largest / 1e9
+       << " GB), more than the " << budget / 1e9 << " GB this machine can give it (" << kUsableShare * 100
+       << " % of its memory); use a smaller tile_um, or fewer or larger particles";
+    if (largest_index < components.size()) components[largest_index].fail("type", os.str());
+    sample.fail("components", os.str());
 }
 
 }  // namespace
@@ -121,6 +157,7 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         m.components.push_back(std::move(c));
     }
     sample.finish();
+    refuse_what_cannot_fit(m, components, sample);
 
     if (top.has("capture")) {
         JsonReader capture = top.object("capture");

@@ -29,6 +29,13 @@ public:
     /// oriented"), or empty when it is statistically isotropic about the sheet normal. A model
     /// with one incidence azimuth may only make an isotropic table of isotropic components.
     virtual std::string anisotropy() const { return {}; }
+    /// An estimate of the memory its geometry takes on a tile of the given size, and what it
+    /// counts ("7.2e9 spheres"), so a sample that cannot fit is refused before anything is built.
+    struct MemoryEstimate {
+        double bytes = 0;
+        std::string what;
+    };
+    virtual MemoryEstimate memory_estimate(double /*tile_x_um*/, double /*tile_y_um*/) const { return {}; }
 };
 
 /// What a component's parser may check against: the model's materials ("air" is built in).
