@@ -1,4 +1,4 @@
-// folio-table: inspect, evaluate, slice, check and merge .gbrdf tables (CONTRACT.md).
+// folio-table: inspect, evaluate, slice, check and merge .gbrdf tables (docs/tools.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-// folio-render: renders a glTF scene with simulated paper tables (CONTRACT.md, "folio-render").
+// folio-render: renders a glTF scene with simulated paper tables (docs/tools.md).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>

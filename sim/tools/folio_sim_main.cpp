@@ -1,4 +1,4 @@
-// folio-sim: the virtual goniospectrophotometer's command line (CONTRACT.md, "folio-sim").
+// folio-sim: the virtual goniospectrophotometer's command line (docs/tools.md).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

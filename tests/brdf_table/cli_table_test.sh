@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # folio-table end to end: a table from folio-sim, then info / eval / slice / check / merge as
-# CONTRACT.md has them, and clear errors on bad input (exit 1; a bad command line exits 2).
+# docs/tools.md has them, and clear errors on bad input (exit 1; a bad command line exits 2).
 set -u
 sim=$1; table=$2; src=$3
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -115,7 +115,7 @@ TEST(StackOfPlates, PolarizationsAndTheAveragedShortcut) {
     const LayerRT u = stack_of_plates(sheet, Polarization::Unpolarized);
     EXPECT_NEAR(u.reflectance, 0.5 * (s.reflectance + p.reflectance), 1e-15);
     EXPECT_GT(s.reflectance, p.reflectance);
-    // The CONTRACT's example sheet: 10 layers at 60 deg, unpolarised.
+    // The example sheet of docs/model-file.md: 10 layers at 60 deg, unpolarised.
     EXPECT_NEAR(u.reflectance, 0.3926, 5e-5);
     EXPECT_NEAR(u.transmittance, 0.4989, 5e-5);
     // One averaged Fresnel coefficient gives a different answer.

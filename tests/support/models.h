@@ -50,7 +50,7 @@ inline Report run(const Json& j, int64_t rays, int64_t seed = 7, int threads = 2
     return simulate(model_from(j), o);
 }
 
-/// |x - expected| <= 4 sigma + floor: the Monte Carlo acceptance rule of DESIGN.md.
+/// |x - expected| <= 4 sigma + floor: the Monte Carlo acceptance rule (docs/conventions.md).
 inline bool within(double x, double expected, double sigma, double floor = 1e-3) {
     return std::abs(x - expected) <= 4 * sigma + floor;
 }

@@ -1,4 +1,4 @@
-// folio-fit: analytic lobes fitted to a .gbrdf table (CONTRACT.md, "folio-fit").
+// folio-fit: analytic lobes fitted to a .gbrdf table (docs/tools.md).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>

@@ -1,5 +1,5 @@
 #pragma once
-// Lookup and importance sampling of a .gbrdf table (DESIGN.md, "BRDF table").
+// Lookup and importance sampling of a .gbrdf table (docs/table-format.md).
 //
 // f(wi, wo) blends the four nearest sampled incidences -- the corners of wi's (theta, phi) cell,
 // bilinear weights; for an isotropic table the bracketing thetas, linear weights (the other two

@@ -1,5 +1,5 @@
 #pragma once
-// Folio's conventions, written once (DESIGN.md, "Conventions"):
+// Folio's conventions, written once (docs/conventions.md):
 //  - local frame: z is the sheet normal, x the machine direction (MD), y the cross direction (CD);
 //  - theta from the normal, phi from +x; degrees at every interface a person touches, radians inside;
 //  - directions point away from the surface: wi towards the light, wo towards the viewer, so the

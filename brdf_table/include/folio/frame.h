@@ -1,7 +1,7 @@
 #pragma once
-// The specular-aligned frame of an incidence (DESIGN.md, "BRDF table").
+// The specular-aligned frame of an incidence (docs/table-format.md).
 //
-// DESIGN.md's two rotations -- by -phi_i about z, so the plane of incidence becomes x-z, then
+// The two rotations of docs/table-format.md -- by -phi_i about z, so the plane of incidence becomes x-z, then
 // by theta_i about y, so the mirror direction (theta_i, phi_i + 180) becomes the pole -- are
 // followed by a rotation of +phi_i about the pole:
 //   M(theta, phi) = R_z(phi) R_y(theta) R_z(-phi).

@@ -1,5 +1,5 @@
 #pragma once
-// The .gbrdf file (DESIGN.md, "BRDF table"): a tagged-incidence geodesic BRDF table.
+// The .gbrdf file (docs/table-format.md): a tagged-incidence geodesic BRDF table.
 //
 // Layout, little-endian, version 1:
 //   header (68 bytes): magic "FOLIOGBR", u32 version, u32 flags (bit 0 isotropic, bit 1

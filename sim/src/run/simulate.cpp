@@ -21,7 +21,7 @@ constexpr int64_t kChunkRays = 4096;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// Leave out what the scene does not need (DESIGN.md): a scalar weight is exact where s and p
+/// Leave out what the scene does not need: a scalar weight is exact where s and p
 /// light never mix -- every interface parallel to the sheet, or normal incidence on a scene
 /// whose other faces are parallel to the light -- and there is no depolarising white backing.
 PolarizationMode choose_mode(const ModelSpec& model, const SampleScene& scene, const Incidence& inc, bool force) {

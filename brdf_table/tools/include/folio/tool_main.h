@@ -1,5 +1,5 @@
 #pragma once
-// What every folio-* executable does around its own work (CONTRACT.md): parse the command line
+// What every folio-* executable does around its own work (docs/tools.md): parse the command line
 // with CLI11 (--help and --version exit 0, a bad command line exits 2 with CLI11's message),
 // then run, turning any error into "folio-<tool>: error: <message>" on stderr and exit 1.
 #include <CLI/CLI.hpp>

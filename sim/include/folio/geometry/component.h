@@ -1,5 +1,5 @@
 #pragma once
-// A component of the sample (CONTRACT.md, sample.components): parsed from its JSON object,
+// A component of the sample (docs/model-file.md, components): parsed from its JSON object,
 // then built into the scene on top of what lies below. New microstructures are new files that
 // implement this interface and one line in component_registry.cpp.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Materials of a model (CONTRACT.md): a refractive index, and optionally a Bouguer-Beer
+// Materials of a model (docs/model-file.md): a refractive index, and optionally a Bouguer-Beer
 // absorption coefficient (1/um) or an imaginary index k, each constant or spectral.
 #include <complex>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // A quantity that is constant or tabulated against wavelength (nm), linearly interpolated and
-// refused outside its table (CONTRACT.md, materials).
+// refused outside its table (docs/model-file.md, materials).
 #include <string>
 #include <vector>
 

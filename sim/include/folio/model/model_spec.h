@@ -1,5 +1,5 @@
 #pragma once
-// A model file (*.model.json, CONTRACT.md): light, incidences, rays, materials, the sample's
+// A model file (*.model.json, docs/model-file.md): light, incidences, rays, materials, the sample's
 // components from the bottom up, and the capture settings. Parsing validates everything.
 #include <cstdint>
 #include <map>

@@ -27,7 +27,7 @@ LayerRT sheet_layer(const SheetSpec& sheet, Polarization pol);
 LayerRT stack_of_plates(const SheetSpec& sheet, Polarization pol);
 
 /// The same stack computed with one Fresnel coefficient averaged over s and p, the shortcut
-/// DESIGN.md forbids; kept so a test can show how far off it is.
+/// docs/conventions.md rules out; kept so a test can show how far off it is.
 LayerRT stack_of_plates_averaged_fresnel(const SheetSpec& sheet);
 
 /// Eq. 6 for the sheet: Poisson-distributed layer counts with mean n_mean.

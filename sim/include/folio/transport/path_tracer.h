@@ -1,5 +1,5 @@
 #pragma once
-// Monte Carlo transport of one ray through the sample (DESIGN.md, "Transport"): per-wavelength
+// Monte Carlo transport of one ray through the sample: per-wavelength
 // weights, a Stokes vector only when polarisation matters, Fresnel branching by probability,
 // Bouguer-Beer attenuation, Russian roulette with weight compensation, periodic tile walls, and
 // safety caps whose terminated energy is reported as lost.

@@ -1,5 +1,5 @@
 #pragma once
-// The fit file (CONTRACT.md, "folio-fit"): {"model", "params", "error", "seconds", ...}. Read
+// The fit file (docs/reports.md): {"model", "params", "error", "seconds", ...}. Read
 // by the renderer (--fit) and the viewer; written by folio-fit.
 #include <string>
 
