@@ -39,10 +39,11 @@ double binomial_upper_tail(size_t k, size_t n, double p) {
     double tail = 0;
     for (size_t i = k; i <= n; ++i) {
         const double id = static_cast<double>(i);
-        const double log_term = std::lgamma(nd + 1) - std::lgamma(id + 1) - std::lgamma(nd - id + 1) + id * lp + (nd - id) * lq;
+        const double log_term =
+            std::lgamma(nd + 1) - std::lgamma(id + 1) - std::lgamma(nd - id + 1) + id * lp + (nd - id) * lq;
         const double term = std::exp(log_term);
         tail += term;
-        if (term < tail * 1e-17 && id > nd * p) break;  // the rest cannot change the sum
+        if (term < tail * 1e-17 && id > nd * p) break; // the rest cannot change the sum
     }
     return std::min(1.0, tail);
 }
@@ -69,13 +70,15 @@ struct PointEstimate {
         table.f(wi, wo, value.data());
         table.f_stderr(wi, wo, sigma.data());
         const std::vector<double> f0 = value, s0 = sigma;
-        for (double& s : sigma) s *= s;
+        for (double& s : sigma)
+            s *= s;
         const GeodesicDome& dome = table.data().reflection.dome;
         const Vec3 v = table.dome_direction(wi, wo);
         const auto& corners = dome.leaf(dome.locate(v)).v;
         const Vec3 c = normalize(corners[0] + corners[1] + corners[2]);
         double h = 0;
-        for (const Vec3& corner : corners) h = std::max(h, std::acos(std::clamp(dot(corner, c), -1.0, 1.0)));
+        for (const Vec3& corner : corners)
+            h = std::max(h, std::acos(std::clamp(dot(corner, c), -1.0, 1.0)));
         if (!(h > 0)) return;
         const Basis basis(c);
         for (const Vec3& e : {basis.s, basis.t}) {
@@ -86,7 +89,7 @@ struct PointEstimate {
             table.f(wi, wm, minus.data());
             table.f_stderr(wi, wp, s_plus.data());
             table.f_stderr(wi, wm, s_minus.data());
-            const double o = dot(v - c, e) / std::sin(h);  // offset in units of h
+            const double o = dot(v - c, e) / std::sin(h); // offset in units of h
             const double second = (o * o + 0.25) / 2;
             for (size_t l = 0; l < value.size(); ++l) {
                 const double noise_pm = s_plus[l] * s_plus[l] + s_minus[l] * s_minus[l];
@@ -96,12 +99,14 @@ struct PointEstimate {
                 sigma[l] += 0.25 * o * o * noise_pm + bias2 * second * second;
             }
         }
-        for (double& x : value) x = std::max(0.0, x);
-        for (double& s : sigma) s = std::sqrt(s);
+        for (double& x : value)
+            x = std::max(0.0, x);
+        for (double& s : sigma)
+            s = std::sqrt(s);
     }
 };
 
-}  // namespace
+} // namespace
 
 ReciprocityCheck check_reciprocity(const BrdfTable& table) {
     const TableData& d = table.data();
@@ -134,11 +139,12 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table) {
         }
     }
     if (!relative.empty()) {
-        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2), relative.end());
+        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2),
+                         relative.end());
         c.median_relative_deviation = relative[relative.size() / 2];
     }
     c.p_value = binomial_upper_tail(c.beyond_4_sigma, c.pairs, kReciprocityTailProbability);
     return c;
 }
 
-}  // namespace folio
+} // namespace folio

@@ -42,17 +42,19 @@ TEST(OutputFile, AFullDiskIsAClearErrorAndTheDeviceStays) {
     if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
     const std::string msg = error_of([] { write_output_text("/dev/full", std::string(1 << 16, 'x')); });
     EXPECT_NE(msg.find("/dev/full: cannot write: No space left on device"), std::string::npos) << msg;
-    EXPECT_TRUE(fs::is_character_file("/dev/full"));  // written in place, never replaced
+    EXPECT_TRUE(fs::is_character_file("/dev/full")); // written in place, never replaced
     EXPECT_FALSE(fs::exists("/dev/full.tmp"));
 }
 
 TEST(OutputFile, MissingDirectoryOrADirectoryIsAClearError) {
-    EXPECT_NE(error_of([] { write_output_text("/no/such/dir/t.gbrdf", "x"); })
-                  .find("/no/such/dir/t.gbrdf: cannot write: no such directory '/no/such/dir'"),
+    EXPECT_NE(error_of([] {
+                  write_output_text("/no/such/dir/t.gbrdf", "x");
+              }).find("/no/such/dir/t.gbrdf: cannot write: no such directory '/no/such/dir'"),
               std::string::npos);
     const fs::path dir = fs::temp_directory_path() / "folio_output_test";
     fs::create_directories(dir / "sub");
-    EXPECT_NE(error_of([&] { write_output_text((dir / "sub").string(), "x"); }).find("it is a directory"), std::string::npos);
+    EXPECT_NE(error_of([&] { write_output_text((dir / "sub").string(), "x"); }).find("it is a directory"),
+              std::string::npos);
 }
 
 // A writer that fails half way leaves the old file as it was and no temporary.
@@ -72,5 +74,5 @@ TEST(OutputFile, AFailedWriteKeepsTheOldFile) {
     EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

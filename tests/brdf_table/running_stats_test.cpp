@@ -19,7 +19,7 @@ TEST(RunningStats, TinySpreadAroundAHugeMean) {
     double sum = 0, sum_sq = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
-        const double x = 1e8 + 0.1 * (rng.uniform() - 0.5) * std::sqrt(12.0);  // sd 0.1
+        const double x = 1e8 + 0.1 * (rng.uniform() - 0.5) * std::sqrt(12.0); // sd 0.1
         s.add(x);
         sum += x;
         sum_sq += x * x;
@@ -34,7 +34,8 @@ TEST(RunningStats, TinySpreadAroundAHugeMean) {
 TEST(RunningStats, MergeEqualsOnePassInAnyGrouping) {
     Rng rng(3, 4);
     std::vector<double> x;
-    for (int i = 0; i < 10000; ++i) x.push_back(5e7 + rng.uniform());
+    for (int i = 0; i < 10000; ++i)
+        x.push_back(5e7 + rng.uniform());
     RunningStats all, a, b, c;
     for (size_t i = 0; i < x.size(); ++i) {
         all.add(x[i]);
@@ -45,7 +46,7 @@ TEST(RunningStats, MergeEqualsOnePassInAnyGrouping) {
     merged.merge(c);
     EXPECT_EQ(merged.n, all.n);
     EXPECT_NEAR(merged.mean, all.mean, 1e-7);
-    EXPECT_NEAR(merged.variance(), all.variance(), 1e-7 * all.variance());  // both stable: rounding only
+    EXPECT_NEAR(merged.variance(), all.variance(), 1e-7 * all.variance()); // both stable: rounding only
     EXPECT_NEAR(all.variance(), 1.0 / 12, 0.005);
 }
 
@@ -56,7 +57,8 @@ TEST(RunningStats, ZeroCompletionIsTheFullSample) {
         hits.add(v);
         full.add(v);
     }
-    for (int i = 0; i < 7; ++i) full.add(0.0);
+    for (int i = 0; i < 7; ++i)
+        full.add(0.0);
     const RunningStats completed = hits.with_zeros(10);
     EXPECT_EQ(completed.n, 10);
     EXPECT_DOUBLE_EQ(completed.mean, full.mean);
@@ -66,13 +68,14 @@ TEST(RunningStats, ZeroCompletionIsTheFullSample) {
 // No variation seen: the error bar is the rule-of-three bound, never 0 or negative.
 TEST(RunningStats, NoVariationGivesTheUnseenOutcomeBound) {
     RunningStats ones;
-    for (int i = 0; i < 1000; ++i) ones.add(1.0);
+    for (int i = 0; i < 1000; ++i)
+        ones.add(1.0);
     const Estimate e = estimate(ones, 1000, 1000);
     EXPECT_DOUBLE_EQ(e.mean, 1.0);
     EXPECT_TRUE(e.bounded);
-    EXPECT_NEAR(e.stderr_, 3.0 / 1000, 0.0001);           // about 3/N
-    EXPECT_NEAR(unseen_outcome_bound(1), 0.95, 1e-12);     // one trial: 1 - 0.05
-    const Estimate never = estimate(RunningStats{}, 500, 500);  // an event never observed
+    EXPECT_NEAR(e.stderr_, 3.0 / 1000, 0.0001);                // about 3/N
+    EXPECT_NEAR(unseen_outcome_bound(1), 0.95, 1e-12);         // one trial: 1 - 0.05
+    const Estimate never = estimate(RunningStats{}, 500, 500); // an event never observed
     EXPECT_EQ(never.mean, 0.0);
     EXPECT_GT(never.stderr_, 0.0);
     EXPECT_TRUE(never.bounded);
@@ -82,11 +85,12 @@ TEST(RunningStats, NoVariationGivesTheUnseenOutcomeBound) {
     EXPECT_GT(none.stderr_, 0.0);
     // With variation the sample standard error is used.
     RunningStats coin;
-    for (int i = 0; i < 100; ++i) coin.add(i % 2);
+    for (int i = 0; i < 100; ++i)
+        coin.add(i % 2);
     const Estimate c = estimate(coin, 100, 100);
     EXPECT_FALSE(c.bounded);
     EXPECT_NEAR(c.stderr_, std::sqrt(0.25 * 100 / 99 / 100), 1e-12);
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

@@ -22,11 +22,13 @@ TEST(TableCheck, BinomialTailIsExact) {
 TEST(TableCheck, CapturedReciprocalBrdfsPass) {
     for (int64_t rays : {20000, 200000}) {
         for (double alpha : {0.1, 0.25, 0.5}) {
-            const BrdfTable t(test::capture_analytic({0.3, 0.4, alpha, alpha}, {0, 15, 30, 45, 60, 75, 85}, {0}, rays, 5));
+            const BrdfTable t(
+                test::capture_analytic({0.3, 0.4, alpha, alpha}, {0, 15, 30, 45, 60, 75, 85}, {0}, rays, 5));
             const ReciprocityCheck r = check_reciprocity(t);
-            std::printf("alpha %.2f, %lld rays: %zu of %zu beyond 4 sigma, largest %.1f, p %.3g, median %.3f\n", alpha,
-                        static_cast<long long>(rays), r.beyond_4_sigma, r.pairs, r.largest_z, r.p_value,
-                        r.median_relative_deviation);
+            std::printf(
+                "alpha %.2f, %lld rays: %zu of %zu beyond 4 sigma, largest %.1f, p %.3g, median %.3f\n",
+                alpha, static_cast<long long>(rays), r.beyond_4_sigma, r.pairs, r.largest_z, r.p_value,
+                r.median_relative_deviation);
             EXPECT_TRUE(r.passed());
         }
     }
@@ -36,19 +38,22 @@ TEST(TableCheck, CapturedReciprocalBrdfsPass) {
 // f(b, a) then differ by the ratio of the factors, as a simulator that mishandled the light's
 // entry angle would make them.
 TEST(TableCheck, ANonReciprocalTableFails) {
-    const TableData captured = test::capture_analytic({0.3, 0.4, 0.25, 0.25}, {0, 15, 30, 45, 60, 75, 85}, {0}, 200000, 5);
+    const TableData captured =
+        test::capture_analytic({0.3, 0.4, 0.25, 0.25}, {0, 15, 30, 45, 60, 75, 85}, {0}, 200000, 5);
     for (double beta : {0.1, 0.2, 0.3, 0.5}) {
         TableData broken = captured;
         for (size_t e = 0; e < broken.reflection.entries(); ++e) {
-            const double factor = 1 + beta * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
+            const double factor =
+                1 + beta * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
             broken.reflection.value[e] *= factor;
         }
         const ReciprocityCheck r = check_reciprocity(BrdfTable(broken));
-        std::printf("beta %.2f: %zu of %zu beyond 4 sigma, %zu beyond 8, largest %.1f, p %.3g, median %.3f\n", beta,
-                    r.beyond_4_sigma, r.pairs, r.beyond_8_sigma, r.largest_z, r.p_value, r.median_relative_deviation);
-        if (beta >= 0.5) EXPECT_FALSE(r.passed()) << beta;  // pairs 15/85 deg apart differ by 27 %
+        std::printf("beta %.2f: %zu of %zu beyond 4 sigma, %zu beyond 8, largest %.1f, p %.3g, median %.3f\n",
+                    beta, r.beyond_4_sigma, r.pairs, r.beyond_8_sigma, r.largest_z, r.p_value,
+                    r.median_relative_deviation);
+        if (beta >= 0.5) EXPECT_FALSE(r.passed()) << beta; // pairs 15/85 deg apart differ by 27 %
     }
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

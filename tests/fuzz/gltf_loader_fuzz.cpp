@@ -19,7 +19,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (size < 1) return 0;
-    const std::string path = "/tmp/folio-gltf-fuzz-" + std::to_string(getpid()) + ((data[0] & 1) ? ".glb" : ".gltf");
+    const std::string path =
+        "/tmp/folio-gltf-fuzz-" + std::to_string(getpid()) + ((data[0] & 1) ? ".glb" : ".gltf");
     if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
         std::fwrite(data + 1, 1, size - 1, f);
         std::fclose(f);

@@ -16,7 +16,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
-        const folio::Json j = folio::parse_json_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.model.json");
+        const folio::Json j =
+            folio::parse_json_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.model.json");
         const folio::ModelSpec m = folio::parse_model(j, "fuzz.model.json");
         (void)m.incidences();
     } catch (const folio::Error&) {

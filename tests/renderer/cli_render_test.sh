@@ -29,8 +29,10 @@ expect 1 "nothing.gbrdf" -- "$data/quad.gltf" --bind paper=$out/nothing.gbrdf -o
 expect 1 "expected WIDTHxHEIGHT" -- "$data/quad.gltf" --size 16by12 -o "$out/x.exr"
 expect 1 "reference is 16x12" -- "$data/quad.gltf" --size 8x8 --reference "$out/q.exr" -o "$out/x.exr"
 # Outputs that cannot be written: a clear error, nothing left beside a device.
-expect 1 "folio-render: error: /dev/full: cannot write: No space left on device" -- "$data/quad.gltf" -o /dev/full --size 16x12 --spp 1 --quiet
-[[ -c /dev/full && ! -e /dev/full.png && ! -e /dev/full.tmp ]] || { echo "FAIL: files left beside /dev/full"; fails=$((fails+1)); }
+if [[ -c /dev/full ]]; then  # a full disk (absent in some chroots)
+  expect 1 "folio-render: error: /dev/full: cannot write: No space left on device" -- "$data/quad.gltf" -o /dev/full --size 16x12 --spp 1 --quiet
+  [[ -c /dev/full && ! -e /dev/full.png && ! -e /dev/full.tmp ]] || { echo "FAIL: files left beside /dev/full"; fails=$((fails+1)); }
+fi
 expect 1 "cannot write: no such directory" -- "$data/quad.gltf" -o "$out/none/x.exr" --size 16x12 --spp 1 --quiet
 expect 1 "$out/none/r.json: cannot write: no such directory" -- "$data/quad.gltf" -o "$out/y.exr" --size 16x12 --spp 1 --quiet --report "$out/none/r.json"
 expect 2 "" -- --spp 0

@@ -22,8 +22,10 @@ expect 1 "sample.components[0].gap_um: expected a number >= 0, got -5" run "$tmp
 expect 1 "above the limit" run "$src/assets/models/scallan-borch-10.model.json" --rays 100000000000 --quiet
 # Outputs that cannot be written: a clear error, no partial file, the device untouched.
 expect 1 "folio-sim: error: $tmp/no/such/t.gbrdf: cannot write: no such directory" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o "$tmp/no/such/t.gbrdf"
-expect 1 "folio-sim: error: /dev/full: cannot write: No space left on device" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o /dev/full
-[[ -c /dev/full && ! -e /dev/full.tmp ]] || { echo "FAIL: /dev/full replaced or a temporary left"; fails=$((fails+1)); }
+if [[ -c /dev/full ]]; then  # a full disk (absent in some chroots)
+  expect 1 "folio-sim: error: /dev/full: cannot write: No space left on device" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o /dev/full
+  [[ -c /dev/full && ! -e /dev/full.tmp ]] || { echo "FAIL: /dev/full replaced or a temporary left"; fails=$((fails+1)); }
+fi
 expect 1 "folio-sim: error: $tmp/none/r.json: cannot write: no such directory" run "$src/assets/models/scallan-borch-10.model.json" --rays 2000 --quiet -o "$tmp/t.gbrdf" --report "$tmp/none/r.json"
 # A sample that cannot fit in memory is refused before it is built, with the estimate.
 cat > "$tmp/huge.json" <<'JSON'

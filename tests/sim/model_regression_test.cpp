@@ -26,12 +26,13 @@ TEST(ModelRegression, EveryCorpusFileParsesOrFailsCleanly) {
             EXPECT_FALSE(m.incidences().empty());
             ++valid;
         } catch (const Error& e) {
-            EXPECT_EQ(std::string(e.what()).rfind("corpus.model.json", 0), 0u) << entry.path() << ": " << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind("corpus.model.json", 0), 0u)
+                << entry.path() << ": " << e.what();
         }
     }
     EXPECT_GT(files, 0);
     std::printf("%d corpus files, %d valid models\n", files, valid);
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

@@ -177,5 +177,25 @@ TEST(ModelSpec, AnisotropicSampleWithOneAzimuthIsRefused) {
     EXPECT_FALSE(sampled.table->isotropy_assumed);
 }
 
+// A sample that cannot fit in memory is refused at parse, before anything is allocated, with
+// the estimate: 10^9 spheres, an absurd tile of formation cells.
+TEST(ModelSpec, WhatCannotFitInMemoryIsRefusedWithTheEstimate) {
+    Json spheres = test::layers_json({});
+    spheres["sample"]["tile_um"] = {1000, 1000};
+    spheres["sample"]["components"] = Json::array({{{"type", "spheres"}, {"radius_um", 0.1}, {"volume_fraction", 0.3},
+                                                    {"thickness_um", 100}, {"material", "cellulose"}}});
+    expect_error(spheres, "sample.components[0].type: the sample needs an estimated");
+    expect_error(spheres, "spheres (7.2e+09 spheres");
+    Json tile = test::layers_json({});
+    tile["sample"]["tile_um"] = {1e7, 1e7};
+    tile["sample"]["components"] = Json::array({{{"type", "formation"}, {"mean_layers", 5}, {"distribution", "poisson"},
+                                                {"cell_um", 50}, {"material", "cellulose"}, {"thickness_um", 5},
+                                                {"gap_um", 5}}});
+    expect_error(tile, "formation (4e+10 formation cells");
+    // The same at a sensible size parses.
+    tile["sample"]["tile_um"] = {100, 100};
+    EXPECT_NO_THROW(parse_model(tile, "ok.model.json"));
+}
+
 }  // namespace
 }  // namespace folio

@@ -12,14 +12,17 @@
 namespace folio {
 namespace {
 
-constexpr double kN400 = 1.50, kN700 = 1.60;     // index at 400 and 700 nm, linear between
-constexpr double kA400 = 0.02, kA700 = 0.002;    // absorption per um at 400 and 700 nm
+constexpr double kN400 = 1.50, kN700 = 1.60;  // index at 400 and 700 nm, linear between
+constexpr double kA400 = 0.02, kA700 = 0.002; // absorption per um at 400 and 700 nm
 
-double lerp_400_700(double nm, double a, double b) { return a + (b - a) * (nm - 400) / 300; }
+double lerp_400_700(double nm, double a, double b) {
+    return a + (b - a) * (nm - 400) / 300;
+}
 
 std::vector<double> spread_wavelengths(int count) {
     std::vector<double> nm;
-    for (int i = 0; i < count; ++i) nm.push_back(count == 1 ? 550 : 400 + 300.0 * i / (count - 1));
+    for (int i = 0; i < count; ++i)
+        nm.push_back(count == 1 ? 550 : 400 + 300.0 * i / (count - 1));
     return nm;
 }
 
@@ -62,8 +65,8 @@ TEST(ValidationDispersive, EveryWavelengthIsTheStackOfPlatesAtItsOwnIndex) {
                 const Estimate& A = inc.absorptance[static_cast<size_t>(l)];
                 ASSERT_LT(R.stderr_, 0.01) << "each wavelength must carry its share of the rays";
                 EXPECT_TRUE(test::within(R.mean, e.reflectance, R.stderr_))
-                    << W << " wavelengths, " << nm << " nm, " << inc.incidence.theta_deg << " deg: R " << R.mean
-                    << " +- " << R.stderr_ << " vs " << e.reflectance;
+                    << W << " wavelengths, " << nm << " nm, " << inc.incidence.theta_deg << " deg: R "
+                    << R.mean << " +- " << R.stderr_ << " vs " << e.reflectance;
                 EXPECT_TRUE(test::within(T.mean, e.transmittance, T.stderr_))
                     << W << " wavelengths, " << nm << " nm: T " << T.mean << " +- " << T.stderr_ << " vs "
                     << e.transmittance;
@@ -81,7 +84,8 @@ TEST(ValidationDispersive, PolarisedLightPerWavelength) {
         const Report r = test::run(dispersive_stack(4, {60}, "none", pol), 40000, 5);
         for (int l = 0; l < 4; ++l) {
             const double nm = r.wavelengths_nm[static_cast<size_t>(l)];
-            const theory::LayerRT e = theory::stack_of_plates(sheet_at(nm, 60), parse_polarization(pol, "test"));
+            const theory::LayerRT e =
+                theory::stack_of_plates(sheet_at(nm, 60), parse_polarization(pol, "test"));
             const Estimate& R = r.incidences[0].reflectance[static_cast<size_t>(l)];
             EXPECT_TRUE(test::within(R.mean, e.reflectance, R.stderr_))
                 << pol << " " << nm << " nm: R " << R.mean << " +- " << R.stderr_ << " vs " << e.reflectance;
@@ -105,8 +109,8 @@ TEST(ValidationDispersive, EnergyBalancesAtEveryWavelength) {
         const Report r = test::run(dispersive_stack(5, {0, 45}, backing), 15000, 9);
         for (const IncidenceResult& inc : r.incidences)
             for (size_t l = 0; l < 5; ++l) {
-                const double sum = inc.reflectance[l].mean + inc.transmittance[l].mean + inc.absorptance[l].mean +
-                                   inc.lost[l].mean;
+                const double sum = inc.reflectance[l].mean + inc.transmittance[l].mean +
+                                   inc.absorptance[l].mean + inc.lost[l].mean;
                 EXPECT_NEAR(sum, 1.0, 1e-9) << backing << " backing, " << r.wavelengths_nm[l] << " nm, "
                                             << inc.incidence.theta_deg << " deg";
             }
@@ -114,8 +118,8 @@ TEST(ValidationDispersive, EnergyBalancesAtEveryWavelength) {
         // Absorptance per wavelength against the stack of plates (absorption falls 10x over the band).
         for (const IncidenceResult& inc : r.incidences)
             for (size_t l = 0; l < 5; ++l) {
-                const theory::LayerRT e =
-                    theory::stack_of_plates(sheet_at(r.wavelengths_nm[l], inc.incidence.theta_deg), Polarization::Unpolarized);
+                const theory::LayerRT e = theory::stack_of_plates(
+                    sheet_at(r.wavelengths_nm[l], inc.incidence.theta_deg), Polarization::Unpolarized);
                 EXPECT_TRUE(test::within(inc.absorptance[l].mean, e.absorptance, inc.absorptance[l].stderr_))
                     << r.wavelengths_nm[l] << " nm: A " << inc.absorptance[l].mean << " +- "
                     << inc.absorptance[l].stderr_ << " vs " << e.absorptance;
@@ -123,5 +127,5 @@ TEST(ValidationDispersive, EnergyBalancesAtEveryWavelength) {
     }
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

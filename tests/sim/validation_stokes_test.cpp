@@ -19,10 +19,10 @@
 namespace folio {
 namespace {
 
-constexpr double kRadius = 5, kTile = 70, kIndex = 2.5;  // 1.6 % of the tile covered
+constexpr double kRadius = 5, kTile = 70, kIndex = 2.5; // 1.6 % of the tile covered
 constexpr double kThetaIn = 50;
 constexpr int kThetaCells = 3, kPhiCells = 8;
-constexpr double kThetaMaxDeg = 72;  // exits above elevation 18 deg: no copy of the sphere in their way
+constexpr double kThetaMaxDeg = 72; // exits above elevation 18 deg: no copy of the sphere in their way
 
 struct Cell {
     double theta0, theta1, phi0, phi1;
@@ -32,8 +32,9 @@ std::vector<Cell> cells() {
     std::vector<Cell> out;
     for (int i = 0; i < kThetaCells; ++i)
         for (int j = 0; j < kPhiCells; ++j)
-            out.push_back({radians(kThetaMaxDeg * i / kThetaCells), radians(kThetaMaxDeg * (i + 1) / kThetaCells),
-                           2 * kPi * j / kPhiCells, 2 * kPi * (j + 1) / kPhiCells});
+            out.push_back({radians(kThetaMaxDeg * i / kThetaCells),
+                           radians(kThetaMaxDeg * (i + 1) / kThetaCells), 2 * kPi * j / kPhiCells,
+                           2 * kPi * (j + 1) / kPhiCells});
     return out;
 }
 
@@ -60,7 +61,8 @@ Scene sphere_scene() {
     SceneBuilder b(s.model.materials, {550}, kTile, kTile, Backing::Black, "sphere-test");
     SphereMedia media;
     media.inside = b.medium("opaque");
-    b.add_geometry(sphere_geometry(with_periodic_copies({{{kTile / 2, kTile / 2, kRadius}, kRadius}}, kTile, kTile), media));
+    b.add_geometry(sphere_geometry(
+        with_periodic_copies({{{kTile / 2, kTile / 2, kRadius}, kRadius}}, kTile, kTile), media));
     s.scene = b.commit(2 * kRadius);
     return s;
 }
@@ -89,7 +91,8 @@ Measured trace(const SampleScene& scene, Polarization pol, bool rotate, int64_t 
         if (c >= 0 && o.weight[0] != 0) stats[static_cast<size_t>(c)].add(o.weight[0]);
     }
     Measured m;
-    for (const RunningStats& s : stats) m.cells.push_back(estimate(s, rays, rays));
+    for (const RunningStats& s : stats)
+        m.cells.push_back(estimate(s, rays, rays));
     return m;
 }
 
@@ -104,23 +107,25 @@ TEST(ValidationStokes, OpaqueSpheresFollowTheirLocalPlanesOfIncidence) {
         const Measured ablated = trace(*s.scene, pol, false, rays, 3);
         const std::vector<Cell> cs = cells();
         for (size_t c = 0; c < cs.size(); ++c) {
-            const double expected = theory::sphere_layer_reflectance(direction_deg(kThetaIn, 0), {0, 1, 0}, kRadius, kIndex,
-                                                                     spheres_per_um2, pol, cs[c].theta0, cs[c].theta1,
-                                                                     cs[c].phi0, cs[c].phi1);
+            const double expected = theory::sphere_layer_reflectance(
+                direction_deg(kThetaIn, 0), {0, 1, 0}, kRadius, kIndex, spheres_per_um2, pol, cs[c].theta0,
+                cs[c].theta1, cs[c].phi0, cs[c].phi1);
             const Estimate& e = m.cells[c];
             const double z = std::fabs(e.mean - expected) / e.stderr_;
             worst = std::max(worst, z);
             EXPECT_TRUE(test::within(e.mean, expected, e.stderr_, 2e-5))
-                << to_string(pol) << " cell " << c << ": " << e.mean << " +- " << e.stderr_ << " vs " << expected;
+                << to_string(pol) << " cell " << c << ": " << e.mean << " +- " << e.stderr_ << " vs "
+                << expected;
             agree += test::within(e.mean, expected, e.stderr_, 2e-5);
             const Estimate& a = ablated.cells[c];
             const double za = std::fabs(a.mean - expected) / a.stderr_;
             ablated_worst = std::max(ablated_worst, za);
             ablated_beyond += !test::within(a.mean, expected, a.stderr_, 2e-5);
         }
-        std::printf("%s: %d of %zu cells within 4 sigma (worst %.1f sigma); ignoring the rotation: %d cells beyond "
-                    "(worst %.1f sigma)\n",
-                    to_string(pol), agree, cs.size(), worst, ablated_beyond, ablated_worst);
+        std::printf(
+            "%s: %d of %zu cells within 4 sigma (worst %.1f sigma); ignoring the rotation: %d cells beyond "
+            "(worst %.1f sigma)\n",
+            to_string(pol), agree, cs.size(), worst, ablated_beyond, ablated_worst);
         // Single scattering from unpolarised light is blind to the rotation; s and p are not: the
         // tracer that ignores it fails the same 4-sigma test, by far.
         if (pol != Polarization::Unpolarized) {
@@ -130,5 +135,5 @@ TEST(ValidationStokes, OpaqueSpheresFollowTheirLocalPlanesOfIncidence) {
     }
 }
 
-}  // namespace
-}  // namespace folio
+} // namespace
+} // namespace folio

@@ -37,6 +37,11 @@ Json parse_json_text(const std::string& text, const std::string& source_name) {
         std::ostringstream os;
         os << source_name << ":" << line << ":" << column << ": malformed JSON: " << what;
         throw Error(os.str());
+    } catch (const Json::exception& e) {  // e.g. a number too large for a double (1e309)
+        std::string what = e.what();
+        const size_t bracket = what.find("] ");
+        if (bracket != std::string::npos) what = what.substr(bracket + 2);
+        throw Error(source_name + ": malformed JSON: " + what);
     }
 }
 

@@ -45,7 +45,7 @@ double sphere_cross_section(const Vec3& wi, const Vec3& wo, const Vec3& s_axis, 
 /// The fraction of the incident light that a sparse layer of spheres (spheres_per_um2) reflects
 /// into the exit cell theta in [theta0, theta1], phi in [phi0, phi1] (radians), by quadrature.
 double sphere_layer_reflectance(const Vec3& wi, const Vec3& s_axis, double radius_um, double n,
-                                double spheres_per_um2, Polarization pol, double theta0, double theta1, double phi0,
-                                double phi1);
+                                double spheres_per_um2, Polarization pol, double theta0, double theta1,
+                                double phi0, double phi1);
 
-}  // namespace folio::theory
+} // namespace folio::theory
