@@ -112,31 +112,46 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table) {
     const TableData& d = table.data();
     const size_t W = d.wavelength_count();
     PointEstimate ea(W), eb(W);
-    std::vector<Vec3> dirs;
+    // The pairs to compare: every two sampled incidence directions, and each with the other's
+    // mirror side. An isotropic table is the same at every azimuth, so a pair turned about the
+    // normal is the same pair: there only the first direction's stored azimuth is taken.
+    struct Pair {
+        Vec3 a, b;
+    };
+    std::vector<Pair> pairs;
+    std::vector<Vec3> dirs;  // each incidence direction, then its mirror side
     for (const TableIncidence& inc : d.incidences) {
         if (inc.theta_deg <= 0) continue;
         dirs.push_back(direction_deg(inc.theta_deg, inc.phi_deg));
         dirs.push_back(direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
     }
+    for (size_t i = 0; i < dirs.size(); i += d.isotropic ? 2 : 1)
+        for (size_t j = d.isotropic ? i + 2 : i + 1; j < dirs.size(); ++j) pairs.push_back({dirs[i], dirs[j]});
     ReciprocityCheck c;
     std::vector<double> relative;
-    for (size_t a = 0; a < dirs.size(); ++a) {
-        for (size_t b = a + 1; b < dirs.size(); ++b) {
-            ea.at(table, dirs[a], dirs[b]);
-            eb.at(table, dirs[b], dirs[a]);
-            for (size_t l = 0; l < W; ++l) {
-                const double mean = 0.5 * (ea.value[l] + eb.value[l]);
-                if (!(mean > 0)) continue;
-                ++c.pairs;
-                const double diff = std::fabs(ea.value[l] - eb.value[l]);
-                relative.push_back(diff / mean);
-                const double sigma = std::hypot(ea.sigma[l], eb.sigma[l]);
-                const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
-                c.largest_z = std::max(c.largest_z, z);
-                if (z > 4) ++c.beyond_4_sigma;
-                if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
-            }
+    for (const Pair& p : pairs) {
+        ea.at(table, p.a, p.b);
+        eb.at(table, p.b, p.a);
+        // One statistic per direction pair: the wavelengths share their rays, so their errors
+        // are strongly correlated and would count one deviation W times. The mean over
+        // wavelengths, with the mean of the errors (exact for fully correlated errors).
+        double fa = 0, fb = 0, sa = 0, sb = 0;
+        for (size_t l = 0; l < W; ++l) {
+            fa += ea.value[l] / static_cast<double>(W);
+            fb += eb.value[l] / static_cast<double>(W);
+            sa += ea.sigma[l] / static_cast<double>(W);
+            sb += eb.sigma[l] / static_cast<double>(W);
         }
+        const double mean = 0.5 * (fa + fb);
+        if (!(mean > 0)) continue;
+        ++c.pairs;
+        const double diff = std::fabs(fa - fb);
+        relative.push_back(diff / mean);
+        const double sigma = std::hypot(sa, sb);
+        const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
+        c.largest_z = std::max(c.largest_z, z);
+        if (z > 4) ++c.beyond_4_sigma;
+        if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
     }
     if (!relative.empty()) {
         std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2),
@@ -147,4 +162,4 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table) {
     return c;
 }
 
-} // namespace folio
+}  // namespace folio

@@ -3,8 +3,10 @@
 // integral at most 1 within their errors) and reciprocity judged by the values' standard errors.
 //
 // Reciprocity, f(a, b) = f(b, a), over every pair of the sampled incidence directions and their
-// mirror sides, per wavelength: z = |f(a, b) - f(b, a)| / sqrt(s(a, b)^2 + s(b, a)^2), s the
-// values' Monte Carlo standard errors. A reciprocal table fails when
+// mirror sides (for an isotropic table, pairs that differ by a turn about the normal once):
+// z = |f(a, b) - f(b, a)| / sqrt(s(a, b)^2 + s(b, a)^2), f the mean over wavelengths of the
+// table's point estimate and s its standard error (the wavelengths share their rays, so one
+// statistic per pair). A reciprocal table fails when
 //  - more pairs have z > 4 than noise explains: under noise alone a pair exceeds 4 sigma with
 //    probability at most p0 = kReciprocityTailProbability (a heavy-tailed allowance, see below),
 //    and the table fails when the binomial probability of seeing at least as many such pairs
