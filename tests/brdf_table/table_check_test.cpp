@@ -55,5 +55,15 @@ TEST(TableCheck, ANonReciprocalTableFails) {
     }
 }
 
+// The shipped default tables (simulated, 20 000 rays per incidence) pass, as the README says.
+TEST(TableCheck, TheShippedTablesPass) {
+    for (const char* name : {"paper.gbrdf", "inked.gbrdf"}) {
+        const BrdfTable t = BrdfTable::load(std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + name);
+        const ReciprocityCheck r = check_reciprocity(t);
+        EXPECT_TRUE(r.passed()) << name << ": " << r.beyond_4_sigma << " of " << r.pairs << ", largest " << r.largest_z;
+        EXPECT_TRUE(check_energy(t).passed()) << name;
+    }
+}
+
 } // namespace
 } // namespace folio
