@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(folio VERSION 0.1.0 LANGUAGES CXX)
 
 # Folio: a virtual goniospectrophotometer for paper and the renderer that uses its tables.
-# Dependency direction (README, "Layout"): brdf_table <- sim, renderer, viewer; nothing points back.
+# Dependency direction (README, "Layout"): core <- brdf_table <- sim, renderer, viewer; nothing
+# points back.
 
 option(FOLIO_WITH_RENDERER "Build folio-render (Embree, tinygltf, OpenSubdiv, OpenEXR)" ON)
 option(FOLIO_WITH_VIEWER "Build folio-view (GLFW, OpenGL, Dear ImGui)" ON)
@@ -24,6 +25,7 @@ endif()
 include(cmake/FolioWarnings.cmake)
 include(cmake/FolioDependencies.cmake)
 
+add_subdirectory(core)
 add_subdirectory(brdf_table)
 add_subdirectory(sim)
 if(FOLIO_WITH_RENDERER)

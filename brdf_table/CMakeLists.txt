@@ -1,7 +1,7 @@
-# folio_table: the .gbrdf contract between simulator and renderers. Standard library only.
+# folio_table: the .gbrdf contract between simulator and renderers -- the table and the analytic
+# lobes alone, on folio_core. Standard library only: a renderer plugin takes these two.
 add_library(folio_table STATIC
   src/crc32.cpp
-  src/cie.cpp
   src/frame.cpp
   src/geodesic_dome.cpp
   src/spherical_polygon.cpp
@@ -10,16 +10,10 @@ add_library(folio_table STATIC
   src/table_builder.cpp
   src/table_merge.cpp
   src/table_check.cpp
-  src/output_file.cpp
   src/lobes/ggx.cpp
   src/lobes/fit_model.cpp)
 target_include_directories(folio_table PUBLIC include)
-target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_sanitize)
-
-# folio_tool: what every folio-* executable shares around CLI11 (tool_main.h).
-add_library(folio_tool INTERFACE)
-target_include_directories(folio_tool INTERFACE tools/include)
-target_link_libraries(folio_tool INTERFACE CLI11::CLI11)
+target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_core folio_sanitize)
 
 add_executable(folio-table tools/folio_table_main.cpp)
 target_compile_definitions(folio-table PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")

@@ -2,7 +2,9 @@
 # Monte Carlo against theory (label validation); slow ones are labelled slow.
 include(GoogleTest)
 
-add_executable(folio_unit_tests
+# The table's own tests need nothing but the table and GoogleTest (no Embree, no simulator): what
+# a renderer plugin takes is tested on its own.
+add_executable(folio_table_tests
   brdf_table/geodesic_dome_test.cpp
   brdf_table/spherical_polygon_test.cpp
   brdf_table/gbrdf_format_test.cpp
@@ -11,7 +13,13 @@ add_executable(folio_unit_tests
   brdf_table/lobes_test.cpp
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
-  brdf_table/output_file_test.cpp
+  brdf_table/output_file_test.cpp)
+target_link_libraries(folio_table_tests PRIVATE folio_table GTest::gtest_main folio_warnings)
+target_include_directories(folio_table_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(folio_table_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(folio_table_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(folio_unit_tests
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -104,7 +112,7 @@ endif()
 
 # Every input the fuzzers found (and their seed corpora) is read again by ctest: a table, a
 # model or a scene, or a clear error.
-add_test(NAME gbrdf.fuzz_regressions COMMAND folio_unit_tests --gtest_filter=GbrdfRegression.*)
+add_test(NAME gbrdf.fuzz_regressions COMMAND folio_table_tests --gtest_filter=GbrdfRegression.*)
 set_tests_properties(gbrdf.fuzz_regressions PROPERTIES LABELS unit
                      ENVIRONMENT "FOLIO_GBRDF_CORPUS=${CMAKE_CURRENT_SOURCE_DIR}/data/gbrdf_corpus")
 

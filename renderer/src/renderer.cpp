@@ -113,8 +113,7 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
             while (next_report <= result.spp) next_report *= 2;
         }
         if (opt.progress && (t - last_progress >= 0.5 || last || pass + 1 == opt.spp)) {
-            std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s", result.spp, opt.spp, t);
-            std::fflush(stderr);
+            opt.progress(result.spp, opt.spp, t, last);
             last_progress = t;
         }
         if (last) {
@@ -122,7 +121,6 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
             break;
         }
     }
-    if (opt.progress) std::fprintf(stderr, "\n");
     result.seconds = elapsed();
     result.image = film.image(result.spp);
     result.standard_error = film.standard_error(result.spp);

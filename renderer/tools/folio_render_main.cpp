@@ -89,7 +89,11 @@ int main(int argc, char** argv) {
         ro.time_limit_s = time_limit;
         ro.seed = static_cast<uint64_t>(seed);
         ro.threads = threads;
-        ro.progress = !quiet;
+        if (!quiet)
+            ro.progress = [](int done, int total, double seconds, bool finished) {
+                std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s%s", done, total, seconds, finished ? "\n" : "");
+                std::fflush(stderr);
+            };
         ro.integrator.max_depth = max_depth;
         ro.integrator.strategy = strategy == "bsdf" ? Strategy::BsdfOnly : strategy == "light" ? Strategy::LightOnly : Strategy::Mis;
         Image reference;

@@ -81,8 +81,7 @@ RenderResult one_pass(const RenderScene& scene) {
     o.height = kHeight;
     o.spp = 1;
     o.threads = 1;
-    o.progress = false;
-    return folio::render::render(scene, o);
+        return folio::render::render(scene, o);
 }
 
 void BM_PageLambert(benchmark::State& state) {

@@ -20,8 +20,7 @@ inline render::RenderResult render_built(GltfBuilder& b, const std::string& name
     const std::string path = temp_path(name + ".gltf");
     b.write(path);
     const render::RenderScene scene(render::load_gltf(path), so);
-    ro.progress = false;
-    return render::render(scene, ro);
+        return render::render(scene, ro);
 }
 
 }  // namespace folio::test

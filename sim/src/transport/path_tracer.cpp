@@ -106,7 +106,7 @@ public:
         const double W = m_scene.tile_x_um(), H = m_scene.tile_y_um();
         const double offset = m_scene.offset_um();
         Vec3 p{m_rng.uniform() * W, m_rng.uniform() * H, m_scene.z_top_um() + 4 * offset};
-        int32_t medium = SceneBuilder::kAir;
+        int32_t medium = kAirMedium;
         int64_t wraps = 0;
         out = PathOutcome();
         // The wavelengths this ray carries, whatever ends it (an exit, a loss, the roulette or
@@ -120,7 +120,7 @@ public:
                 c.copy_to(out);
                 return;
             }
-            if (d.z > 0 && p.z >= m_scene.z_top_um() && medium == SceneBuilder::kAir) {
+            if (d.z > 0 && p.z >= m_scene.z_top_um() && medium == kAirMedium) {
                 out.kind = ExitKind::Top;
                 out.direction = d;
                 c.copy_to(out);
@@ -132,7 +132,7 @@ public:
             const double t_wall = std::max(0.0, std::min(tx, ty));
             const double t_floor = d.z < 0 ? std::max(0.0, p.z / -d.z) : kInf;
             double t_limit = std::min(t_wall, t_floor);
-            if (d.z > 0 && medium == SceneBuilder::kAir && p.z < m_scene.z_top_um())
+            if (d.z > 0 && medium == kAirMedium && p.z < m_scene.z_top_um())
                 t_limit = std::min(t_limit, (m_scene.z_top_um() - p.z) / d.z + offset);
             SurfaceHit hit;
             ++out.segments;

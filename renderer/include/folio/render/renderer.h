@@ -5,6 +5,7 @@
 // same for any thread count. The film keeps sums and sums of squares, so every render knows
 // its own standard error.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,10 @@ struct RenderOptions {
     double time_limit_s = 0;           ///< 0: none; otherwise stop after the pass that crosses it
     uint64_t seed = 1;
     int threads = 0;                   ///< 0: all cores
-    bool progress = true;              ///< progress bar on stderr
+    /// Called after passes with the samples per pixel done, asked for, the seconds so far and
+    /// whether it was the last pass (at most twice a second, and always after the last); the
+    /// library itself prints nothing.
+    std::function<void(int spp_done, int spp_total, double seconds, bool finished)> progress;
     IntegratorOptions integrator;
     const Image* reference = nullptr;  ///< RMSE against it after passes 1, 2, 4, ... and the last
 };

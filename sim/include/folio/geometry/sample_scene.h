@@ -41,6 +41,9 @@ public:
     virtual SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const = 0;
 };
 
+/// The medium index of air in every scene: the medium a ray starts and leaves in.
+inline constexpr int32_t kAirMedium = 0;
+
 /// Which surface orientations a scene holds (drives what transport can leave out).
 struct SurfaceOrientations {
     bool horizontal = false;  ///< normals along +-z

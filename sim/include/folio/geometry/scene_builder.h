@@ -30,7 +30,7 @@ public:
 
     /// Index of a material's medium (evaluated at the wavelengths once). 0 is air.
     int32_t medium(const std::string& material_name);
-    static constexpr int32_t kAir = 0;
+    static constexpr int32_t kAir = kAirMedium;
 
     double tile_x_um() const { return m_tile_x; }
     double tile_y_um() const { return m_tile_y; }
