@@ -3,9 +3,10 @@
 # safely. Standard library only; everything else depends on it, it on nothing.
 add_library(folio_core STATIC
   src/cie.cpp
-  src/output_file.cpp)
+  src/output_file.cpp
+  src/parallel.cpp)
 target_include_directories(folio_core PUBLIC include)
-target_link_libraries(folio_core PRIVATE folio_warnings PUBLIC folio_sanitize)
+target_link_libraries(folio_core PRIVATE folio_warnings PUBLIC Threads::Threads folio_sanitize)
 
 # folio_tool: what every folio-* executable shares around CLI11 (tool_main.h).
 add_library(folio_tool INTERFACE)

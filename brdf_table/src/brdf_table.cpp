@@ -5,6 +5,7 @@
 #include <map>
 
 #include "folio/error.h"
+#include "folio/sampling.h"
 #include "folio/spherical_polygon.h"
 
 namespace folio {
@@ -245,17 +246,9 @@ bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSa
     }
     if (!(total > 0)) return false;
     // Neighbour by uc, then uc re-used (rescaled) to pick the leaf.
-    int chosen = q.count - 1;
-    double below = 0;
-    for (int c = 0; c < q.count; ++c) {
-        if (uc * total < below + p[c] || c == q.count - 1) {
-            chosen = c;
-            break;
-        }
-        below += p[c];
-    }
+    double u_leaf = 0;
+    const int chosen = sample_discrete(p, q.count, uc, nullptr, &u_leaf);
     const uint16_t k = q.n[chosen].incidence;
-    const double u_leaf = std::clamp((uc * total - below) / p[chosen], 0.0, 1.0);
     const std::vector<double>& cdf = m_cdf[k];
     const size_t pick = std::min(cdf.size() - 1, static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
     const uint32_t entry = m_cdf_entries[k][pick];

@@ -120,7 +120,7 @@ Rgb ColorSystem::to_rgb(const Channels& c) const {
 }
 
 double ColorSystem::luminance(const Channels& c) const {
-    if (!m_spectral) return 0.2126 * static_cast<double>(c[0]) + 0.7152 * static_cast<double>(c[1]) + 0.0722 * static_cast<double>(c[2]);
+    if (!m_spectral) return linear_srgb_luminance(c[0], c[1], c[2]);
     double y = 0;
     for (int i = 0; i < c.n; ++i) y += m_y[static_cast<size_t>(i)] * static_cast<double>(c[i]);
     return y;

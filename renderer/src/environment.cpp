@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "folio/cie.h"
 #include "folio/conventions.h"
 
 namespace folio::render {
@@ -45,7 +46,7 @@ std::unique_ptr<Environment> Environment::create(const EnvironmentDesc& desc, co
         const double sin_theta = std::sin(kPi * (y + 0.5) / im.height);
         for (int x = 0; x < im.width; ++x) {
             const float* p = im.pixel(x, y);
-            const double lum = 0.2126 * static_cast<double>(p[0]) + 0.7152 * static_cast<double>(p[1]) + 0.0722 * static_cast<double>(p[2]);
+            const double lum = linear_srgb_luminance(p[0], p[1], p[2]);
             w[static_cast<size_t>(y) * static_cast<size_t>(im.width) + static_cast<size_t>(x)] = lum * sin_theta;
             sum += lum * sin_theta;
             sum_weights += sin_theta;

@@ -13,23 +13,16 @@ double power_heuristic(double a, double b) {
 
 // The local frame at a hit: z the shading normal on the viewer's side, x the surface's u
 // direction for materials with a grain.
-struct Frame {
-    Vec3 s, t, n;
-    Vec3 to_local(const Vec3& v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
-    Vec3 to_world(const Vec3& v) const { return s * v.x + t * v.y + n * v.z; }
-};
-
-Frame shading_frame(const Vec3& ns, const Vec3& dpdu, bool grain) {
+Basis shading_frame(const Vec3& ns, const Vec3& dpdu, bool grain) {
     if (grain) {
         const Vec3 s = dpdu - ns * dot(ns, dpdu);
         const double l = length(s);
         if (l > 1e-12 && std::isfinite(l)) {
             const Vec3 su = s / l;
-            return {su, cross(ns, su), ns};
+            return Basis(su, cross(ns, su), ns);
         }
     }
-    const Basis b(ns);
-    return {b.s, b.t, b.n};
+    return Basis(ns);
 }
 
 }  // namespace
@@ -71,7 +64,7 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         if (dot(ng, wo_world) < 0) ng = -ng;
         if (dot(ns, ng) < 0) ns = -ns;
         const Material& material = scene.material_of_mesh(hit.mesh);
-        const Frame frame = shading_frame(ns, hit.dpdu, material.anisotropic());
+        const Basis frame = shading_frame(ns, hit.dpdu, material.anisotropic());
         const Vec3 wo = frame.to_local(wo_world);
         if (!(wo.z > 1e-9)) break;  // shading normal turned away from the viewer: no reflection
         const ShadingPoint sp{hit.u, hit.v};

@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "folio/check.h"
+#include "folio/cie.h"
 #include "folio/lobes/ggx.h"
+#include "folio/sampling.h"
 
 namespace folio::render {
 namespace {
 
-double luminance(const Rgb& c) { return 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]; }
+double luminance(const Rgb& c) { return linear_srgb_luminance(c[0], c[1], c[2]); }
 
 }  // namespace
 
@@ -97,7 +100,7 @@ bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, d
     if (uc < p.specular_probability) {
         if (!GgxShape(p.alpha, p.alpha).sample(wo, u1, u2, wi)) return false;
     } else {
-        wi = cosine_hemisphere(u1, u2);
+        wi = sample_cosine_hemisphere(u1, u2);
     }
     pdf_out = pdf_of(p, wi, wo);
     f_out = f_of(p, wi, wo);
@@ -121,7 +124,7 @@ double SheetMaterial::coverage(const ShadingPoint& sp) const {
     if (!m_coverage) return 1;
     if (sp.coverage < 0) {
         const auto t = m_coverage->lookup(sp.u, sp.v);
-        sp.coverage = std::clamp(1.0 - (0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]), 0.0, 1.0);
+        sp.coverage = std::clamp(1.0 - linear_srgb_luminance(t[0], t[1], t[2]), 0.0, 1.0);
     }
     return sp.coverage;
 }
@@ -147,6 +150,7 @@ Channels SheetMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3
         pdf += c * m_inked->f_pdf(wo, wi, values);
         out += m_colour.from_table(values, m_inked->wavelength_count()) * c;
     }
+    FOLIO_DCHECK(!std::isnan(pdf));
     pdf_out = m_cosine ? wi.z * kInvPi : (std::isfinite(pdf) ? pdf : 0.0);
     return out;
 }
@@ -156,7 +160,7 @@ bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, do
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     if (m_cosine) {
-        wi = cosine_hemisphere(u1, u2);
+        wi = sample_cosine_hemisphere(u1, u2);
         f_out = f_pdf(sp, wi, wo, pdf_out);
         return pdf_out > 0;
     }
@@ -177,6 +181,7 @@ bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, do
         pdf += (1 - w_chosen) * other.f_pdf(wo, wi, values);
         f += m_colour.from_table(values, other.wavelength_count()) * (1 - w_chosen);
     }
+    FOLIO_DCHECK(!std::isnan(pdf));
     pdf_out = std::isfinite(pdf) ? pdf : 0.0;
     f_out = f;
     return pdf_out > 0;
@@ -189,6 +194,7 @@ double SheetMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo
     double p = 0;
     if (c < 1) p += (1 - c) * m_paper->pdf(wo, wi);
     if (c > 0) p += c * m_inked->pdf(wo, wi);
+    FOLIO_DCHECK(!std::isnan(p));
     return std::isfinite(p) ? p : 0.0;
 }
 

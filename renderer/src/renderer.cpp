@@ -1,13 +1,12 @@
 #include "folio/render/renderer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "folio/error.h"
+#include "folio/parallel.h"
 #include "folio/running_stats.h"
 #include "folio/render/camera.h"
 
@@ -69,40 +68,39 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     const Camera camera(scene.desc().camera, opt.width, opt.height, scene.accel().bounds_min(), scene.accel().bounds_max());
     Film film(opt.width, opt.height);
     RenderResult result;
-    result.threads = opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+    result.threads = opt.threads > 0 ? opt.threads : hardware_threads();
     const int tiles_x = (opt.width + kTile - 1) / kTile, tiles_y = (opt.height + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
-    std::atomic<uint64_t> rays{0}, invalid{0};
+    uint64_t rays = 0, invalid = 0;
     const auto start = std::chrono::steady_clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     int next_report = 1;
     double last_progress = -1;
 
     for (int pass = 0; pass < opt.spp; ++pass) {
-        std::atomic<int> next{0};
-        const auto worker = [&] {
-            PathStats stats;
-            uint64_t bad = 0;
-            for (int tile = next++; tile < tiles; tile = next++) {
-                const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-                for (int y = y0; y < std::min(y0 + kTile, opt.height); ++y)
-                    for (int x = x0; x < std::min(x0 + kTile, opt.width); ++x) {
-                        const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x);
-                        Rng rng(splitmix64(opt.seed) ^ splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull), pixel);
-                        Vec3 o, d;
-                        camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
-                        const Rgb c = scene.colour().to_rgb(trace_path(scene, opt.integrator, o, d, rng, stats));
-                        if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) { ++bad; continue; }
-                        for (size_t k = 0; k < 3; ++k) film.stats[pixel * 3 + k].add(c[k]);
+        std::vector<PathStats> stats(static_cast<size_t>(result.threads));
+        std::vector<uint64_t> bad(stats.size(), 0);
+        parallel_for(result.threads, tiles, [&](int64_t tile_index, int thread) {
+            const int tile = static_cast<int>(tile_index);
+            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+            for (int y = y0; y < std::min(y0 + kTile, opt.height); ++y)
+                for (int x = x0; x < std::min(x0 + kTile, opt.width); ++x) {
+                    const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x);
+                    Rng rng(splitmix64(opt.seed) ^ splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull), pixel);
+                    Vec3 o, d;
+                    camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
+                    const Rgb c = scene.colour().to_rgb(trace_path(scene, opt.integrator, o, d, rng, stats[static_cast<size_t>(thread)]));
+                    if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) {
+                        ++bad[static_cast<size_t>(thread)];
+                        continue;
                     }
-            }
-            rays += stats.rays;
-            invalid += bad;
-        };
-        std::vector<std::thread> pool;
-        for (int t = 1; t < result.threads; ++t) pool.emplace_back(worker);
-        worker();
-        for (std::thread& t : pool) t.join();
+                    for (size_t k = 0; k < 3; ++k) film.stats[pixel * 3 + k].add(c[k]);
+                }
+        });
+        for (size_t t = 0; t < stats.size(); ++t) {
+            rays += stats[t].rays;
+            invalid += bad[t];
+        }
         result.spp = pass + 1;
         const double t = elapsed();
         const bool last = pass + 1 == opt.spp || (opt.time_limit_s > 0 && t >= opt.time_limit_s);
@@ -128,8 +126,8 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     for (size_t i = 0; i < result.standard_error.rgba.size(); ++i)
         if (i % 4 != 3) sq += static_cast<double>(result.standard_error.rgba[i]) * static_cast<double>(result.standard_error.rgba[i]);
     result.pixel_stderr_rms = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, result.standard_error.rgba.size() / 4 * 3)));
-    result.rays = rays.load();
-    result.invalid_samples = invalid.load();
+    result.rays = rays;
+    result.invalid_samples = invalid;
     const double pixels = static_cast<double>(opt.width) * opt.height;
     result.samples_per_second = pixels * result.spp / std::max(result.seconds, 1e-9);
     result.rays_per_second = static_cast<double>(result.rays) / std::max(result.seconds, 1e-9);

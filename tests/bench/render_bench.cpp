@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include "folio/fit/fit_json.h"
+#include "folio/sampling.h"
 #include "folio/lobes/fit_model.h"
 #include "folio/lobes/ggx.h"
 #include "folio/render/camera.h"
@@ -59,7 +60,7 @@ void BM_PageBareEmbree(benchmark::State& state) {
         if (!accel.intersect(o, d, 1e30, h)) continue;
         const Vec3 n = dot(h.ng, d) < 0 ? h.ng : -h.ng;
         org.push_back(h.p + n * accel.offset(h.p));
-        dir.push_back(Basis(n).to_world(cosine_hemisphere(rng.uniform(), rng.uniform())));
+        dir.push_back(Basis(n).to_world(sample_cosine_hemisphere(rng.uniform(), rng.uniform())));
     }
     uint64_t rays = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -141,8 +142,8 @@ void evaluate(benchmark::State& state, const BxDF& b) {
     Rng rng(1, 2);
     std::vector<Vec3> wi, wo;
     for (int i = 0; i < 1024; ++i) {
-        wi.push_back(cosine_hemisphere(rng.uniform(), rng.uniform()));
-        wo.push_back(cosine_hemisphere(rng.uniform(), rng.uniform()));
+        wi.push_back(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
+        wo.push_back(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
     }
     double out[kMaxBxdfWavelengths];
     size_t i = 0;

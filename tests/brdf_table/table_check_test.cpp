@@ -51,7 +51,9 @@ TEST(TableCheck, ANonReciprocalTableFails) {
         std::printf("beta %.2f: %zu of %zu beyond 4 sigma, %zu beyond 8, largest %.1f, p %.3g, median %.3f\n",
                     beta, r.beyond_4_sigma, r.pairs, r.beyond_8_sigma, r.largest_z, r.p_value,
                     r.median_relative_deviation);
-        if (beta >= 0.5) EXPECT_FALSE(r.passed()) << beta; // pairs 15/85 deg apart differ by 27 %
+        if (beta >= 0.5) {  // pairs 15/85 deg apart differ by 27 %
+            EXPECT_FALSE(r.passed()) << beta;
+        }
     }
 }
 

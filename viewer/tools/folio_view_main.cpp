@@ -250,9 +250,9 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
                 std::copy(px.begin() + static_cast<long>(static_cast<size_t>(fh - 1 - y) * row),
                           px.begin() + static_cast<long>(static_cast<size_t>(fh - y) * row), flipped.begin() + static_cast<long>(static_cast<size_t>(y) * row));
             std::vector<unsigned char> png;  // encoded in memory, written through write_output
-            if (!stbi_write_png_to_func([](void* out, void* data, int size) {
+            if (!stbi_write_png_to_func([](void* out, void* data, int bytes) {
                     auto* v = static_cast<std::vector<unsigned char>*>(out);
-                    v->insert(v->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+                    v->insert(v->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + bytes);
                 }, &png, fw, fh, 3, flipped.data(), fw * 3))
                 throw Error(screenshot + ": cannot encode PNG");
             write_output_bytes(screenshot, png.data(), png.size());

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "folio/check.h"
 #include "folio/error.h"
 #include "folio/lobes/ggx.h"
 #include "folio/lobes/lobe_math.h"
+#include "folio/sampling.h"
 
 namespace folio {
 namespace {
@@ -118,6 +120,7 @@ double FitModel::lobe_shape(Lobe l, const Vec3& wi, const Vec3& wo) const {
         case Lobe::Retro: s = lobes::retro_value(m_p.alpha_r, m_p.alpha_r, v(wi), v(wo)); break;
         case Lobe::Lafortune: s = lobes::lafortune_value(m_p.cx, m_p.cy, m_p.cz, m_p.n, v(wi), v(wo)); break;
     }
+    FOLIO_DCHECK(!std::isnan(s));  // a NaN is a bug; overflow as cos -> 0 is a limit, kept finite
     return std::isfinite(s) ? s : 0.0;
 }
 
@@ -154,22 +157,18 @@ double FitModel::pdf(const Vec3& wi, const Vec3& wo) const {
     double p = 0;
     for (int l = 0; l < kLobeCount; ++l)
         if (m_weight[l] > 0) p += m_weight[l] * lobe_pdf(static_cast<Lobe>(l), wi, wo);
+    FOLIO_DCHECK(!std::isnan(p));
     return std::isfinite(p) ? p : 0.0;
 }
 
 bool FitModel::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const {
     out.pdf = 0;
     if (!(wi.z > 0)) return false;
-    int l = 0;
-    double acc = 0;
-    for (l = 0; l < kLobeCount - 1; ++l) {
-        acc += m_weight[l];
-        if (uc < acc && m_weight[l] > 0) break;
-    }
-    if (!(m_weight[l] > 0)) return false;
+    const int l = sample_discrete(m_weight, kLobeCount, uc);
+    if (l < 0) return false;
     Vec3 wo;
     switch (static_cast<Lobe>(l)) {
-        case Lobe::Diffuse: wo = cosine_hemisphere(u1, u2); break;
+        case Lobe::Diffuse: wo = sample_cosine_hemisphere(u1, u2); break;
         case Lobe::Specular:
             if (!GgxShape(m_p.alpha_x, m_p.alpha_y).sample(wi, u1, u2, wo)) return false;
             break;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "folio/check.h"
+#include "folio/sampling.h"
+
 namespace folio {
 
 GgxShape::GgxShape(double alpha_x, double alpha_y)
@@ -41,6 +44,7 @@ double GgxShape::value(const Vec3& wi, const Vec3& wo) const {
     if (!half_vector(wi, wo, h)) return 0;
     const double g2 = 1.0 / (1 + lambda(wi) + lambda(wo));
     const double v = distribution(h) * g2 / (4 * wi.z * wo.z);
+    FOLIO_DCHECK(!std::isnan(v));  // a NaN is a bug; overflow as cos -> 0 is a limit, kept finite
     return std::isfinite(v) ? v : 0.0;
 }
 
@@ -61,12 +65,8 @@ double GgxShape::pdf(const Vec3& wi, const Vec3& wo) const {
     const double wh = dot(wi, h);
     if (!(wh > 0)) return 0;
     const double p = distribution(h) * h.z / (4 * wh);
+    FOLIO_DCHECK(!std::isnan(p));
     return std::isfinite(p) ? p : 0.0;
-}
-
-Vec3 cosine_hemisphere(double u1, double u2) {
-    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
-    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
 }
 
 GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
@@ -95,7 +95,7 @@ void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
 bool LambertLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
     out.pdf = 0;
     if (!(wi.z > 0)) return false;
-    out.wo = cosine_hemisphere(u1, u2);
+    out.wo = sample_cosine_hemisphere(u1, u2);
     if (!(out.wo.z > 0)) return false;
     out.pdf = out.wo.z * kInvPi;
     f(wi, out.wo, out.f.data());

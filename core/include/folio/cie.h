@@ -33,6 +33,10 @@ struct SpectralWeights {
 /// counts 1/n on every channel.
 SpectralWeights spectral_weights(const std::vector<double>& wavelengths_nm);
 
+/// Luminance Y of a linear sRGB colour (ITU-R BT.709 primaries, D65): the Y row of the
+/// sRGB -> XYZ matrix, Y = 0.2126 R + 0.7152 G + 0.0722 B.
+inline double linear_srgb_luminance(double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
+
 /// Linear sRGB of values sampled at the weights' wavelengths.
 Rgb3 spectrum_to_linear_srgb(const SpectralWeights& w, const double* values);
 

@@ -28,10 +28,12 @@ inline double length(const Vec3& v) { return std::sqrt(dot(v, v)); }
 inline Vec3 normalize(const Vec3& v) { return v / length(v); }
 inline bool is_finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
-/// An orthonormal basis (s, t, n) around the unit vector n, branch-free and continuous except on
-/// a measure-zero set (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+/// An orthonormal basis (s, t, n): Folio's one frame type. From n alone it is branch-free and
+/// continuous except on a measure-zero set (Duff et al. 2017, "Building an Orthonormal Basis,
+/// Revisited"); or given by three orthonormal axes (a surface's grain direction, its normal).
 struct Basis {
     Vec3 s, t, n;
+    Basis(const Vec3& s_, const Vec3& t_, const Vec3& n_) : s(s_), t(t_), n(n_) {}
     explicit Basis(const Vec3& n_) : n(n_) {
         const double sign = std::copysign(1.0, n.z);
         const double a = -1.0 / (sign + n.z);

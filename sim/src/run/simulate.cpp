@@ -1,15 +1,13 @@
 #include "folio/run/simulate.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include "folio/conventions.h"
 #include "folio/geometry/scene_builder.h"
+#include "folio/parallel.h"
 #include "folio/table_builder.h"
 
 namespace folio {
@@ -46,48 +44,28 @@ bool is_dispersive(const SampleScene& scene) {
 }
 
 /// Runs work(chunk) for chunks 0..count-1 on `threads` threads and hands the results to
-/// merge(chunk, result) strictly in chunk order, so sums do not depend on the thread count.
+/// merge(chunk, result) strictly in chunk order, so sums do not depend on the thread count;
+/// progress(merged) at most every 200 ms and after the last chunk.
 template <class Result, class Work, class Merge>
 void run_ordered(int threads, int64_t count, Work work, Merge merge, const std::function<void(int64_t)>& progress) {
-    std::atomic<int64_t> next{0};
     std::mutex mutex;
-    std::condition_variable cv;
     std::map<int64_t, Result> pending;
     int64_t merged = 0;
-    std::exception_ptr failure;
-    const auto worker = [&]() {
-        try {
-            for (;;) {
-                const int64_t chunk = next.fetch_add(1);
-                if (chunk >= count) break;
-                Result r = work(chunk);
-                std::lock_guard<std::mutex> lock(mutex);
-                pending.emplace(chunk, std::move(r));
-                while (!pending.empty() && pending.begin()->first == merged) {
-                    merge(merged, pending.begin()->second);
-                    pending.erase(pending.begin());
-                    ++merged;
-                }
-                cv.notify_all();
-            }
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (!failure) failure = std::current_exception();
-            next = count;
-            cv.notify_all();
+    Clock::time_point last_progress = Clock::now();
+    parallel_for(threads, count, [&](int64_t chunk, int) {
+        Result r = work(chunk);
+        std::lock_guard<std::mutex> lock(mutex);
+        pending.emplace(chunk, std::move(r));
+        while (!pending.empty() && pending.begin()->first == merged) {
+            merge(merged, pending.begin()->second);
+            pending.erase(pending.begin());
+            ++merged;
         }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    {
-        std::unique_lock<std::mutex> lock(mutex);
-        while (merged < count && !failure) {
-            cv.wait_for(lock, std::chrono::milliseconds(200));
-            if (progress) progress(merged);
+        if (progress && (merged == count || Clock::now() - last_progress > std::chrono::milliseconds(200))) {
+            progress(merged);
+            last_progress = Clock::now();
         }
-    }
-    for (std::thread& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
+    });
 }
 
 struct PilotExit {
@@ -105,8 +83,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
     report.wavelengths_nm = model.wavelengths_nm;
     report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
     const int64_t rays = options.rays > 0 ? options.rays : model.rays_per_incidence;
-    const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    report.threads = options.threads > 0 ? options.threads : hw;
+    report.threads = options.threads > 0 ? options.threads : hardware_threads();
 
     // Build the sample, bottom up.
     SceneBuilder builder(model.materials, model.wavelengths_nm, model.tile_x_um, model.tile_y_um, model.backing,

@@ -6,6 +6,7 @@
 
 #include "folio/conventions.h"
 #include "folio/optics/fresnel.h"
+#include "folio/sampling.h"
 
 namespace folio {
 
@@ -63,13 +64,6 @@ Vec3 perpendicular_axis(const Vec3& d, const Vec3& hint) {
     const double l = length(a);
     if (l > 1e-9) return a / l;
     return Basis(d).s;
-}
-
-/// Cosine-weighted direction in the upper hemisphere (Malley's method).
-Vec3 cosine_hemisphere(Rng& rng) {
-    const double u1 = rng.uniform(), u2 = rng.uniform();
-    const double r = std::sqrt(u1), phi = 2 * kPi * u2;
-    return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
 }
 
 template <bool kStokes>
@@ -321,7 +315,8 @@ private:
                 return false;
             case Backing::White: {
                 // Ideal Lambertian reflector of albedo 1: cosine-distributed, depolarised.
-                d = cosine_hemisphere(m_rng);
+                const double u1 = m_rng.uniform(), u2 = m_rng.uniform();
+                d = sample_cosine_hemisphere(u1, u2);
                 p.z = offset;
                 if constexpr (kStokes) {
                     for (int i = 0; i < c.count; ++i) c.s[i] = {c.s[i][0], 0, 0, 0};

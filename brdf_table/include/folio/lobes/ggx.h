@@ -29,9 +29,6 @@ struct GgxShape {
     double pdf(const Vec3& wi, const Vec3& wo) const;
 };
 
-/// Cosine-weighted direction on the upper hemisphere (Malley's method): pdf = cos(theta) / pi.
-Vec3 cosine_hemisphere(double u1, double u2);
-
 class GgxLobe final : public BxDF {
 public:
     /// alpha_x, alpha_y > 0 (clamped to >= 1e-4); amplitude per wavelength.
