@@ -134,3 +134,7 @@ add_test(NAME cli.folio_table
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/brdf_table/cli_table_test.sh $<TARGET_FILE:folio-sim>
                  $<TARGET_FILE:folio-table> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_table PROPERTIES LABELS unit)
+
+# The tree stays formatted (.clang-format, Debian's clang-format).
+add_test(NAME format.clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format.clang_format PROPERTIES LABELS unit)

@@ -12,11 +12,14 @@ namespace folio {
 
 namespace {
 
-Vec3 rotate_z(const Vec3& w, double c, double s) { return {c * w.x - s * w.y, s * w.x + c * w.y, w.z}; }
+Vec3 rotate_z(const Vec3& w, double c, double s) {
+    return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
+}
 
 double mean_over_wavelengths(const double* v, size_t W) {
     double s = 0;
-    for (size_t l = 0; l < W; ++l) s += v[l];
+    for (size_t l = 0; l < W; ++l)
+        s += v[l];
     return s / static_cast<double>(W);
 }
 
@@ -36,9 +39,14 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
     std::sort(m_phis.begin(), m_phis.end());
     m_grid.assign(m_thetas.size() * m_phis.size(), -1);
     for (size_t k = 0; k < I; ++k) {
-        const size_t i = static_cast<size_t>(std::lower_bound(m_thetas.begin(), m_thetas.end(), radians(m_data.incidences[k].theta_deg)) - m_thetas.begin());
-        const size_t j = static_cast<size_t>(std::lower_bound(m_phis.begin(), m_phis.end(), radians(m_data.incidences[k].phi_deg)) - m_phis.begin());
-        if (m_grid[i * m_phis.size() + j] >= 0) throw Error(where + ": incidence " + std::to_string(k) + " appears twice");
+        const size_t i = static_cast<size_t>(
+            std::lower_bound(m_thetas.begin(), m_thetas.end(), radians(m_data.incidences[k].theta_deg)) -
+            m_thetas.begin());
+        const size_t j = static_cast<size_t>(
+            std::lower_bound(m_phis.begin(), m_phis.end(), radians(m_data.incidences[k].phi_deg)) -
+            m_phis.begin());
+        if (m_grid[i * m_phis.size() + j] >= 0)
+            throw Error(where + ": incidence " + std::to_string(k) + " appears twice");
         m_grid[i * m_phis.size() + j] = static_cast<int32_t>(k);
     }
     if (std::count(m_grid.begin(), m_grid.end(), -1) != 0)
@@ -71,7 +79,9 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
     }
 }
 
-BrdfTable BrdfTable::load(const std::string& path) { return BrdfTable(read_gbrdf(path), path); }
+BrdfTable BrdfTable::load(const std::string& path) {
+    return BrdfTable(read_gbrdf(path), path);
+}
 
 BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     Query q;
@@ -86,7 +96,8 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
         q.rot_cos = m_phi0_cos * cos_p + m_phi0_sin * sin_p;
         q.rot_sin = m_phi0_sin * cos_p - m_phi0_cos * sin_p;
         phi = m_phis[0];
-        q.frame = SpecularFrame::reflection_towards(Vec3{sin_t * m_phi0_cos, sin_t * m_phi0_sin, cos_t} / norm);
+        q.frame =
+            SpecularFrame::reflection_towards(Vec3{sin_t * m_phi0_cos, sin_t * m_phi0_sin, cos_t} / norm);
     } else {
         phi = std::atan2(sin_p, cos_p);
         if (phi < 0) phi += 2 * kPi;
@@ -98,7 +109,8 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     if (theta >= m_thetas.back()) {
         i0 = i1 = m_thetas.size() - 1;
     } else if (theta > m_thetas.front()) {
-        i1 = static_cast<size_t>(std::upper_bound(m_thetas.begin(), m_thetas.end(), theta) - m_thetas.begin());
+        i1 =
+            static_cast<size_t>(std::upper_bound(m_thetas.begin(), m_thetas.end(), theta) - m_thetas.begin());
         i0 = i1 - 1;
         t = (theta - m_thetas[i0]) / (m_thetas[i1] - m_thetas[i0]);
     }
@@ -107,7 +119,8 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     double s = 0;
     const size_t P = m_phis.size();
     if (P > 1) {
-        const size_t up = static_cast<size_t>(std::upper_bound(m_phis.begin(), m_phis.end(), phi) - m_phis.begin());
+        const size_t up =
+            static_cast<size_t>(std::upper_bound(m_phis.begin(), m_phis.end(), phi) - m_phis.begin());
         if (up == 0 || up == P) {  // between the last and (wrapped) first sampled phi
             j0 = P - 1;
             j1 = 0;
@@ -132,8 +145,10 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
             int found = -1;
             for (int c = 0; c < q.count; ++c)
                 if (q.n[c].incidence == k) found = c;
-            if (found >= 0) q.n[found].weight += w;
-            else q.n[q.count++] = {k, w};
+            if (found >= 0)
+                q.n[found].weight += w;
+            else
+                q.n[q.count++] = {k, w};
         }
     }
     return q;
@@ -141,7 +156,8 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
 
 int BrdfTable::neighbours(const Vec3& wi, Neighbour out[4]) const {
     const Query q = query(wi);
-    for (int c = 0; c < q.count; ++c) out[c] = q.n[c];
+    for (int c = 0; c < q.count; ++c)
+        out[c] = q.n[c];
     return q.count;
 }
 
@@ -168,7 +184,8 @@ void BrdfTable::blend(const Query& q, int32_t leaf, double* out) const {
     for (int c = 0; c < q.count; ++c) {
         const int64_t e = d.find(leaf, q.n[c].incidence);
         if (e < 0) continue;
-        for (size_t l = 0; l < W; ++l) out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+        for (size_t l = 0; l < W; ++l)
+            out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
     }
 }
 
@@ -183,7 +200,9 @@ void BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, double* out, double* 
     if (e < 0) {
         const double omega_p = projected_solid_angle(k, leaf);
         if (stderr_out && omega_p > 0)
-            std::fill(stderr_out, stderr_out + W, 1.0 / (static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays)) * omega_p));
+            std::fill(stderr_out, stderr_out + W,
+                      1.0 /
+                          (static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays)) * omega_p));
         return;
     }
     for (size_t l = 0; l < W; ++l) {
@@ -208,7 +227,8 @@ void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
             const double omega_p = projected_solid_angle(k, leaf);
             const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
             const double s = omega_p > 0 ? q.n[c].weight / (rays * omega_p) : 0.0;
-            for (size_t l = 0; l < W; ++l) out[l] += s * s;
+            for (size_t l = 0; l < W; ++l)
+                out[l] += s * s;
             continue;
         }
         for (size_t l = 0; l < W; ++l) {
@@ -216,7 +236,8 @@ void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
             out[l] += s * s;
         }
     }
-    for (size_t l = 0; l < W; ++l) out[l] = std::sqrt(out[l]);
+    for (size_t l = 0; l < W; ++l)
+        out[l] = std::sqrt(out[l]);
 }
 
 void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) const {
@@ -225,13 +246,16 @@ void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) cons
     if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return;
     const Query q = query(wi);
     const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
-    const SpecularFrame frame = SpecularFrame::transmission_towards(normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
+    const SpecularFrame frame = SpecularFrame::transmission_towards(
+        normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
     const TaggedDome& d = m_data.transmission;
-    const int32_t leaf = d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
+    const int32_t leaf =
+        d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
     for (int c = 0; c < q.count; ++c) {
         const int64_t e = d.find(leaf, q.n[c].incidence);
         if (e < 0) continue;
-        for (size_t l = 0; l < W; ++l) out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+        for (size_t l = 0; l < W; ++l)
+            out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
     }
 }
 
@@ -250,10 +274,15 @@ bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSa
     const int chosen = sample_discrete(p, q.count, uc, nullptr, &u_leaf);
     const uint16_t k = q.n[chosen].incidence;
     const std::vector<double>& cdf = m_cdf[k];
-    const size_t pick = std::min(cdf.size() - 1, static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
+    const size_t pick = std::min(
+        cdf.size() - 1,
+        static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
     const uint32_t entry = m_cdf_entries[k][pick];
     const TaggedDome& d = m_data.reflection;
-    const int32_t leaf = static_cast<int32_t>(std::upper_bound(d.leaf_begin.begin(), d.leaf_begin.end(), entry) - d.leaf_begin.begin()) - 1;
+    const int32_t leaf =
+        static_cast<int32_t>(std::upper_bound(d.leaf_begin.begin(), d.leaf_begin.end(), entry) -
+                             d.leaf_begin.begin()) -
+        1;
     const auto& v = d.dome.leaf(leaf).v;
     const Vec3 dir = sample_spherical_triangle(v[0], v[1], v[2], m_leaf_solid_angle[leaf], u1, u2);
     out.wo = from_frame(q, dir);
@@ -271,7 +300,8 @@ double BrdfTable::pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Query q = query(wi);
     double total = 0;
-    for (int c = 0; c < q.count; ++c) total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    for (int c = 0; c < q.count; ++c)
+        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
     if (!(total > 0)) return 0;
     return density(q, m_data.reflection.dome.locate(to_frame(q, wo)), total);
 }
@@ -284,7 +314,8 @@ double BrdfTable::f_pdf(const Vec3& wi, const Vec3& wo, double* out) const {
     const int32_t leaf = m_data.reflection.dome.locate(to_frame(q, wo));
     blend(q, leaf, out);
     double total = 0;
-    for (int c = 0; c < q.count; ++c) total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    for (int c = 0; c < q.count; ++c)
+        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
     return total > 0 ? density(q, leaf, total) : 0.0;
 }
 
@@ -304,7 +335,8 @@ double BrdfTable::density(const Query& q, int32_t leaf, double total) const {
 double BrdfTable::table_albedo(uint16_t k, int wavelength) const {
     const size_t W = m_data.wavelength_count();
     double a = 0;
-    for (uint32_t e : m_cdf_entries[k]) a += m_data.reflection.value[e * W + static_cast<size_t>(wavelength)] * m_entry_omega_p[e];
+    for (uint32_t e : m_cdf_entries[k])
+        a += m_data.reflection.value[e * W + static_cast<size_t>(wavelength)] * m_entry_omega_p[e];
     return a;
 }
 

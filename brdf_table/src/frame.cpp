@@ -17,12 +17,14 @@ SpecularFrame make(double alpha, double phi, double (&m)[3][3]) {
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             t[i][j] = 0;
-            for (int k = 0; k < 3; ++k) t[i][j] += ry[i][k] * rzi[k][j];
+            for (int k = 0; k < 3; ++k)
+                t[i][j] += ry[i][k] * rzi[k][j];
         }
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             m[i][j] = 0;
-            for (int k = 0; k < 3; ++k) m[i][j] += rz[i][k] * t[k][j];
+            for (int k = 0; k < 3; ++k)
+                m[i][j] += rz[i][k] * t[k][j];
         }
     return {};
 }

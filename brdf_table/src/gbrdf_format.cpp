@@ -8,8 +8,8 @@
 
 #include "folio/crc32.h"
 #include "folio/error.h"
-#include "folio/output_file.h"
 #include "folio/log_quantizer.h"
+#include "folio/output_file.h"
 
 namespace folio {
 
@@ -20,9 +20,8 @@ constexpr size_t kHeaderBytes = 68;
 constexpr uint32_t kMaxNameBytes = 1024;
 
 class Writer {
-public:
-    template <class T>
-    void put(T v) {
+  public:
+    template <class T> void put(T v) {
         unsigned char b[sizeof(T)];
         std::memcpy(b, &v, sizeof(T));
         bytes.insert(bytes.end(), b, b + sizeof(T));
@@ -31,10 +30,9 @@ public:
 };
 
 class Reader {
-public:
+  public:
     Reader(const uint8_t* d, size_t n, const std::string& name) : m_data(d), m_size(n), m_name(name) {}
-    template <class T>
-    T get() {
+    template <class T> T get() {
         need(sizeof(T));
         T v;
         std::memcpy(&v, m_data + m_pos, sizeof(T));
@@ -42,38 +40,48 @@ public:
         return v;
     }
     void need(uint64_t n) const {
-        if (n > m_size - m_pos) fail("truncated file (needs " + std::to_string(n) + " more bytes at offset " + std::to_string(m_pos) + ")");
+        if (n > m_size - m_pos)
+            fail("truncated file (needs " + std::to_string(n) + " more bytes at offset " +
+                 std::to_string(m_pos) + ")");
     }
     const uint8_t* here() const { return m_data + m_pos; }
-    void skip(size_t n) { need(n); m_pos += n; }
+    void skip(size_t n) {
+        need(n);
+        m_pos += n;
+    }
     size_t pos() const { return m_pos; }
     [[noreturn]] void fail(const std::string& what) const { throw Error(m_name + ": " + what); }
 
-private:
+  private:
     const uint8_t* m_data;
     size_t m_size, m_pos = 0;
     const std::string& m_name;
 };
 
-bool finite_non_negative(double v) { return std::isfinite(v) && v >= 0; }
+bool finite_non_negative(double v) {
+    return std::isfinite(v) && v >= 0;
+}
 
 void check_dome_consistency(const TaggedDome& d, size_t W, size_t incidences, const std::string& where) {
     const size_t leaves = static_cast<size_t>(d.dome.leaf_count());
-    if (d.leaf_begin.size() != leaves + 1 || d.leaf_begin.back() != d.tag.size() || d.value.size() != d.tag.size() * W ||
-        d.stderr_.size() != d.tag.size() * W)
+    if (d.leaf_begin.size() != leaves + 1 || d.leaf_begin.back() != d.tag.size() ||
+        d.value.size() != d.tag.size() * W || d.stderr_.size() != d.tag.size() * W)
         throw Error(where + ": inconsistent entry arrays");
     for (size_t l = 0; l < leaves; ++l) {
         if (d.leaf_begin[l + 1] < d.leaf_begin[l] || d.leaf_begin[l + 1] - d.leaf_begin[l] > incidences)
             throw Error(where + ": leaf " + std::to_string(l) + " has an impossible number of entries");
         for (uint32_t e = d.leaf_begin[l]; e < d.leaf_begin[l + 1]; ++e) {
-            if (d.tag[e] >= incidences) throw Error(where + ": tag " + std::to_string(d.tag[e]) + " names no incidence");
-            if (e > d.leaf_begin[l] && d.tag[e] <= d.tag[e - 1]) throw Error(where + ": tags of a leaf must increase");
+            if (d.tag[e] >= incidences)
+                throw Error(where + ": tag " + std::to_string(d.tag[e]) + " names no incidence");
+            if (e > d.leaf_begin[l] && d.tag[e] <= d.tag[e - 1])
+                throw Error(where + ": tags of a leaf must increase");
         }
     }
     for (size_t i = 0; i < d.value.size(); ++i) {
         if (!finite_non_negative(d.value[i]) || !finite_non_negative(d.stderr_[i]))
             throw Error(where + ": NaN, infinite or negative BRDF value");
-        if (d.value[i] > LogQuantizer::kMaxValue) throw Error(where + ": BRDF value above 2^32 per sr cannot be stored");
+        if (d.value[i] > LogQuantizer::kMaxValue)
+            throw Error(where + ": BRDF value above 2^32 per sr cannot be stored");
     }
 }
 
@@ -83,10 +91,14 @@ void put_dome(Writer& w, const TaggedDome& d, size_t W) {
     for (size_t i = 0; i < bits.size(); ++i)
         if (bits[i]) packed[i / 8] = static_cast<uint8_t>(packed[i / 8] | (1u << (i % 8)));
     w.bytes.insert(w.bytes.end(), packed.begin(), packed.end());
-    for (int32_t l = 0; l < d.dome.leaf_count(); ++l) w.put<uint16_t>(static_cast<uint16_t>(d.leaf_begin[l + 1] - d.leaf_begin[l]));
-    for (uint16_t t : d.tag) w.put<uint16_t>(t);
-    for (size_t i = 0; i < d.tag.size() * W; ++i) w.put<uint16_t>(LogQuantizer::encode(d.value[i]));
-    for (size_t i = 0; i < d.tag.size() * W; ++i) w.put<uint16_t>(LogQuantizer::encode(d.stderr_[i]));
+    for (int32_t l = 0; l < d.dome.leaf_count(); ++l)
+        w.put<uint16_t>(static_cast<uint16_t>(d.leaf_begin[l + 1] - d.leaf_begin[l]));
+    for (uint16_t t : d.tag)
+        w.put<uint16_t>(t);
+    for (size_t i = 0; i < d.tag.size() * W; ++i)
+        w.put<uint16_t>(LogQuantizer::encode(d.value[i]));
+    for (size_t i = 0; i < d.tag.size() * W; ++i)
+        w.put<uint16_t>(LogQuantizer::encode(d.stderr_[i]));
 }
 
 TaggedDome get_dome(Reader& r, uint32_t nodes, uint32_t leaves, uint32_t entries, size_t W, size_t incidences,
@@ -95,26 +107,33 @@ TaggedDome get_dome(Reader& r, uint32_t nodes, uint32_t leaves, uint32_t entries
     const size_t packed = (static_cast<size_t>(nodes) + 7) / 8;
     r.need(packed);
     std::vector<bool> bits(nodes);
-    for (uint32_t i = 0; i < nodes; ++i) bits[i] = (r.here()[i / 8] >> (i % 8)) & 1u;
+    for (uint32_t i = 0; i < nodes; ++i)
+        bits[i] = (r.here()[i / 8] >> (i % 8)) & 1u;
     r.skip(packed);
     TaggedDome d;
     d.dome = GeodesicDome::from_split_bits(bits, max_depth, where);
     if (static_cast<uint32_t>(d.dome.leaf_count()) != leaves)
-        r.fail(where + ": the tree has " + std::to_string(d.dome.leaf_count()) + " leaves, the header says " + std::to_string(leaves));
+        r.fail(where + ": the tree has " + std::to_string(d.dome.leaf_count()) + " leaves, the header says " +
+               std::to_string(leaves));
     d.leaf_begin.assign(leaves + 1, 0);
     for (uint32_t l = 0; l < leaves; ++l) {
         const uint16_t n = r.get<uint16_t>();
-        if (n > incidences) r.fail(where + ": leaf " + std::to_string(l) + " has more entries than incidences");
+        if (n > incidences)
+            r.fail(where + ": leaf " + std::to_string(l) + " has more entries than incidences");
         d.leaf_begin[l + 1] = d.leaf_begin[l] + n;
     }
-    if (d.leaf_begin[leaves] != entries) r.fail(where + ": the leaves hold " + std::to_string(d.leaf_begin[leaves]) +
-                                                " entries, the header says " + std::to_string(entries));
+    if (d.leaf_begin[leaves] != entries)
+        r.fail(where + ": the leaves hold " + std::to_string(d.leaf_begin[leaves]) +
+               " entries, the header says " + std::to_string(entries));
     d.tag.resize(entries);
-    for (uint32_t e = 0; e < entries; ++e) d.tag[e] = r.get<uint16_t>();
+    for (uint32_t e = 0; e < entries; ++e)
+        d.tag[e] = r.get<uint16_t>();
     d.value.resize(static_cast<size_t>(entries) * W);
     d.stderr_.resize(static_cast<size_t>(entries) * W);
-    for (double& v : d.value) v = LogQuantizer::decode(r.get<uint16_t>());
-    for (double& v : d.stderr_) v = LogQuantizer::decode(r.get<uint16_t>());
+    for (double& v : d.value)
+        v = LogQuantizer::decode(r.get<uint16_t>());
+    for (double& v : d.stderr_)
+        v = LogQuantizer::decode(r.get<uint16_t>());
     check_dome_consistency(d, W, incidences, where);
     return d;
 }
@@ -129,8 +148,10 @@ int64_t TaggedDome::find(int32_t leaf, uint16_t incidence) const {
     uint32_t lo = leaf_begin[leaf], hi = leaf_begin[leaf + 1];
     while (lo < hi) {
         const uint32_t mid = (lo + hi) / 2;
-        if (tag[mid] < incidence) lo = mid + 1;
-        else hi = mid;
+        if (tag[mid] < incidence)
+            lo = mid + 1;
+        else
+            hi = mid;
     }
     return (lo < leaf_begin[leaf + 1] && tag[lo] == incidence) ? static_cast<int64_t>(lo) : -1;
 }
@@ -139,26 +160,30 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     const size_t W = t.wavelength_count();
     const std::string where = t.name.empty() ? "table" : t.name;
     if (W < 1 || W > kGbrdfMaxWavelengths) throw Error(where + ": 1 to 64 wavelengths");
-    if (t.incidences.empty() || t.incidences.size() > kGbrdfMaxIncidences) throw Error(where + ": 1 to 4096 incidences");
+    if (t.incidences.empty() || t.incidences.size() > kGbrdfMaxIncidences)
+        throw Error(where + ": 1 to 4096 incidences");
     if (t.name.size() > kMaxNameBytes) throw Error(where + ": name longer than 1024 bytes");
-    if (t.max_depth < 0 || t.max_depth > kGbrdfMaxDepth) throw Error(where + ": max_depth must lie in [0, 10]");
+    if (t.max_depth < 0 || t.max_depth > kGbrdfMaxDepth)
+        throw Error(where + ": max_depth must lie in [0, 10]");
     for (const TableIncidence& inc : t.incidences) {
         if (inc.albedo.size() != W || inc.albedo_stderr.size() != W || inc.transmittance.size() != W ||
             inc.transmittance_stderr.size() != W)
             throw Error(where + ": an incidence needs one albedo and transmittance per wavelength");
         for (size_t l = 0; l < W; ++l)
             if (!finite_non_negative(inc.albedo[l]) || !finite_non_negative(inc.albedo_stderr[l]) ||
-                !finite_non_negative(inc.transmittance[l]) || !finite_non_negative(inc.transmittance_stderr[l]))
+                !finite_non_negative(inc.transmittance[l]) ||
+                !finite_non_negative(inc.transmittance_stderr[l]))
                 throw Error(where + ": NaN or negative albedo");
     }
     check_dome_consistency(t.reflection, W, t.incidences.size(), where + " (reflection)");
-    if (t.has_transmission) check_dome_consistency(t.transmission, W, t.incidences.size(), where + " (transmission)");
+    if (t.has_transmission)
+        check_dome_consistency(t.transmission, W, t.incidences.size(), where + " (transmission)");
 
     Writer w;
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
     w.put<uint32_t>(kGbrdfVersion);
-    w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) | (t.isotropy_assumed ? 4u : 0u) |
-                    (static_cast<uint32_t>(t.polarization & 3) << 8));
+    w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) |
+                    (t.isotropy_assumed ? 4u : 0u) | (static_cast<uint32_t>(t.polarization & 3) << 8));
     w.put<uint32_t>(static_cast<uint32_t>(W));
     w.put<uint32_t>(static_cast<uint32_t>(t.incidences.size()));
     for (const TaggedDome* d : {&t.reflection, &t.transmission}) {
@@ -172,13 +197,15 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     w.put<uint64_t>(t.seed);
     w.put<uint32_t>(0);
     w.bytes.insert(w.bytes.end(), t.name.begin(), t.name.end());
-    for (double nm : t.wavelengths_nm) w.put<double>(nm);
+    for (double nm : t.wavelengths_nm)
+        w.put<double>(nm);
     for (const TableIncidence& inc : t.incidences) {
         w.put<double>(inc.theta_deg);
         w.put<double>(inc.phi_deg);
         w.put<uint64_t>(inc.rays);
         for (const auto* v : {&inc.albedo, &inc.albedo_stderr, &inc.transmittance, &inc.transmittance_stderr})
-            for (double x : *v) w.put<float>(static_cast<float>(x));
+            for (double x : *v)
+                w.put<float>(static_cast<float>(x));
     }
     put_dome(w, t.reflection, W);
     if (t.has_transmission) put_dome(w, t.transmission, W);
@@ -193,39 +220,48 @@ void write_gbrdf(const TableData& table, const std::string& path) {
 
 TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name) {
     Reader r(data, size, name);
-    if (size < kHeaderBytes + 4) r.fail("truncated file (" + std::to_string(size) + " bytes, smaller than a header)");
+    if (size < kHeaderBytes + 4)
+        r.fail("truncated file (" + std::to_string(size) + " bytes, smaller than a header)");
     if (std::memcmp(data, kMagic, 8) != 0) r.fail("not a .gbrdf file (wrong magic)");
     r.skip(8);
     const uint32_t version = r.get<uint32_t>();
     if (version != kGbrdfVersion)
-        r.fail("unknown format version " + std::to_string(version) + " (this reader knows version " + std::to_string(kGbrdfVersion) + ")");
+        r.fail("unknown format version " + std::to_string(version) + " (this reader knows version " +
+               std::to_string(kGbrdfVersion) + ")");
     const uint32_t flags = r.get<uint32_t>();
     if (flags & ~0x307u) r.fail("unknown flags");
     if ((flags & 4u) && !(flags & 1u)) r.fail("isotropy assumed on an anisotropic table");
     const uint32_t W = r.get<uint32_t>(), I = r.get<uint32_t>();
     uint32_t counts[2][3];
     for (auto& c : counts)
-        for (uint32_t& x : c) x = r.get<uint32_t>();
+        for (uint32_t& x : c)
+            x = r.get<uint32_t>();
     const uint32_t name_bytes = r.get<uint32_t>(), max_depth = r.get<uint32_t>();
     const uint64_t seed = r.get<uint64_t>();
     r.get<uint32_t>();
-    if (W < 1 || W > kGbrdfMaxWavelengths) r.fail("wavelength count " + std::to_string(W) + " outside [1, 64]");
-    if (I < 1 || I > kGbrdfMaxIncidences) r.fail("incidence count " + std::to_string(I) + " outside [1, 4096]");
+    if (W < 1 || W > kGbrdfMaxWavelengths)
+        r.fail("wavelength count " + std::to_string(W) + " outside [1, 64]");
+    if (I < 1 || I > kGbrdfMaxIncidences)
+        r.fail("incidence count " + std::to_string(I) + " outside [1, 4096]");
     if (name_bytes > kMaxNameBytes) r.fail("name longer than 1024 bytes");
-    if (max_depth > static_cast<uint32_t>(kGbrdfMaxDepth)) r.fail("max_depth " + std::to_string(max_depth) + " above 10");
+    if (max_depth > static_cast<uint32_t>(kGbrdfMaxDepth))
+        r.fail("max_depth " + std::to_string(max_depth) + " above 10");
     const bool transmission = flags & 2u;
-    if (!transmission && (counts[1][0] || counts[1][1] || counts[1][2])) r.fail("transmission counts without the transmission flag");
+    if (!transmission && (counts[1][0] || counts[1][1] || counts[1][2]))
+        r.fail("transmission counts without the transmission flag");
     // The whole size follows from the header: compare before allocating anything.
     uint64_t expected = kHeaderBytes + name_bytes + 8ull * W + static_cast<uint64_t>(I) * (24ull + 16ull * W);
     for (int d = 0; d < (transmission ? 2 : 1); ++d) {
         const uint64_t nodes = counts[d][0], leaves = counts[d][1], entries = counts[d][2];
         if (nodes < 20 || leaves < 20 || leaves > nodes || entries > leaves * static_cast<uint64_t>(I))
-            r.fail("impossible tree counts (nodes " + std::to_string(nodes) + ", leaves " + std::to_string(leaves) + ")");
+            r.fail("impossible tree counts (nodes " + std::to_string(nodes) + ", leaves " +
+                   std::to_string(leaves) + ")");
         expected += dome_bytes(nodes, leaves, entries, W);
     }
     expected += 4;
     if (expected != size)
-        r.fail("the header describes " + std::to_string(expected) + " bytes but the file has " + std::to_string(size));
+        r.fail("the header describes " + std::to_string(expected) + " bytes but the file has " +
+               std::to_string(size));
     uint32_t stored_crc;
     std::memcpy(&stored_crc, data + size - 4, 4);
 #ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // the fuzzer explores past the checksum
@@ -246,7 +282,8 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     r.skip(name_bytes);
     for (uint32_t l = 0; l < W; ++l) {
         const double nm = r.get<double>();
-        if (!(nm > 0 && nm < 1e6)) r.fail("wavelength " + std::to_string(l) + " is not a positive number of nm");
+        if (!(nm > 0 && nm < 1e6))
+            r.fail("wavelength " + std::to_string(l) + " is not a positive number of nm");
         if (l > 0 && !(nm > t.wavelengths_nm.back())) r.fail("wavelengths must increase");
         t.wavelengths_nm.push_back(nm);
     }
@@ -260,15 +297,18 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
         for (auto* v : {&inc.albedo, &inc.albedo_stderr, &inc.transmittance, &inc.transmittance_stderr}) {
             for (uint32_t l = 0; l < W; ++l) {
                 const double x = r.get<float>();
-                if (!finite_non_negative(x)) r.fail("NaN or negative albedo of incidence " + std::to_string(i));
+                if (!finite_non_negative(x))
+                    r.fail("NaN or negative albedo of incidence " + std::to_string(i));
                 v->push_back(x);
             }
         }
         t.incidences.push_back(std::move(inc));
     }
-    t.reflection = get_dome(r, counts[0][0], counts[0][1], counts[0][2], W, I, t.max_depth, name + " (reflection dome)");
+    t.reflection =
+        get_dome(r, counts[0][0], counts[0][1], counts[0][2], W, I, t.max_depth, name + " (reflection dome)");
     if (transmission)
-        t.transmission = get_dome(r, counts[1][0], counts[1][1], counts[1][2], W, I, t.max_depth, name + " (transmission dome)");
+        t.transmission = get_dome(r, counts[1][0], counts[1][1], counts[1][2], W, I, t.max_depth,
+                                  name + " (transmission dome)");
     return t;
 }
 

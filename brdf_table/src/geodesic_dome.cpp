@@ -16,14 +16,13 @@ double spherical_triangle_solid_angle(const Vec3& a, const Vec3& b, const Vec3& 
 GeodesicDome::GeodesicDome(int depth) {
     // Icosahedron: the 12 vertices (0, +-1, +-g), (+-1, +-g, 0), (+-g, 0, +-1), g the golden ratio.
     const double g = (1.0 + std::sqrt(5.0)) / 2.0;
-    const std::array<Vec3, 12> p = {
-        Vec3{-1, g, 0}, Vec3{1, g, 0}, Vec3{-1, -g, 0}, Vec3{1, -g, 0},
-        Vec3{0, -1, g}, Vec3{0, 1, g}, Vec3{0, -1, -g}, Vec3{0, 1, -g},
-        Vec3{g, 0, -1}, Vec3{g, 0, 1}, Vec3{-g, 0, -1}, Vec3{-g, 0, 1}};
-    static constexpr int kFaces[20][3] = {
-        {0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-        {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-        {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+    const std::array<Vec3, 12> p = {Vec3{-1, g, 0}, Vec3{1, g, 0}, Vec3{-1, -g, 0}, Vec3{1, -g, 0},
+                                    Vec3{0, -1, g}, Vec3{0, 1, g}, Vec3{0, -1, -g}, Vec3{0, 1, -g},
+                                    Vec3{g, 0, -1}, Vec3{g, 0, 1}, Vec3{-g, 0, -1}, Vec3{-g, 0, 1}};
+    static constexpr int kFaces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                          {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                          {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                          {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
     // Turn the icosahedron so that the centre of face 0 is the pole (0, 0, 1), and by central
     // symmetry a face centre the south pole too: a specular peak at the pole then lies inside
     // one facet (the middle child at every level) instead of on an edge.
@@ -46,7 +45,8 @@ GeodesicDome::GeodesicDome(int depth) {
     }
     for (int d = 0; d < depth; ++d) {
         const std::vector<int32_t> current = m_leaves;
-        for (int32_t node : current) split(node);
+        for (int32_t node : current)
+            split(node);
     }
     renumber_leaves_depth_first();
 }
@@ -58,8 +58,8 @@ void GeodesicDome::split(int32_t node_index) {
     const Vec3 ab = normalize(a + b), bc = normalize(b + c), ca = normalize(c + a);
     m_nodes[node_index].inner = {cross(ab, ca), cross(bc, ab), cross(ca, bc)};
     const std::array<std::array<Vec3, 3>, 4> kids = {
-        std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc},
-        std::array<Vec3, 3>{ca, bc, c}, std::array<Vec3, 3>{ab, bc, ca}};
+        std::array<Vec3, 3>{a, ab, ca}, std::array<Vec3, 3>{ab, b, bc}, std::array<Vec3, 3>{ca, bc, c},
+        std::array<Vec3, 3>{ab, bc, ca}};
     // The parent's leaf slot goes to its first child; the others are appended.
     const int32_t parent_leaf = parent.leaf_index;
     for (int k = 0; k < 4; ++k) {
@@ -87,14 +87,20 @@ int32_t GeodesicDome::locate(const Vec3& w) const {
     double best = -2;
     for (int32_t i = 0; i < 20; ++i) {
         const double d = dot(m_root_centres[i], w);
-        if (d > best) { best = d; node = i; }
+        if (d > best) {
+            best = d;
+            node = i;
+        }
     }
     while (m_nodes[node].children[0] >= 0) {
         const Node& n = m_nodes[node];
         int k = 3;
-        if (dot(n.inner[0], w) >= 0) k = 0;
-        else if (dot(n.inner[1], w) >= 0) k = 1;
-        else if (dot(n.inner[2], w) >= 0) k = 2;
+        if (dot(n.inner[0], w) >= 0)
+            k = 0;
+        else if (dot(n.inner[1], w) >= 0)
+            k = 1;
+        else if (dot(n.inner[2], w) >= 0)
+            k = 2;
         node = n.children[k];
     }
     return m_nodes[node].leaf_index;
@@ -103,35 +109,43 @@ int32_t GeodesicDome::locate(const Vec3& w) const {
 std::vector<bool> GeodesicDome::split_bits() const {
     std::vector<bool> bits;
     std::vector<int32_t> stack;
-    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    for (int32_t r = 19; r >= 0; --r)
+        stack.push_back(r);
     while (!stack.empty()) {
         const int32_t n = stack.back();
         stack.pop_back();
         const bool split = m_nodes[n].children[0] >= 0;
         bits.push_back(split);
         if (split)
-            for (int k = 3; k >= 0; --k) stack.push_back(m_nodes[n].children[k]);
+            for (int k = 3; k >= 0; --k)
+                stack.push_back(m_nodes[n].children[k]);
     }
     return bits;
 }
 
-GeodesicDome GeodesicDome::from_split_bits(const std::vector<bool>& bits, int max_depth, const std::string& where) {
+GeodesicDome GeodesicDome::from_split_bits(const std::vector<bool>& bits, int max_depth,
+                                           const std::string& where) {
     GeodesicDome dome(0);
     size_t next = 0;
     std::vector<int32_t> stack;
-    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    for (int32_t r = 19; r >= 0; --r)
+        stack.push_back(r);
     while (!stack.empty()) {
         const int32_t n = stack.back();
         stack.pop_back();
         if (next >= bits.size()) throw Error(where + ": the subdivision tree ends early");
         if (bits[next++]) {
             if (dome.m_nodes[n].depth >= max_depth)
-                throw Error(where + ": the subdivision tree is deeper than its stated max_depth " + std::to_string(max_depth));
+                throw Error(where + ": the subdivision tree is deeper than its stated max_depth " +
+                            std::to_string(max_depth));
             dome.split(n);
-            for (int k = 3; k >= 0; --k) stack.push_back(dome.m_nodes[n].children[k]);
+            for (int k = 3; k >= 0; --k)
+                stack.push_back(dome.m_nodes[n].children[k]);
         }
     }
-    if (next != bits.size()) throw Error(where + ": the subdivision tree has " + std::to_string(bits.size() - next) + " bits too many");
+    if (next != bits.size())
+        throw Error(where + ": the subdivision tree has " + std::to_string(bits.size() - next) +
+                    " bits too many");
     dome.renumber_leaves_depth_first();
     return dome;
 }
@@ -139,12 +153,14 @@ GeodesicDome GeodesicDome::from_split_bits(const std::vector<bool>& bits, int ma
 void GeodesicDome::renumber_leaves_depth_first() {
     m_leaves.clear();
     std::vector<int32_t> stack;
-    for (int32_t r = 19; r >= 0; --r) stack.push_back(r);
+    for (int32_t r = 19; r >= 0; --r)
+        stack.push_back(r);
     while (!stack.empty()) {
         const int32_t n = stack.back();
         stack.pop_back();
         if (m_nodes[n].children[0] >= 0) {
-            for (int k = 3; k >= 0; --k) stack.push_back(m_nodes[n].children[k]);
+            for (int k = 3; k >= 0; --k)
+                stack.push_back(m_nodes[n].children[k]);
         } else {
             m_nodes[n].leaf_index = static_cast<int32_t>(m_leaves.size());
             m_leaves.push_back(n);
@@ -154,7 +170,8 @@ void GeodesicDome::renumber_leaves_depth_first() {
 
 int GeodesicDome::max_leaf_depth() const {
     int d = 0;
-    for (int32_t n : m_leaves) d = std::max(d, static_cast<int>(m_nodes[n].depth));
+    for (int32_t n : m_leaves)
+        d = std::max(d, static_cast<int>(m_nodes[n].depth));
     return d;
 }
 

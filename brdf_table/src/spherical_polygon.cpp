@@ -50,7 +50,8 @@ double projected_solid_angle_above(const Vec3& a, const Vec3& b, const Vec3& c, 
     return clipped.empty() ? 0.0 : projected_solid_angle(clipped, n);
 }
 
-Vec3 sample_spherical_triangle(const Vec3& A, const Vec3& B, const Vec3& C, double area, double u1, double u2) {
+Vec3 sample_spherical_triangle(const Vec3& A, const Vec3& B, const Vec3& C, double area, double u1,
+                               double u2) {
     // Arvo's algorithm: pick the sub-triangle A B' C_hat of area u1 * area, then a point on the
     // arc from B to C_hat by u2 in cos(angle).
     const auto safe_normalize = [](const Vec3& v) {

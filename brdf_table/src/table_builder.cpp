@@ -15,8 +15,8 @@ namespace {
 // The four children of a spherical triangle, as GeodesicDome::split makes them.
 std::array<std::array<Vec3, 3>, 4> children_of(const std::array<Vec3, 3>& v) {
     const Vec3 ab = normalize(v[0] + v[1]), bc = normalize(v[1] + v[2]), ca = normalize(v[2] + v[0]);
-    return {std::array<Vec3, 3>{v[0], ab, ca}, std::array<Vec3, 3>{ab, v[1], bc}, std::array<Vec3, 3>{ca, bc, v[2]},
-            std::array<Vec3, 3>{ab, bc, ca}};
+    return {std::array<Vec3, 3>{v[0], ab, ca}, std::array<Vec3, 3>{ab, v[1], bc},
+            std::array<Vec3, 3>{ca, bc, v[2]}, std::array<Vec3, 3>{ab, bc, ca}};
 }
 
 bool inside(const std::array<Vec3, 3>& t, const Vec3& w) {
@@ -27,9 +27,10 @@ bool inside(const std::array<Vec3, 3>& t, const Vec3& w) {
 
 }  // namespace
 
-TableBuilder::TableBuilder(std::vector<double> wavelengths_nm, std::vector<std::pair<double, double>> incidences_deg,
-                           CaptureSettings settings)
-    : m_wavelengths(std::move(wavelengths_nm)), m_incidences(std::move(incidences_deg)), m_settings(settings) {
+TableBuilder::TableBuilder(std::vector<double> wavelengths_nm,
+                           std::vector<std::pair<double, double>> incidences_deg, CaptureSettings settings)
+    : m_wavelengths(std::move(wavelengths_nm)), m_incidences(std::move(incidences_deg)),
+      m_settings(settings) {
     if (m_settings.max_depth < 0 || m_settings.max_depth > kGbrdfMaxDepth)
         throw Error("capture.max_depth must lie in [0, " + std::to_string(kGbrdfMaxDepth) + "]");
     m_settings.base_depth = std::min(m_settings.base_depth, m_settings.max_depth);
@@ -74,9 +75,11 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
 
     // Pilot exits per leaf of the base dome.
     std::vector<std::vector<uint32_t>> in_leaf(static_cast<size_t>(dome.leaf_count()));
-    for (uint32_t i = 0; i < pilots.size(); ++i) in_leaf[static_cast<size_t>(dome.locate(pilots[i].v))].push_back(i);
+    for (uint32_t i = 0; i < pilots.size(); ++i)
+        in_leaf[static_cast<size_t>(dome.locate(pilots[i].v))].push_back(i);
     std::vector<std::pair<int32_t, std::vector<uint32_t>>> work;
-    for (int32_t l = 0; l < dome.leaf_count(); ++l) work.emplace_back(dome.leaves()[l], std::move(in_leaf[l]));
+    for (int32_t l = 0; l < dome.leaf_count(); ++l)
+        work.emplace_back(dome.leaves()[l], std::move(in_leaf[l]));
 
     while (!work.empty()) {
         auto [node, members] = std::move(work.back());
@@ -88,7 +91,10 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
         for (uint32_t i : members) {
             int c = 3;
             for (int k = 0; k < 3; ++k)
-                if (inside(kids[k], pilots[i].v)) { c = k; break; }
+                if (inside(kids[k], pilots[i].v)) {
+                    c = k;
+                    break;
+                }
             child_members[c].push_back(i);
         }
         bool split = false;
@@ -121,16 +127,19 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
         }
         if (!split) continue;
         dome.split(node);
-        for (int c = 0; c < 4; ++c) work.emplace_back(dome.nodes()[node].children[c], std::move(child_members[c]));
+        for (int c = 0; c < 4; ++c)
+            work.emplace_back(dome.nodes()[node].children[c], std::move(child_members[c]));
     }
     dome.renumber_leaves_depth_first();
     pilots.clear();
     pilots.shrink_to_fit();
 }
 
-void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& reflection, const DomeTally* transmission,
-                              const std::vector<double>& albedo, const std::vector<double>& albedo_stderr,
-                              const std::vector<double>& transmittance, const std::vector<double>& transmittance_stderr) {
+void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& reflection,
+                              const DomeTally* transmission, const std::vector<double>& albedo,
+                              const std::vector<double>& albedo_stderr,
+                              const std::vector<double>& transmittance,
+                              const std::vector<double>& transmittance_stderr) {
     TableIncidence& r = m_results.at(incidence);
     r.theta_deg = m_incidences[incidence].first;
     r.phi_deg = m_incidences[incidence].second;
@@ -156,15 +165,18 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
             const DomeTally& t = tallies[k];
             if (t.stats.empty()) continue;
             bool any = false;
-            for (size_t w = 0; w < W; ++w) any = any || t.stats[static_cast<size_t>(l) * W + w].n > 0;
+            for (size_t w = 0; w < W; ++w)
+                any = any || t.stats[static_cast<size_t>(l) * W + w].n > 0;
             if (!any) continue;
             const Vec3 up = frame(k, transmitted).to_frame(Vec3{0, 0, transmitted ? -1.0 : 1.0});
             const double omega_p = projected_solid_angle_above(v[0], v[1], v[2], up);
             const auto trials = [&](size_t w) {
-                return std::max<int64_t>(1, t.trials.empty() ? static_cast<int64_t>(m_results[k].rays) : t.trials[w]);
+                return std::max<int64_t>(1, t.trials.empty() ? static_cast<int64_t>(m_results[k].rays)
+                                                             : t.trials[w]);
             };
             if (!(omega_p > 0)) {
-                for (size_t w = 0; w < W; ++w) m_dropped += t.stats[static_cast<size_t>(l) * W + w].with_zeros(trials(w)).mean;
+                for (size_t w = 0; w < W; ++w)
+                    m_dropped += t.stats[static_cast<size_t>(l) * W + w].with_zeros(trials(w)).mean;
                 continue;
             }
             d.tag.push_back(static_cast<uint16_t>(k));

@@ -43,7 +43,7 @@ double binomial_upper_tail(size_t k, size_t n, double p) {
             std::lgamma(nd + 1) - std::lgamma(id + 1) - std::lgamma(nd - id + 1) + id * lp + (nd - id) * lq;
         const double term = std::exp(log_term);
         tail += term;
-        if (term < tail * 1e-17 && id > nd * p) break; // the rest cannot change the sum
+        if (term < tail * 1e-17 && id > nd * p) break;  // the rest cannot change the sum
     }
     return std::min(1.0, tail);
 }
@@ -89,7 +89,7 @@ struct PointEstimate {
             table.f(wi, wm, minus.data());
             table.f_stderr(wi, wp, s_plus.data());
             table.f_stderr(wi, wm, s_minus.data());
-            const double o = dot(v - c, e) / std::sin(h); // offset in units of h
+            const double o = dot(v - c, e) / std::sin(h);  // offset in units of h
             const double second = (o * o + 0.25) / 2;
             for (size_t l = 0; l < value.size(); ++l) {
                 const double noise_pm = s_plus[l] * s_plus[l] + s_minus[l] * s_minus[l];
@@ -106,7 +106,7 @@ struct PointEstimate {
     }
 };
 
-} // namespace
+}  // namespace
 
 ReciprocityCheck check_reciprocity(const BrdfTable& table) {
     const TableData& d = table.data();
@@ -126,7 +126,8 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table) {
         dirs.push_back(direction_deg(inc.theta_deg, inc.phi_deg + 180.0));
     }
     for (size_t i = 0; i < dirs.size(); i += d.isotropic ? 2 : 1)
-        for (size_t j = d.isotropic ? i + 2 : i + 1; j < dirs.size(); ++j) pairs.push_back({dirs[i], dirs[j]});
+        for (size_t j = d.isotropic ? i + 2 : i + 1; j < dirs.size(); ++j)
+            pairs.push_back({dirs[i], dirs[j]});
     ReciprocityCheck c;
     std::vector<double> relative;
     for (const Pair& p : pairs) {

@@ -11,9 +11,12 @@ namespace {
 // The union of two trees: split wherever either is split.
 GeodesicDome union_tree(const GeodesicDome& a, const GeodesicDome& b) {
     GeodesicDome u(0);
-    struct Item { int32_t na, nb, nu; };
+    struct Item {
+        int32_t na, nb, nu;
+    };
     std::vector<Item> stack;
-    for (int32_t r = 0; r < 20; ++r) stack.push_back({r, r, r});
+    for (int32_t r = 0; r < 20; ++r)
+        stack.push_back({r, r, r});
     while (!stack.empty()) {
         const Item it = stack.back();
         stack.pop_back();
@@ -38,7 +41,8 @@ TaggedDome merge_dome(const TaggedDome& a, const TaggedDome& b, const std::vecto
         const Vec3 c = m.dome.centre(l);
         const int32_t la = a.dome.locate(c), lb = b.dome.locate(c);
         for (size_t k = 0; k < I; ++k) {
-            const int64_t ea = a.find(la, static_cast<uint16_t>(k)), eb = b.find(lb, static_cast<uint16_t>(k));
+            const int64_t ea = a.find(la, static_cast<uint16_t>(k)),
+                          eb = b.find(lb, static_cast<uint16_t>(k));
             if (ea < 0 && eb < 0) continue;
             m.tag.push_back(static_cast<uint16_t>(k));
             for (size_t w = 0; w < W; ++w) {
@@ -70,7 +74,8 @@ TableData merge_tables(const TableData& a, const TableData& b) {
     std::vector<double> wa(I), wb(I);
     for (size_t k = 0; k < I; ++k) {
         const TableIncidence &ia = a.incidences[k], &ib = b.incidences[k];
-        if (ia.theta_deg != ib.theta_deg || ia.phi_deg != ib.phi_deg) throw Error(why + "the incidences differ");
+        if (ia.theta_deg != ib.theta_deg || ia.phi_deg != ib.phi_deg)
+            throw Error(why + "the incidences differ");
         const double n = static_cast<double>(ia.rays) + static_cast<double>(ib.rays);
         wa[k] = n > 0 ? static_cast<double>(ia.rays) / n : 0.5;
         wb[k] = 1 - wa[k];
@@ -80,7 +85,8 @@ TableData merge_tables(const TableData& a, const TableData& b) {
             im.albedo[w] = wa[k] * ia.albedo[w] + wb[k] * ib.albedo[w];
             im.albedo_stderr[w] = std::hypot(wa[k] * ia.albedo_stderr[w], wb[k] * ib.albedo_stderr[w]);
             im.transmittance[w] = wa[k] * ia.transmittance[w] + wb[k] * ib.transmittance[w];
-            im.transmittance_stderr[w] = std::hypot(wa[k] * ia.transmittance_stderr[w], wb[k] * ib.transmittance_stderr[w]);
+            im.transmittance_stderr[w] =
+                std::hypot(wa[k] * ia.transmittance_stderr[w], wb[k] * ib.transmittance_stderr[w]);
         }
     }
     m.reflection = merge_dome(a.reflection, b.reflection, wa, wb, W, I);

@@ -33,7 +33,8 @@ folio::Vec3 parse_direction(const std::string& text, const std::string& flag) {
     if (!(in >> theta >> comma >> phi) || comma != ',' || !(in >> std::ws).eof())
         throw folio::Error(flag + ": expected THETA,PHI in degrees, got '" + text + "'");
     if (!(theta >= 0 && theta <= 90) || !std::isfinite(phi))
-        throw folio::Error(flag + ": theta must lie in [0, 90] degrees (directions point away from the sheet)");
+        throw folio::Error(flag +
+                           ": theta must lie in [0, 90] degrees (directions point away from the sheet)");
     return folio::direction_deg(theta, phi);
 }
 
@@ -63,8 +64,11 @@ int info(const std::string& path, bool json) {
     Json incs = Json::array();
     for (size_t k = 0; k < d.incidences.size(); ++k) {
         const folio::TableIncidence& inc = d.incidences[k];
-        incs.push_back({{"theta_deg", inc.theta_deg}, {"phi_deg", inc.phi_deg}, {"rays", inc.rays},
-                        {"albedo", inc.albedo}, {"albedo_stderr", inc.albedo_stderr},
+        incs.push_back({{"theta_deg", inc.theta_deg},
+                        {"phi_deg", inc.phi_deg},
+                        {"rays", inc.rays},
+                        {"albedo", inc.albedo},
+                        {"albedo_stderr", inc.albedo_stderr},
                         {"transmittance", inc.transmittance}});
     }
     j["incidences"] = incs;
@@ -72,17 +76,22 @@ int info(const std::string& path, bool json) {
         std::cout << j.dump(2) << "\n";
         return 0;
     }
-    std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << folio::kGbrdfVersion << "\n"
+    std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << folio::kGbrdfVersion
+              << "\n"
               << "  " << d.wavelengths_nm.size() << " wavelengths, " << d.incidences.size() << " incidences, "
-              << (d.isotropic ? (d.isotropy_assumed ? "isotropic (assumed by the model: capture.assume_isotropic)" : "isotropic")
-                              : "anisotropic")
-              << (d.has_transmission ? ", with transmission" : "")
-              << ", " << j["polarization"].get<std::string>() << "\n"
-              << "  " << d.reflection.dome.leaf_count() << " facets (depth <= " << d.reflection.dome.max_leaf_depth()
-              << "), " << d.reflection.entries() << " tagged values\n";
+              << (d.isotropic
+                      ? (d.isotropy_assumed ? "isotropic (assumed by the model: capture.assume_isotropic)"
+                                            : "isotropic")
+                      : "anisotropic")
+              << (d.has_transmission ? ", with transmission" : "") << ", "
+              << j["polarization"].get<std::string>() << "\n"
+              << "  " << d.reflection.dome.leaf_count()
+              << " facets (depth <= " << d.reflection.dome.max_leaf_depth() << "), " << d.reflection.entries()
+              << " tagged values\n";
     for (const folio::TableIncidence& inc : d.incidences) {
         std::printf("  theta %5.1f phi %5.1f  albedo", inc.theta_deg, inc.phi_deg);
-        for (size_t l = 0; l < inc.albedo.size(); ++l) std::printf(" %.4f+-%.4f", inc.albedo[l], inc.albedo_stderr[l]);
+        for (size_t l = 0; l < inc.albedo.size(); ++l)
+            std::printf(" %.4f+-%.4f", inc.albedo[l], inc.albedo_stderr[l]);
         std::printf("  (%llu rays)\n", static_cast<unsigned long long>(inc.rays));
     }
     return 0;
@@ -110,7 +119,8 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
     const double phi_i = folio::degrees(folio::phi_of(wi));
     std::ostringstream csv;
     csv << "exit_deg";
-    for (double nm : table.data().wavelengths_nm) csv << ",brdf_" << nm;
+    for (double nm : table.data().wavelengths_nm)
+        csv << ",brdf_" << nm;
     csv << "\n";
     std::vector<double> f(static_cast<size_t>(table.wavelength_count()));
     const int n = static_cast<int>(std::floor(180.0 / step + 1e-9));
@@ -120,7 +130,8 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
         const double e = std::clamp(exit, -89.9999, 89.9999);
         table.f(wi, folio::in_plane_exit_direction(phi_i, e), f.data());
         csv << exit;
-        for (double v : f) csv << "," << v;
+        for (double v : f)
+            csv << "," << v;
         csv << "\n";
     }
     if (out_path.empty()) {
@@ -134,15 +145,18 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
 int check(const std::string& path) {
     const folio::BrdfTable table = folio::BrdfTable::load(path);  // finite, non-negative, checksummed
     const folio::EnergyCheck energy = folio::check_energy(table);
-    for (const std::string& f : energy.failures) std::printf("FAIL energy: %s\n", f.c_str());
+    for (const std::string& f : energy.failures)
+        std::printf("FAIL energy: %s\n", f.c_str());
     std::printf("energy: largest albedo %.5f %s\n", energy.largest_albedo, energy.passed() ? "(ok)" : "");
     const folio::ReciprocityCheck r = folio::check_reciprocity(table);
-    std::printf("reciprocity: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
-                "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f sigma; "
-                "median relative deviation %.3f %s\n",
-                r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs), r.p_value,
-                folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma, r.largest_z,
-                r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
+    std::printf(
+        "reciprocity: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
+        "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f "
+        "sigma; "
+        "median relative deviation %.3f %s\n",
+        r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs),
+        r.p_value, folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma,
+        r.largest_z, r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
     std::printf("values: finite and non-negative (ok)\n");
     return energy.passed() && r.passed() ? 0 : 1;
 }
@@ -151,7 +165,8 @@ int merge(const std::string& a, const std::string& b, const std::string& out) {
     const folio::TableData m = folio::merge_tables(folio::read_gbrdf(a), folio::read_gbrdf(b));
     folio::BrdfTable check(m, out);  // the merged table is a valid table
     folio::write_gbrdf(m, out);
-    std::printf("merged %s and %s into %s (%d facets)\n", a.c_str(), b.c_str(), out.c_str(), m.reflection.dome.leaf_count());
+    std::printf("merged %s and %s into %s (%d facets)\n", a.c_str(), b.c_str(), out.c_str(),
+                m.reflection.dome.leaf_count());
     return 0;
 }
 

@@ -20,7 +20,7 @@ void write_output(const std::string& path, const std::function<void(const std::s
         throw Error(path + ": cannot write: no such directory '" + dir.string() + "'");
     const fs::file_status st = fs::status(p, ec);
     if (fs::is_directory(st)) throw Error(path + ": cannot write: it is a directory");
-    if (fs::exists(st) && !fs::is_regular_file(st)) { // a device or a pipe: in place
+    if (fs::exists(st) && !fs::is_regular_file(st)) {  // a device or a pipe: in place
         write(path);
         return;
     }
@@ -52,4 +52,4 @@ void write_output_bytes(const std::string& path, const void* data, size_t size) 
     });
 }
 
-} // namespace folio
+}  // namespace folio

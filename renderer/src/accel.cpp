@@ -45,8 +45,8 @@ Accel::Accel(const SceneDesc& scene) : m_scene(scene) {
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
         const MeshDesc& mesh = scene.meshes[m];
         RTCGeometry g = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), mesh.positions.size()));
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const Vec3& p = mesh.positions[i];
             v[3 * i] = static_cast<float>(p.x);
@@ -55,10 +55,11 @@ Accel::Accel(const SceneDesc& scene) : m_scene(scene) {
             m_min = {std::min(m_min.x, p.x), std::min(m_min.y, p.y), std::min(m_min.z, p.z)};
             m_max = {std::max(m_max.x, p.x), std::max(m_max.y, p.y), std::max(m_max.z, p.z)};
         }
-        unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                       3 * sizeof(unsigned), mesh.triangles.size()));
+        unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
         for (size_t t = 0; t < mesh.triangles.size(); ++t)
-            for (int k = 0; k < 3; ++k) idx[3 * t + static_cast<size_t>(k)] = mesh.triangles[t][static_cast<size_t>(k)];
+            for (int k = 0; k < 3; ++k)
+                idx[3 * t + static_cast<size_t>(k)] = mesh.triangles[t][static_cast<size_t>(k)];
         rtcCommitGeometry(g);
         rtcAttachGeometryByID(m_rtc, g, static_cast<unsigned>(m));
         rtcReleaseGeometry(g);
@@ -72,7 +73,8 @@ Accel::~Accel() {
 }
 
 double Accel::offset(const Vec3& p) const {
-    const double scale = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1e-3 * length(m_max - m_min)});
+    const double scale =
+        std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1e-3 * length(m_max - m_min)});
     return 1e-5 * scale;
 }
 

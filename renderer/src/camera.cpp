@@ -20,7 +20,8 @@ Camera::Camera(const CameraDesc& desc, int width, int height, const Vec3& bmin, 
     m_position = d.position;
     m_forward = normalize(d.forward);
     Vec3 right = cross(m_forward, d.up);
-    if (!(length(right) > 1e-9)) right = cross(m_forward, std::fabs(m_forward.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 0, 1});
+    if (!(length(right) > 1e-9))
+        right = cross(m_forward, std::fabs(m_forward.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 0, 1});
     m_right = normalize(right);
     m_up = cross(m_right, m_forward);
     const double aspect = static_cast<double>(width) / height;

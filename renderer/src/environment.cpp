@@ -30,7 +30,8 @@ std::unique_ptr<Environment> Environment::create(const EnvironmentDesc& desc, co
     env->m_colour = &colour;
     if (desc.exr_path.empty()) {
         Rgb c = desc.color;
-        for (double& x : c) x *= desc.strength;
+        for (double& x : c)
+            x *= desc.strength;
         env->m_constant_radiance = colour.from_rgb_emission(c);
         env->m_mean_luminance = colour.luminance(env->m_constant_radiance);
         return env;
@@ -47,7 +48,8 @@ std::unique_ptr<Environment> Environment::create(const EnvironmentDesc& desc, co
         for (int x = 0; x < im.width; ++x) {
             const float* p = im.pixel(x, y);
             const double lum = linear_srgb_luminance(p[0], p[1], p[2]);
-            w[static_cast<size_t>(y) * static_cast<size_t>(im.width) + static_cast<size_t>(x)] = lum * sin_theta;
+            w[static_cast<size_t>(y) * static_cast<size_t>(im.width) + static_cast<size_t>(x)] =
+                lum * sin_theta;
             sum += lum * sin_theta;
             sum_weights += sin_theta;
         }

@@ -20,25 +20,27 @@
 #include <stb_image_write.h>
 
 namespace folio::render {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 Image read_exr(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
     try {
         Imf::InputFile file(path.c_str());
         const Imath::Box2i dw = file.header().dataWindow();
-        const long w = static_cast<long>(dw.max.x) - dw.min.x + 1, h = static_cast<long>(dw.max.y) - dw.min.y + 1;
+        const long w = static_cast<long>(dw.max.x) - dw.min.x + 1,
+                   h = static_cast<long>(dw.max.y) - dw.min.y + 1;
         if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || w * h > (1l << 28))
-            throw Error(path + ": image size " + std::to_string(w) + "x" + std::to_string(h) + " is out of range");
+            throw Error(path + ": image size " + std::to_string(w) + "x" + std::to_string(h) +
+                        " is out of range");
         const Imf::ChannelList& ch = file.header().channels();
         for (const char* name : {"R", "G", "B"})
-            if (!ch.findChannel(name)) throw Error(path + ": no channel " + name + " (an RGB image is expected)");
+            if (!ch.findChannel(name))
+                throw Error(path + ": no channel " + name + " (an RGB image is expected)");
         Image img(static_cast<int>(w), static_cast<int>(h));
         Imf::FrameBuffer fb;
         char* base = reinterpret_cast<char*>(img.rgba.data()) -
-                     (static_cast<long>(dw.min.x) + static_cast<long>(dw.min.y) * w) * 4 * static_cast<long>(sizeof(float));
+                     (static_cast<long>(dw.min.x) + static_cast<long>(dw.min.y) * w) * 4 *
+                         static_cast<long>(sizeof(float));
         const size_t xs = 4 * sizeof(float), ys = xs * static_cast<size_t>(w);
         fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys, 1, 1, 0.0));
         fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys, 1, 1, 0.0));
@@ -61,7 +63,7 @@ namespace {
 /// OpenEXR's output into memory: the file is then written through write_output, which checks
 /// every byte (OpenEXR's own file stream does not report a full disk).
 class MemoryOStream final : public Imf::OStream {
-public:
+  public:
     explicit MemoryOStream(const std::string& name) : Imf::OStream(name.c_str()) {}
     void write(const char c[], int n) override {
         const size_t end = m_pos + static_cast<size_t>(n);
@@ -73,7 +75,7 @@ public:
     void seekp(uint64_t pos) override { m_pos = static_cast<size_t>(pos); }
     std::vector<char> bytes;
 
-private:
+  private:
     size_t m_pos = 0;
 };
 
@@ -83,13 +85,15 @@ void write_exr(const std::string& path, const Image& img) {
     MemoryOStream stream(path);
     try {
         Imf::Header header(img.width, img.height);
-        for (const char* name : {"R", "G", "B", "A"}) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        for (const char* name : {"R", "G", "B", "A"})
+            header.channels().insert(name, Imf::Channel(Imf::FLOAT));
         Imf::OutputFile file(stream, header);
         Imf::FrameBuffer fb;
         char* base = const_cast<char*>(reinterpret_cast<const char*>(img.rgba.data()));
         const size_t xs = 4 * sizeof(float), ys = xs * static_cast<size_t>(img.width);
         const char* names[4] = {"R", "G", "B", "A"};
-        for (int c = 0; c < 4; ++c) fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
+        for (int c = 0; c < 4; ++c)
+            fb.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), xs, ys));
         file.setFrameBuffer(fb);
         file.writePixels(img.height);
     } catch (const std::exception& e) {
@@ -116,7 +120,8 @@ void write_png(const std::string& path, const Image& img, double exposure_stops)
     std::vector<unsigned char> bytes(static_cast<size_t>(img.width) * static_cast<size_t>(img.height) * 3);
     for (size_t i = 0, n = bytes.size() / 3; i < n; ++i)
         for (int c = 0; c < 3; ++c) {
-            const double v = srgb_encode(static_cast<double>(img.rgba[i * 4 + static_cast<size_t>(c)]) * scale);
+            const double v =
+                srgb_encode(static_cast<double>(img.rgba[i * 4 + static_cast<size_t>(c)]) * scale);
             bytes[i * 3 + static_cast<size_t>(c)] = static_cast<unsigned char>(std::lround(v * 255.0));
         }
     // stb encodes in memory; the bytes go out through write_output (errors with their reason).
@@ -134,13 +139,16 @@ Texels read_8bit_image(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
     int w = 0, h = 0, c = 0;
     unsigned char* data = stbi_load(path.c_str(), &w, &h, &c, 4);
-    if (!data) throw Error(path + ": not a readable image (" + (stbi_failure_reason() ? stbi_failure_reason() : "unknown") + ")");
+    if (!data)
+        throw Error(path + ": not a readable image (" +
+                    (stbi_failure_reason() ? stbi_failure_reason() : "unknown") + ")");
     Texels t;
     t.width = w;
     t.height = h;
     t.channels = c;
     t.rgba.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 4);
-    for (size_t i = 0; i < t.rgba.size(); ++i) t.rgba[i] = data[i] / 255.0f;
+    for (size_t i = 0; i < t.rgba.size(); ++i)
+        t.rgba[i] = data[i] / 255.0f;
     stbi_image_free(data);
     return t;
 }

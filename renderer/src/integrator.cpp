@@ -27,11 +27,12 @@ Basis shading_frame(const Vec3& ns, const Vec3& dpdu, bool grain) {
 
 }  // namespace
 
-Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, Vec3 o, Vec3 d, Rng& rng, PathStats& stats) {
+Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, Vec3 o, Vec3 d, Rng& rng,
+                    PathStats& stats) {
     const int n = scene.colour().channels();
     const LightSet& lights = scene.lights();
     Channels radiance(n), beta(n, 1.0f);
-    double prev_pdf = 0;        // solid-angle density of the material sample that made this ray
+    double prev_pdf = 0;  // solid-angle density of the material sample that made this ray
     bool from_camera = true;
     Vec3 prev_p = o;
 
@@ -80,11 +81,14 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
                     double material_pdf = 0;
                     const Channels f = material.f_pdf(sp, wi, wo, material_pdf);
                     if (!f.is_black()) {
-                        const double tmax = std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p) : 1e30;
+                        const double tmax = std::isfinite(ls.distance)
+                                                ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p)
+                                                : 1e30;
                         ++stats.rays;
                         if (tmax > 0 && !scene.accel().occluded(origin, ls.wi, tmax)) {
                             const double w = (ls.delta || options.strategy == Strategy::LightOnly)
-                                                 ? 1.0 : power_heuristic(ls.pdf, material_pdf);
+                                                 ? 1.0
+                                                 : power_heuristic(ls.pdf, material_pdf);
                             radiance += beta * f * ls.radiance * (wi.z * w / ls.pdf);
                         }
                     }

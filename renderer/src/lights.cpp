@@ -9,22 +9,31 @@
 
 namespace folio::render {
 
-LightSet::LightSet(const SceneDesc& scene, const ColorSystem& colour, const Accel& accel, const Environment* environment)
-    : m_scene(scene), m_environment(environment), m_area_of_mesh(scene.meshes.size(), -1), m_channels(colour.channels()) {
+LightSet::LightSet(const SceneDesc& scene, const ColorSystem& colour, const Accel& accel,
+                   const Environment* environment)
+    : m_scene(scene), m_environment(environment), m_area_of_mesh(scene.meshes.size(), -1),
+      m_channels(colour.channels()) {
     // Power estimates: directional lights and the environment light the scene's bounding disk.
     const double radius = std::max(1e-6, 0.5 * length(accel.bounds_max() - accel.bounds_min()));
     std::vector<double> power;
     const double disk = kPi * radius * radius;
     for (const PunctualLightDesc& l : scene.lights) {
         Rgb c = l.color;
-        for (double& x : c) x *= l.intensity;
+        for (double& x : c)
+            x *= l.intensity;
         const Channels radiance = colour.from_rgb_emission(c);
         const double lum = colour.luminance(radiance);
         double p = 0;
         switch (l.kind) {
-            case PunctualLightDesc::Kind::Point: p = 4 * kPi * lum; break;
-            case PunctualLightDesc::Kind::Spot: p = 2 * kPi * (1 - std::cos(l.outer_cone_rad)) * lum; break;
-            case PunctualLightDesc::Kind::Directional: p = disk * lum; break;
+        case PunctualLightDesc::Kind::Point:
+            p = 4 * kPi * lum;
+            break;
+        case PunctualLightDesc::Kind::Spot:
+            p = 2 * kPi * (1 - std::cos(l.outer_cone_rad)) * lum;
+            break;
+        case PunctualLightDesc::Kind::Directional:
+            p = disk * lum;
+            break;
         }
         if (!(p > 0)) continue;
         m_entries.push_back({Kind::Punctual, static_cast<int>(m_punctual.size())});
@@ -42,15 +51,16 @@ LightSet::LightSet(const SceneDesc& scene, const ColorSystem& colour, const Acce
         std::vector<double> areas;
         double total = 0;
         for (const auto& t : mesh.triangles) {
-            const double a = 0.5 * length(cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
+            const double a = 0.5 * length(cross(mesh.positions[t[1]] - mesh.positions[t[0]],
+                                                mesh.positions[t[2]] - mesh.positions[t[0]]));
             areas.push_back(a);
             total += a;
         }
         if (!(total > 0)) continue;
         m_area_of_mesh[m] = static_cast<int>(m_area.size());
         m_entries.push_back({Kind::Area, static_cast<int>(m_area.size())});
-        m_area.push_back({static_cast<int>(m), static_cast<int>(m_entries.size()) - 1, radiance, mat.double_sided,
-                          Distribution1D(areas), total});
+        m_area.push_back({static_cast<int>(m), static_cast<int>(m_entries.size()) - 1, radiance,
+                          mat.double_sided, Distribution1D(areas), total});
         power.push_back(kPi * lum * total * (mat.double_sided ? 2 : 1));
     }
     if (environment && environment->mean_luminance() > 0) {
@@ -62,7 +72,8 @@ LightSet::LightSet(const SceneDesc& scene, const ColorSystem& colour, const Acce
 }
 
 bool LightSet::is_emissive(int mesh) const {
-    return mesh >= 0 && static_cast<size_t>(mesh) < m_area_of_mesh.size() && m_area_of_mesh[static_cast<size_t>(mesh)] >= 0;
+    return mesh >= 0 && static_cast<size_t>(mesh) < m_area_of_mesh.size() &&
+           m_area_of_mesh[static_cast<size_t>(mesh)] >= 0;
 }
 
 Channels LightSet::emitted(int mesh, const Vec3& ng, const Vec3& w) const {
@@ -80,66 +91,68 @@ bool LightSet::sample(const Vec3& p, double u_light, double u1, double u2, Light
     const Entry& entry = m_entries[static_cast<size_t>(e)];
     out.delta = false;
     switch (entry.kind) {
-        case Kind::Punctual: {
-            const PunctualLightDesc& l = m_punctual[static_cast<size_t>(entry.index)];
-            out.delta = true;
-            out.pdf = p_select;
-            out.radiance = m_punctual_radiance[static_cast<size_t>(entry.index)];
-            if (l.kind == PunctualLightDesc::Kind::Directional) {
-                out.wi = -l.direction;
-                out.distance = std::numeric_limits<double>::infinity();
-                return true;
-            }
-            const Vec3 d = l.position - p;
-            const double d2 = dot(d, d);
-            if (!(d2 > 0)) return false;
-            out.distance = std::sqrt(d2);
-            out.wi = d / out.distance;
-            double falloff = 1;
-            if (l.kind == PunctualLightDesc::Kind::Spot) {
-                // glTF's recommended smooth cone: t = clamp((cos - cos_outer) / (cos_inner - cos_outer)), t^2.
-                const double cos_outer = std::cos(l.outer_cone_rad), cos_inner = std::cos(l.inner_cone_rad);
-                const double cd = dot(l.direction, -out.wi);
-                const double t = std::clamp((cd - cos_outer) / std::max(1e-3, cos_inner - cos_outer), 0.0, 1.0);
-                falloff = t * t;
-            }
-            out.radiance *= falloff / d2;
-            return falloff > 0;
-        }
-        case Kind::Area: {
-            const AreaLight& a = m_area[static_cast<size_t>(entry.index)];
-            const MeshDesc& mesh = m_scene.meshes[static_cast<size_t>(a.mesh)];
-            double pdf_tri = 0;
-            int t = -1;
-            const double x = a.triangles.sample(u1, pdf_tri, t);
-            if (t < 0) return false;
-            const double u1r = std::clamp(x * a.triangles.size() - t, 0.0, 1.0);  // u1 reused inside the triangle
-            // Uniform point on the triangle: b0 = 1 - sqrt(u), b1 = v sqrt(u).
-            const auto& tri = mesh.triangles[static_cast<size_t>(t)];
-            const double su = std::sqrt(u1r);
-            const double b0 = 1 - su, b1 = u2 * su;
-            const Vec3 &p0 = mesh.positions[tri[0]], &p1 = mesh.positions[tri[1]], &p2 = mesh.positions[tri[2]];
-            const Vec3 pl = p0 * b0 + p1 * b1 + p2 * (1 - b0 - b1);
-            Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
-            if (!mesh.normals.empty() && dot(mesh.normals[tri[0]] + mesh.normals[tri[1]] + mesh.normals[tri[2]], ng) < 0) ng = -ng;
-            const Vec3 d = pl - p;
-            const double d2 = dot(d, d);
-            if (!(d2 > 0)) return false;
-            out.distance = std::sqrt(d2);
-            out.wi = d / out.distance;
-            const double cos_l = std::fabs(dot(ng, out.wi));
-            if (!(cos_l > 1e-12)) return false;
-            out.radiance = emitted(a.mesh, ng, -out.wi);
-            out.pdf = p_select * d2 / (cos_l * a.area);
-            return std::isfinite(out.pdf) && !out.radiance.is_black();
-        }
-        case Kind::Environment: {
-            double pdf = 0;
-            if (!m_environment->sample(u1, u2, out.wi, out.radiance, pdf)) return false;
+    case Kind::Punctual: {
+        const PunctualLightDesc& l = m_punctual[static_cast<size_t>(entry.index)];
+        out.delta = true;
+        out.pdf = p_select;
+        out.radiance = m_punctual_radiance[static_cast<size_t>(entry.index)];
+        if (l.kind == PunctualLightDesc::Kind::Directional) {
+            out.wi = -l.direction;
             out.distance = std::numeric_limits<double>::infinity();
-            out.pdf = p_select * pdf;
-            return out.pdf > 0;
+            return true;
         }
+        const Vec3 d = l.position - p;
+        const double d2 = dot(d, d);
+        if (!(d2 > 0)) return false;
+        out.distance = std::sqrt(d2);
+        out.wi = d / out.distance;
+        double falloff = 1;
+        if (l.kind == PunctualLightDesc::Kind::Spot) {
+            // glTF's recommended smooth cone: t = clamp((cos - cos_outer) / (cos_inner - cos_outer)), t^2.
+            const double cos_outer = std::cos(l.outer_cone_rad), cos_inner = std::cos(l.inner_cone_rad);
+            const double cd = dot(l.direction, -out.wi);
+            const double t = std::clamp((cd - cos_outer) / std::max(1e-3, cos_inner - cos_outer), 0.0, 1.0);
+            falloff = t * t;
+        }
+        out.radiance *= falloff / d2;
+        return falloff > 0;
+    }
+    case Kind::Area: {
+        const AreaLight& a = m_area[static_cast<size_t>(entry.index)];
+        const MeshDesc& mesh = m_scene.meshes[static_cast<size_t>(a.mesh)];
+        double pdf_tri = 0;
+        int t = -1;
+        const double x = a.triangles.sample(u1, pdf_tri, t);
+        if (t < 0) return false;
+        const double u1r = std::clamp(x * a.triangles.size() - t, 0.0, 1.0);  // u1 reused inside the triangle
+        // Uniform point on the triangle: b0 = 1 - sqrt(u), b1 = v sqrt(u).
+        const auto& tri = mesh.triangles[static_cast<size_t>(t)];
+        const double su = std::sqrt(u1r);
+        const double b0 = 1 - su, b1 = u2 * su;
+        const Vec3 &p0 = mesh.positions[tri[0]], &p1 = mesh.positions[tri[1]], &p2 = mesh.positions[tri[2]];
+        const Vec3 pl = p0 * b0 + p1 * b1 + p2 * (1 - b0 - b1);
+        Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+        if (!mesh.normals.empty() &&
+            dot(mesh.normals[tri[0]] + mesh.normals[tri[1]] + mesh.normals[tri[2]], ng) < 0)
+            ng = -ng;
+        const Vec3 d = pl - p;
+        const double d2 = dot(d, d);
+        if (!(d2 > 0)) return false;
+        out.distance = std::sqrt(d2);
+        out.wi = d / out.distance;
+        const double cos_l = std::fabs(dot(ng, out.wi));
+        if (!(cos_l > 1e-12)) return false;
+        out.radiance = emitted(a.mesh, ng, -out.wi);
+        out.pdf = p_select * d2 / (cos_l * a.area);
+        return std::isfinite(out.pdf) && !out.radiance.is_black();
+    }
+    case Kind::Environment: {
+        double pdf = 0;
+        if (!m_environment->sample(u1, u2, out.wi, out.radiance, pdf)) return false;
+        out.distance = std::numeric_limits<double>::infinity();
+        out.pdf = p_select * pdf;
+        return out.pdf > 0;
+    }
     }
     return false;
 }

@@ -11,21 +11,28 @@
 namespace folio::render {
 namespace {
 
-double luminance(const Rgb& c) { return linear_srgb_luminance(c[0], c[1], c[2]); }
+double luminance(const Rgb& c) {
+    return linear_srgb_luminance(c[0], c[1], c[2]);
+}
 
 }  // namespace
 
-MetallicRoughnessMaterial::MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour)
+MetallicRoughnessMaterial::MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene,
+                                                     const ColorSystem& colour)
     : m_desc(desc), m_colour(colour) {
-    if (desc.base_color_texture >= 0) m_base_texture = &scene.textures[static_cast<size_t>(desc.base_color_texture)];
-    if (desc.metallic_roughness_texture >= 0) m_mr_texture = &scene.textures[static_cast<size_t>(desc.metallic_roughness_texture)];
+    if (desc.base_color_texture >= 0)
+        m_base_texture = &scene.textures[static_cast<size_t>(desc.base_color_texture)];
+    if (desc.metallic_roughness_texture >= 0)
+        m_mr_texture = &scene.textures[static_cast<size_t>(desc.metallic_roughness_texture)];
     m_textured = m_base_texture || m_mr_texture;
     m_constant = params_of(desc.base_color, desc.metallic, desc.roughness);
 }
 
-MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params_of(const Rgb& base_in, double metallic, double roughness) const {
+MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params_of(const Rgb& base_in, double metallic,
+                                                                       double roughness) const {
     Rgb base;
-    for (size_t c = 0; c < 3; ++c) base[c] = std::clamp(base_in[c], 0.0, 1.0);
+    for (size_t c = 0; c < 3; ++c)
+        base[c] = std::clamp(base_in[c], 0.0, 1.0);
     metallic = std::clamp(metallic, 0.0, 1.0);
     roughness = std::clamp(roughness, 0.0, 1.0);
     const double dielectric_f0 = std::clamp(0.04 * m_desc.specular, 0.0, 1.0);
@@ -34,21 +41,28 @@ MetallicRoughnessMaterial::Params MetallicRoughnessMaterial::params_of(const Rgb
         diffuse[c] = (1 - metallic) * (1 - dielectric_f0) * base[c];
         f0[c] = dielectric_f0 * (1 - metallic) + base[c] * metallic;
     }
-    Params p{m_colour.from_rgb_reflectance(diffuse), m_colour.from_rgb_reflectance(f0), std::max(roughness * roughness, 1e-3), 0};
+    Params p{m_colour.from_rgb_reflectance(diffuse), m_colour.from_rgb_reflectance(f0),
+             std::max(roughness * roughness, 1e-3), 0};
     const double f0_lum = luminance(f0), diffuse_lum = luminance(diffuse);
-    if (!(f0_lum > 0)) p.specular_probability = 0;
-    else if (!(diffuse_lum > 0)) p.specular_probability = 1;
-    else p.specular_probability = std::clamp(2 * f0_lum / (f0_lum + diffuse_lum), 0.1, 0.9);  // speculars are peaked: favour them
+    if (!(f0_lum > 0))
+        p.specular_probability = 0;
+    else if (!(diffuse_lum > 0))
+        p.specular_probability = 1;
+    else
+        p.specular_probability =
+            std::clamp(2 * f0_lum / (f0_lum + diffuse_lum), 0.1, 0.9);  // speculars are peaked: favour them
     return p;
 }
 
-const MetallicRoughnessMaterial::Params& MetallicRoughnessMaterial::params(const ShadingPoint& sp, Params& scratch) const {
+const MetallicRoughnessMaterial::Params& MetallicRoughnessMaterial::params(const ShadingPoint& sp,
+                                                                           Params& scratch) const {
     if (!m_textured) return m_constant;
     Rgb base = m_desc.base_color;
     double metallic = m_desc.metallic, roughness = m_desc.roughness;
     if (m_base_texture) {
         const auto t = m_base_texture->lookup(sp.u, sp.v);
-        for (size_t c = 0; c < 3; ++c) base[c] *= t[c];
+        for (size_t c = 0; c < 3; ++c)
+            base[c] *= t[c];
     }
     if (m_mr_texture) {
         const auto t = m_mr_texture->lookup(sp.u, sp.v);
@@ -69,7 +83,8 @@ double MetallicRoughnessMaterial::pdf(const ShadingPoint& sp, const Vec3& wi, co
     return pdf_of(params(sp, scratch), wi, wo);
 }
 
-Channels MetallicRoughnessMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const {
+Channels MetallicRoughnessMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo,
+                                          double& pdf_out) const {
     Params scratch;
     const Params& p = params(sp, scratch);
     pdf_out = pdf_of(p, wi, wo);
@@ -86,13 +101,14 @@ Channels MetallicRoughnessMaterial::f_of(const Params& p, const Vec3& wi, const 
         // Schlick: F = F0 + (1 - F0) (1 - wo.h)^5.
         const double x = std::clamp(1 - dot(wo, h), 0.0, 1.0), x2 = x * x;
         const float m = static_cast<float>(x2 * x2 * x);
-        for (int c = 0; c < n; ++c) out[c] += (p.f0[c] + (1.0f - p.f0[c]) * m) * static_cast<float>(shape);
+        for (int c = 0; c < n; ++c)
+            out[c] += (p.f0[c] + (1.0f - p.f0[c]) * m) * static_cast<float>(shape);
     }
     return out;
 }
 
-bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
-                                       double& pdf_out, Channels& f_out) const {
+bool MetallicRoughnessMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1,
+                                       double u2, Vec3& wi, double& pdf_out, Channels& f_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     Params scratch;
@@ -115,7 +131,8 @@ double MetallicRoughnessMaterial::pdf_of(const Params& p, const Vec3& wi, const 
 }
 
 SheetMaterial::SheetMaterial(std::shared_ptr<const BxDF> paper, std::shared_ptr<const BxDF> inked,
-                             std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling)
+                             std::shared_ptr<const Texture> coverage, const ColorSystem& colour,
+                             bool cosine_sampling)
     : m_paper(std::move(paper)), m_inked(std::move(inked)), m_coverage(std::move(coverage)), m_colour(colour),
       m_cosine(cosine_sampling) {}
 
@@ -155,8 +172,8 @@ Channels SheetMaterial::f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3
     return out;
 }
 
-bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf_out,
-                           Channels& f_out) const {
+bool SheetMaterial::sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
+                           double& pdf_out, Channels& f_out) const {
     pdf_out = 0;
     if (!(wo.z > 0)) return false;
     if (m_cosine) {

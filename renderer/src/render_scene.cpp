@@ -11,21 +11,25 @@ namespace folio::render {
 
 TableBinding parse_binding(const std::string& arg, bool fit) {
     const std::string flag = fit ? "--fit " : "--bind ";
-    const std::string shape = fit ? "FIT.json[,INKED.fit.json,COVERAGE.png]" : "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]";
+    const std::string shape =
+        fit ? "FIT.json[,INKED.fit.json,COVERAGE.png]" : "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]";
     const size_t eq = arg.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size()) throw Error(flag + arg + ": expected MATERIAL=" + shape);
+    if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
+        throw Error(flag + arg + ": expected MATERIAL=" + shape);
     TableBinding b;
     b.fit = fit;
     b.material = arg.substr(0, eq);
     std::vector<std::string> parts;
     std::stringstream rest(arg.substr(eq + 1));
-    for (std::string part; std::getline(rest, part, ',');) parts.push_back(part);
+    for (std::string part; std::getline(rest, part, ',');)
+        parts.push_back(part);
     if (parts.empty() || parts.size() > 3 || parts[0].empty())
         throw Error(flag + arg + ": expected one to three files after '=' (" + shape + ")");
     b.paper = parts[0];
     if (parts.size() > 1) b.inked = parts[1];
     if (parts.size() > 2) b.coverage = parts[2];
-    if (parts.size() == 3 && b.inked.empty()) throw Error(flag + arg + ": a coverage image needs an inked table");
+    if (parts.size() == 3 && b.inked.empty())
+        throw Error(flag + arg + ": a coverage image needs an inked table");
     return b;
 }
 
@@ -60,7 +64,11 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
         m_loaded_tables.push_back(path);
         return t;
     };
-    struct Bound { std::shared_ptr<const BxDF> paper, inked; std::shared_ptr<const Texture> coverage; bool fit; };
+    struct Bound {
+        std::shared_ptr<const BxDF> paper, inked;
+        std::shared_ptr<const Texture> coverage;
+        bool fit;
+    };
     std::map<int, Bound> bound;
     std::vector<double> wavelengths;
     std::string wavelengths_from;
@@ -68,7 +76,8 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     for (const MaterialDesc& d : m_desc.materials) {
         if (d.default_binding.empty() || !options.default_bindings) continue;
         bool overridden = false;
-        for (const TableBinding& b : bindings) overridden = overridden || b.material == d.name;
+        for (const TableBinding& b : bindings)
+            overridden = overridden || b.material == d.name;
         if (overridden) continue;
         TableBinding b;
         b.material = d.name;
@@ -81,8 +90,10 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
         const int m = m_desc.find_material(b.material);
         if (m < 0) {
             std::string names;
-            for (const MaterialDesc& d : m_desc.materials) names += (names.empty() ? "" : ", ") + ("\"" + d.name + "\"");
-            throw Error(m_desc.source + ": --bind " + b.material + ": no material of that name (the scene has " +
+            for (const MaterialDesc& d : m_desc.materials)
+                names += (names.empty() ? "" : ", ") + ("\"" + d.name + "\"");
+            throw Error(m_desc.source + ": --bind " + b.material +
+                        ": no material of that name (the scene has " +
                         (names.empty() ? std::string("none") : names) + ")");
         }
         Bound x;
@@ -96,12 +107,16 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
         for (const auto& [t, path] : {std::pair{x.paper, b.paper}, std::pair{x.inked, b.inked}}) {
             if (!t) continue;
             const std::vector<double>& wl = wavelengths_of[t.get()];
-            if (wavelengths_from.empty()) { wavelengths = wl; wavelengths_from = path; }
-            else if (wl != wavelengths)
+            if (wavelengths_from.empty()) {
+                wavelengths = wl;
+                wavelengths_from = path;
+            } else if (wl != wavelengths)
                 throw Error(path + ": its wavelengths differ from those of " + wavelengths_from +
                             " (every bound table and fit must share one wavelength list)");
         }
-        if (bound.count(m)) throw Error(m_desc.source + ": material \"" + b.material + "\" is bound twice (--bind and --fit name one material once)");
+        if (bound.count(m))
+            throw Error(m_desc.source + ": material \"" + b.material +
+                        "\" is bound twice (--bind and --fit name one material once)");
         bound[m] = x;
     }
 
@@ -112,21 +127,24 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     }
     if (!wavelengths.empty() && ColorSystem::can_carry_colour(wavelengths, &why)) {
         m_colour = ColorSystem::spectral(wavelengths);
-        m_colour_note = "spectral: " + std::to_string(wavelengths.size()) + " wavelengths of " + wavelengths_from;
+        m_colour_note =
+            "spectral: " + std::to_string(wavelengths.size()) + " wavelengths of " + wavelengths_from;
     } else {
         m_colour = ColorSystem::rgb();
-        m_colour_note = wavelengths.empty() ? "RGB: no table bound"
-                                            : "RGB: tables rendered grey (" + why + ")";
+        m_colour_note =
+            wavelengths.empty() ? "RGB: no table bound" : "RGB: tables rendered grey (" + why + ")";
     }
 
     for (size_t m = 0; m < m_desc.materials.size(); ++m) {
         auto it = bound.find(static_cast<int>(m));
         if (it != bound.end()) {
-            m_materials.push_back(std::make_unique<SheetMaterial>(it->second.paper, it->second.inked, it->second.coverage,
-                                                                  m_colour, options.cosine_table_sampling));
+            m_materials.push_back(std::make_unique<SheetMaterial>(it->second.paper, it->second.inked,
+                                                                  it->second.coverage, m_colour,
+                                                                  options.cosine_table_sampling));
             ++(it->second.fit ? m_fit_materials : m_table_materials);
         } else
-            m_materials.push_back(std::make_unique<MetallicRoughnessMaterial>(m_desc.materials[m], m_desc, m_colour));
+            m_materials.push_back(
+                std::make_unique<MetallicRoughnessMaterial>(m_desc.materials[m], m_desc, m_colour));
     }
     MaterialDesc grey;
     grey.name = "(default)";

@@ -7,8 +7,8 @@
 
 #include "folio/error.h"
 #include "folio/parallel.h"
-#include "folio/running_stats.h"
 #include "folio/render/camera.h"
+#include "folio/running_stats.h"
 
 namespace folio::render {
 namespace {
@@ -27,7 +27,8 @@ struct Film {
 
     Image standard_error(int spp) const {
         Image img(width, height);
-        for (size_t p = 0, np = static_cast<size_t>(width) * static_cast<size_t>(height); p < np && spp > 1; ++p) {
+        for (size_t p = 0, np = static_cast<size_t>(width) * static_cast<size_t>(height); p < np && spp > 1;
+             ++p) {
             for (size_t c = 0; c < 3; ++c)
                 img.rgba[p * 4 + c] = static_cast<float>(std::sqrt(at(p * 3 + c, spp).variance() / spp));
             img.rgba[p * 4 + 3] = 1.0f;
@@ -38,7 +39,8 @@ struct Film {
     Image image(int spp) const {
         Image img(width, height);
         for (size_t p = 0, n = static_cast<size_t>(width) * static_cast<size_t>(height); p < n; ++p) {
-            for (size_t c = 0; c < 3; ++c) img.rgba[p * 4 + c] = static_cast<float>(at(p * 3 + c, spp).mean);
+            for (size_t c = 0; c < 3; ++c)
+                img.rgba[p * 4 + c] = static_cast<float>(at(p * 3 + c, spp).mean);
             img.rgba[p * 4 + 3] = 1.0f;
         }
         return img;
@@ -49,8 +51,8 @@ struct Film {
 
 double rmse(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height)
-        throw Error("reference image is " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", the render " +
-                    std::to_string(a.width) + "x" + std::to_string(a.height));
+        throw Error("reference image is " + std::to_string(b.width) + "x" + std::to_string(b.height) +
+                    ", the render " + std::to_string(a.width) + "x" + std::to_string(a.height));
     double s = 0;
     const size_t n = static_cast<size_t>(a.width) * static_cast<size_t>(a.height);
     for (size_t p = 0; p < n; ++p)
@@ -63,9 +65,11 @@ double rmse(const Image& a, const Image& b) {
 
 RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     if (opt.width < 1 || opt.height < 1 || opt.width > 16384 || opt.height > 16384)
-        throw Error("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) + ": each side must be 1..16384");
+        throw Error("--size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                    ": each side must be 1..16384");
     if (opt.spp < 1) throw Error("--spp " + std::to_string(opt.spp) + ": at least 1 sample per pixel");
-    const Camera camera(scene.desc().camera, opt.width, opt.height, scene.accel().bounds_min(), scene.accel().bounds_max());
+    const Camera camera(scene.desc().camera, opt.width, opt.height, scene.accel().bounds_min(),
+                        scene.accel().bounds_max());
     Film film(opt.width, opt.height);
     RenderResult result;
     result.threads = opt.threads > 0 ? opt.threads : hardware_threads();
@@ -73,7 +77,9 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     const int tiles = tiles_x * tiles_y;
     uint64_t rays = 0, invalid = 0;
     const auto start = std::chrono::steady_clock::now();
-    const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
     int next_report = 1;
     double last_progress = -1;
 
@@ -85,16 +91,21 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
             const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
             for (int y = y0; y < std::min(y0 + kTile, opt.height); ++y)
                 for (int x = x0; x < std::min(x0 + kTile, opt.width); ++x) {
-                    const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) + static_cast<uint64_t>(x);
-                    Rng rng(splitmix64(opt.seed) ^ splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull), pixel);
+                    const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) +
+                                           static_cast<uint64_t>(x);
+                    Rng rng(splitmix64(opt.seed) ^
+                                splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull),
+                            pixel);
                     Vec3 o, d;
                     camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
-                    const Rgb c = scene.colour().to_rgb(trace_path(scene, opt.integrator, o, d, rng, stats[static_cast<size_t>(thread)]));
+                    const Rgb c = scene.colour().to_rgb(
+                        trace_path(scene, opt.integrator, o, d, rng, stats[static_cast<size_t>(thread)]));
                     if (!(std::isfinite(c[0]) && std::isfinite(c[1]) && std::isfinite(c[2]))) {
                         ++bad[static_cast<size_t>(thread)];
                         continue;
                     }
-                    for (size_t k = 0; k < 3; ++k) film.stats[pixel * 3 + k].add(c[k]);
+                    for (size_t k = 0; k < 3; ++k)
+                        film.stats[pixel * 3 + k].add(c[k]);
                 }
         });
         for (size_t t = 0; t < stats.size(); ++t) {
@@ -108,7 +119,8 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
             ProgressPoint pt{t, result.spp, -1};
             if (opt.reference) pt.rmse = rmse(film.image(result.spp), *opt.reference);
             result.progress.push_back(pt);
-            while (next_report <= result.spp) next_report *= 2;
+            while (next_report <= result.spp)
+                next_report *= 2;
         }
         if (opt.progress && (t - last_progress >= 0.5 || last || pass + 1 == opt.spp)) {
             opt.progress(result.spp, opt.spp, t, last);
@@ -124,8 +136,11 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
     result.standard_error = film.standard_error(result.spp);
     double sq = 0;
     for (size_t i = 0; i < result.standard_error.rgba.size(); ++i)
-        if (i % 4 != 3) sq += static_cast<double>(result.standard_error.rgba[i]) * static_cast<double>(result.standard_error.rgba[i]);
-    result.pixel_stderr_rms = std::sqrt(sq / static_cast<double>(std::max<size_t>(1, result.standard_error.rgba.size() / 4 * 3)));
+        if (i % 4 != 3)
+            sq += static_cast<double>(result.standard_error.rgba[i]) *
+                  static_cast<double>(result.standard_error.rgba[i]);
+    result.pixel_stderr_rms =
+        std::sqrt(sq / static_cast<double>(std::max<size_t>(1, result.standard_error.rgba.size() / 4 * 3)));
     result.rays = rays;
     result.invalid_samples = invalid;
     const double pixels = static_cast<double>(opt.width) * opt.height;

@@ -18,7 +18,9 @@ struct Point3 {
     void Clear(void* = nullptr) { x = y = z = 0; }
     void AddWithWeight(const Point3& s, float weight) {
         const double w = weight;
-        x += w * s.x; y += w * s.y; z += w * s.z;
+        x += w * s.x;
+        y += w * s.y;
+        z += w * s.z;
     }
 };
 struct Point2 {
@@ -26,7 +28,8 @@ struct Point2 {
     void Clear(void* = nullptr) { u = v = 0; }
     void AddWithWeight(const Point2& s, float weight) {
         const double w = weight;
-        u += w * s.u; v += w * s.v;
+        u += w * s.u;
+        v += w * s.v;
     }
 };
 
@@ -44,14 +47,19 @@ void control_faces(const MeshDesc& mesh, std::vector<int>& sizes, std::vector<Fa
                     const uint32_t x = t[i + 1][(f + 2) % 3];
                     if (x == w) continue;
                     sizes.push_back(4);
-                    for (uint32_t q : {v, w, u, x}) verts.push_back(static_cast<Far::Index>(q));
+                    for (uint32_t q : {v, w, u, x})
+                        verts.push_back(static_cast<Far::Index>(q));
                     merged = true;
                 }
             }
         }
-        if (merged) { ++i; continue; }
+        if (merged) {
+            ++i;
+            continue;
+        }
         sizes.push_back(3);
-        for (uint32_t q : t[i]) verts.push_back(static_cast<Far::Index>(q));
+        for (uint32_t q : t[i])
+            verts.push_back(static_cast<Far::Index>(q));
     }
 }
 
@@ -74,15 +82,18 @@ void subdivide_catmull_clark(MeshDesc& mesh, int levels) {
     sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
     std::unique_ptr<Far::TopologyRefiner> refiner(
         Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
-    if (!refiner) throw Error("mesh \"" + mesh.name + "\": OpenSubdiv cannot refine this topology (non-manifold?)");
+    if (!refiner)
+        throw Error("mesh \"" + mesh.name + "\": OpenSubdiv cannot refine this topology (non-manifold?)");
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
 
     const size_t total = static_cast<size_t>(refiner->GetNumVerticesTotal());
     std::vector<Point3> p(total);
-    for (size_t i = 0; i < mesh.positions.size(); ++i) p[i] = {mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z};
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+        p[i] = {mesh.positions[i].x, mesh.positions[i].y, mesh.positions[i].z};
     const bool has_uv = !mesh.uvs.empty();
     std::vector<Point2> uv(has_uv ? total : 0);
-    for (size_t i = 0; has_uv && i < mesh.uvs.size(); ++i) uv[i] = {mesh.uvs[i][0], mesh.uvs[i][1]};
+    for (size_t i = 0; has_uv && i < mesh.uvs.size(); ++i)
+        uv[i] = {mesh.uvs[i][0], mesh.uvs[i][1]};
 
     Far::PrimvarRefiner primvar(*refiner);
     size_t offset = 0;
@@ -105,21 +116,26 @@ void subdivide_catmull_clark(MeshDesc& mesh, int levels) {
     out.name = mesh.name;
     out.material = mesh.material;
     out.positions.resize(nv);
-    for (size_t i = 0; i < nv; ++i) out.positions[i] = {p[offset + i].x, p[offset + i].y, p[offset + i].z};
+    for (size_t i = 0; i < nv; ++i)
+        out.positions[i] = {p[offset + i].x, p[offset + i].y, p[offset + i].z};
     if (has_uv) {
         out.uvs.resize(nv);
-        for (size_t i = 0; i < nv; ++i) out.uvs[i] = {uv[offset + i].u, uv[offset + i].v};
+        for (size_t i = 0; i < nv; ++i)
+            out.uvs[i] = {uv[offset + i].u, uv[offset + i].v};
     }
     for (int f = 0; f < last.GetNumFaces(); ++f) {
         const Far::ConstIndexArray fv = last.GetFaceVertices(f);
         for (int k = 1; k + 1 < fv.size(); ++k)
-            out.triangles.push_back({static_cast<uint32_t>(fv[0]), static_cast<uint32_t>(fv[k]), static_cast<uint32_t>(fv[k + 1])});
+            out.triangles.push_back({static_cast<uint32_t>(fv[0]), static_cast<uint32_t>(fv[k]),
+                                     static_cast<uint32_t>(fv[k + 1])});
     }
     // Smooth normals: area-weighted face normals (the cross products) summed at the vertices.
     out.normals.assign(nv, Vec3{0, 0, 0});
     for (const auto& t : out.triangles) {
-        const Vec3 c = cross(out.positions[t[1]] - out.positions[t[0]], out.positions[t[2]] - out.positions[t[0]]);
-        for (uint32_t v : t) out.normals[v] += c;
+        const Vec3 c =
+            cross(out.positions[t[1]] - out.positions[t[0]], out.positions[t[2]] - out.positions[t[0]]);
+        for (uint32_t v : t)
+            out.normals[v] += c;
     }
     for (Vec3& n : out.normals) {
         const double len = length(n);

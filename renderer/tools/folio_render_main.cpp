@@ -48,28 +48,38 @@ int main(int argc, char** argv) {
     CLI::App app{"folio-render: path-traced pictures of printed paper from simulated BRDF tables"};
     app.set_version_flag("--version", std::string("folio-render ") + FOLIO_VERSION);
     std::string scene_path = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
-    std::string out = "render.exr", size = "960x640", reference_path, report_path, strategy = "mis", sampling = "table", env;
+    std::string out = "render.exr", size = "960x640", reference_path, report_path, strategy = "mis",
+                sampling = "table", env;
     std::vector<std::string> binds, fits;
     int spp = 64, threads = 0, max_depth = 12;
     double time_limit = 0, exposure = 0, env_strength = 1;
     int64_t seed = 1;
     bool quiet = false;
-    app.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb); default: the printed page")->capture_default_str();
-    app.add_option("-o,--output", out, "OpenEXR image (a PNG preview is written beside it)")->capture_default_str();
+    app.add_option("scene", scene_path, "glTF 2.0 scene (.gltf or .glb); default: the printed page")
+        ->capture_default_str();
+    app.add_option("-o,--output", out, "OpenEXR image (a PNG preview is written beside it)")
+        ->capture_default_str();
     app.add_option("--spp", spp, "samples per pixel")->check(CLI::PositiveNumber)->capture_default_str();
-    app.add_option("--time-limit", time_limit, "stop after the pass that crosses S seconds")->check(CLI::NonNegativeNumber);
+    app.add_option("--time-limit", time_limit, "stop after the pass that crosses S seconds")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--size", size, "image size WxH")->capture_default_str();
     app.add_option("--bind", binds, "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png] (dark coverage = ink)");
-    app.add_option("--fit", fits, "MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]: fitted lobes (folio-fit) instead of tables");
+    app.add_option(
+        "--fit", fits,
+        "MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]: fitted lobes (folio-fit) instead of tables");
     app.add_option("--reference", reference_path, "OpenEXR reference: RMSE against it over time");
     app.add_option("--report", report_path, "JSON report");
     app.add_option("--seed", seed, "random seed")->check(CLI::NonNegativeNumber);
     app.add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
-    app.add_option("--max-depth", max_depth, "longest path (vertices)")->check(CLI::Range(1, 1000))->capture_default_str();
+    app.add_option("--max-depth", max_depth, "longest path (vertices)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
     app.add_option("--strategy", strategy, "mis | bsdf | light: which estimators to combine")
-        ->check(CLI::IsMember({"mis", "bsdf", "light"}))->capture_default_str();
+        ->check(CLI::IsMember({"mis", "bsdf", "light"}))
+        ->capture_default_str();
     app.add_option("--table-sampling", sampling, "table | cosine: how table materials draw directions")
-        ->check(CLI::IsMember({"table", "cosine"}))->capture_default_str();
+        ->check(CLI::IsMember({"table", "cosine"}))
+        ->capture_default_str();
     app.add_option("--env", env, "latitude-longitude OpenEXR environment (replaces the scene's)");
     app.add_option("--env-strength", env_strength, "scale of the environment")->check(CLI::NonNegativeNumber);
     app.add_option("--exposure", exposure, "preview exposure in stops");
@@ -78,8 +88,10 @@ int main(int argc, char** argv) {
     return folio::tool_main("folio-render", app, argc, argv, [&] {
         const auto t0 = std::chrono::steady_clock::now();
         RenderSceneOptions so;
-        for (const std::string& b : binds) so.bindings.push_back(parse_binding(b));
-        for (const std::string& b : fits) so.bindings.push_back(parse_binding(b, true));
+        for (const std::string& b : binds)
+            so.bindings.push_back(parse_binding(b));
+        for (const std::string& b : fits)
+            so.bindings.push_back(parse_binding(b, true));
         so.cosine_table_sampling = sampling == "cosine";
         so.environment_exr = env;
         so.environment_strength = env_strength;
@@ -91,21 +103,25 @@ int main(int argc, char** argv) {
         ro.threads = threads;
         if (!quiet)
             ro.progress = [](int done, int total, double seconds, bool finished) {
-                std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s%s", done, total, seconds, finished ? "\n" : "");
+                std::fprintf(stderr, "\rfolio-render: %d/%d spp, %.1f s%s", done, total, seconds,
+                             finished ? "\n" : "");
                 std::fflush(stderr);
             };
         ro.integrator.max_depth = max_depth;
-        ro.integrator.strategy = strategy == "bsdf" ? Strategy::BsdfOnly : strategy == "light" ? Strategy::LightOnly : Strategy::Mis;
+        ro.integrator.strategy = strategy == "bsdf"    ? Strategy::BsdfOnly
+                                 : strategy == "light" ? Strategy::LightOnly
+                                                       : Strategy::Mis;
         Image reference;
         if (!reference_path.empty()) {
             reference = read_exr(reference_path);
             if (reference.width != ro.width || reference.height != ro.height)
-                throw folio::Error(reference_path + ": reference is " + std::to_string(reference.width) + "x" +
-                                   std::to_string(reference.height) + ", the render " + size);
+                throw folio::Error(reference_path + ": reference is " + std::to_string(reference.width) +
+                                   "x" + std::to_string(reference.height) + ", the render " + size);
             ro.reference = &reference;
         }
         const RenderScene scene(load_gltf(scene_path), so);
-        const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double load_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const RenderResult r = render(scene, ro);
         write_exr(out, r.image);
         const std::string png = preview_path(out);
@@ -140,7 +156,8 @@ int main(int argc, char** argv) {
         j["mean_rgb_stderr"] = r.mean_stderr_known
                                    ? nlohmann::json{r.mean_stderr[0], r.mean_stderr[1], r.mean_stderr[2]}
                                    : nlohmann::json{nullptr, nullptr, nullptr};
-        j["pixel_stderr_rms"] = r.mean_stderr_known ? nlohmann::json(r.pixel_stderr_rms) : nlohmann::json(nullptr);
+        j["pixel_stderr_rms"] =
+            r.mean_stderr_known ? nlohmann::json(r.pixel_stderr_rms) : nlohmann::json(nullptr);
         if (ro.reference) j["rmse_vs_reference"] = r.rmse_vs_reference;
         nlohmann::json progress = nlohmann::json::array();
         for (const ProgressPoint& p : r.progress) {
@@ -152,14 +169,19 @@ int main(int argc, char** argv) {
         if (!report_path.empty()) folio::write_output_text(report_path, j.dump(2) + "\n");
         if (!quiet) {
             std::printf("folio-render: %s -> %s (+ %s)\n", scene_path.c_str(), out.c_str(), png.c_str());
-            std::printf("  %dx%d, %d spp in %.2f s (+ %.2f s loading), %.3g samples/s, %.3g rays/s, %d threads\n", ro.width,
-                        ro.height, r.spp, r.seconds, load_seconds, r.samples_per_second, r.rays_per_second, r.threads);
+            std::printf(
+                "  %dx%d, %d spp in %.2f s (+ %.2f s loading), %.3g samples/s, %.3g rays/s, %d threads\n",
+                ro.width, ro.height, r.spp, r.seconds, load_seconds, r.samples_per_second, r.rays_per_second,
+                r.threads);
             char stderr_text[32] = "n/a at 1 spp";
             if (r.mean_stderr_known) std::snprintf(stderr_text, sizeof stderr_text, "%.2g", r.mean_stderr[1]);
-            std::printf("  %s; image mean RGB %.4g %.4g %.4g (+- %s)\n", scene.colour_note().c_str(), r.mean[0], r.mean[1],
-                        r.mean[2], stderr_text);
-            if (ro.reference) std::printf("  RMSE against %s: %.4g\n", reference_path.c_str(), r.rmse_vs_reference);
-            if (r.invalid_samples) std::printf("  warning: %llu non-finite samples dropped\n", static_cast<unsigned long long>(r.invalid_samples));
+            std::printf("  %s; image mean RGB %.4g %.4g %.4g (+- %s)\n", scene.colour_note().c_str(),
+                        r.mean[0], r.mean[1], r.mean[2], stderr_text);
+            if (ro.reference)
+                std::printf("  RMSE against %s: %.4g\n", reference_path.c_str(), r.rmse_vs_reference);
+            if (r.invalid_samples)
+                std::printf("  warning: %llu non-finite samples dropped\n",
+                            static_cast<unsigned long long>(r.invalid_samples));
         }
         return 0;
     });

@@ -11,17 +11,17 @@
 
 #include <CLI/CLI.hpp>
 
+#include "folio/brdf_table.h"
+#include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
-#include "folio/brdf_table.h"
+#include "folio/output_file.h"
 #include "folio/run/experiment.h"
 #include "folio/run/simulate.h"
-#include "folio/conventions.h"
 #include "folio/theory/clear_slab.h"
-#include "folio/output_file.h"
-#include "folio/tool_main.h"
 #include "folio/theory/stack_of_plates.h"
+#include "folio/tool_main.h"
 
 #ifndef FOLIO_VERSION
 #define FOLIO_VERSION "0"
@@ -47,29 +47,32 @@ void progress_bar(int64_t done, int64_t all, double seconds) {
         last_tenth = tenth;
     }
     const int filled = static_cast<int>(f * width);
-    std::fprintf(stderr, "%sfolio-sim: [%s%s] %5.1f%% %8.1f s%s", terminal ? "\r" : "", std::string(filled, '=').c_str(),
-                 std::string(width - filled, ' ').c_str(), 100.0 * f, seconds, terminal ? "" : "\n");
+    std::fprintf(stderr, "%sfolio-sim: [%s%s] %5.1f%% %8.1f s%s", terminal ? "\r" : "",
+                 std::string(filled, '=').c_str(), std::string(width - filled, ' ').c_str(), 100.0 * f,
+                 seconds, terminal ? "" : "\n");
     std::fflush(stderr);
 }
 
 void print_summary(const folio::Report& r, std::ostream& os) {
     if (r.table)
-        os << "table: " << r.table->reflection.dome.leaf_count() << " leaves (depth <= "
-           << r.table->reflection.dome.max_leaf_depth() << "), " << r.table->reflection.entries()
-           << " tagged entries; pilot " << r.pilot_rays_per_incidence << " rays per incidence\n";
-    os << "model " << r.model_name << ": " << r.rays << " rays, " << r.segments << " segments in " << r.seconds
-       << " s (" << (r.seconds > 0 ? static_cast<double>(r.rays) / r.seconds : 0) << " rays/s, " << r.threads
-       << " threads)\n";
+        os << "table: " << r.table->reflection.dome.leaf_count()
+           << " leaves (depth <= " << r.table->reflection.dome.max_leaf_depth() << "), "
+           << r.table->reflection.entries() << " tagged entries; pilot " << r.pilot_rays_per_incidence
+           << " rays per incidence\n";
+    os << "model " << r.model_name << ": " << r.rays << " rays, " << r.segments << " segments in "
+       << r.seconds << " s (" << (r.seconds > 0 ? static_cast<double>(r.rays) / r.seconds : 0) << " rays/s, "
+       << r.threads << " threads)\n";
     char line[256];
     for (const folio::IncidenceResult& inc : r.incidences) {
         for (size_t l = 0; l < r.wavelengths_nm.size(); ++l) {
             std::snprintf(line, sizeof line,
-                          "  theta %5.1f phi %5.1f  %6.1f nm  R %.5f +- %.5f  T %.5f +- %.5f  A %.5f  lost %.1e  [%s]\n",
+                          "  theta %5.1f phi %5.1f  %6.1f nm  R %.5f +- %.5f  T %.5f +- %.5f  A %.5f  lost "
+                          "%.1e  [%s]\n",
                           inc.incidence.theta_deg, inc.incidence.phi_deg, r.wavelengths_nm[l],
                           inc.reflectance[l].mean, inc.reflectance[l].stderr_, inc.transmittance[l].mean,
-                          inc.transmittance[l].stderr_, std::fabs(inc.absorptance[l].mean) < 5e-6 ? 0.0 : inc.absorptance[l].mean,
-                          inc.lost[l].mean,
-                          folio::to_string(inc.mode));
+                          inc.transmittance[l].stderr_,
+                          std::fabs(inc.absorptance[l].mean) < 5e-6 ? 0.0 : inc.absorptance[l].mean,
+                          inc.lost[l].mean, folio::to_string(inc.mode));
             os << line;
             if (inc.reflectance[l].bounded || inc.transmittance[l].bounded)
                 os << "    (no variation seen in " << inc.tally.rays_carrying(static_cast<int>(l))
@@ -92,7 +95,8 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     const auto start = std::chrono::steady_clock::now();
     if (!quiet) {
         options.progress = [start](int64_t done, int64_t all) {
-            progress_bar(done, all, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            progress_bar(done, all,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
         };
     }
     const folio::Report report = folio::simulate(model, options);
@@ -106,8 +110,10 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     if (!report_path.empty()) {
         folio::write_output_text(report_path, j.dump(2) + "\n");
     }
-    if (print_json) std::cout << j.dump(2) << "\n";
-    else if (!quiet) print_summary(report, std::cout);
+    if (print_json)
+        std::cout << j.dump(2) << "\n";
+    else if (!quiet)
+        print_summary(report, std::cout);
     return 0;
 }
 
@@ -120,7 +126,8 @@ struct TheoryArgs {
 
 int theory_sb(const TheoryArgs& a) {
     if (!(a.ior > 0)) throw folio::Error("theory sb: --ior must be > 0");
-    if (!(a.theta_deg >= 0 && a.theta_deg < 90)) throw folio::Error("theory sb: --theta-deg must lie in [0, 90)");
+    if (!(a.theta_deg >= 0 && a.theta_deg < 90))
+        throw folio::Error("theory sb: --theta-deg must lie in [0, 90)");
     if (!(a.thickness_um >= 0) || !(a.absorption_per_um >= 0))
         throw folio::Error("theory sb: --thickness-um and --absorption-per-um must be >= 0");
     folio::theory::SheetSpec sheet;
@@ -132,15 +139,18 @@ int theory_sb(const TheoryArgs& a) {
     const folio::Polarization pol = folio::parse_polarization(a.polarization, "theory sb: --polarization");
     folio::theory::LayerRT rt;
     if (!a.formation.empty()) {
-        if (a.formation != "poisson") throw folio::Error("theory sb: --formation must be \"poisson\" (Eq. 6)");
+        if (a.formation != "poisson")
+            throw folio::Error("theory sb: --formation must be \"poisson\" (Eq. 6)");
         if (!(a.mean_layers >= 0)) throw folio::Error("theory sb: --mean-layers must be >= 0");
         rt = folio::theory::poisson_sheet(sheet, a.mean_layers, pol);
     } else {
         rt = folio::theory::stack_of_plates(sheet, pol);
     }
     if (a.json) {
-        std::cout << folio::Json{{"reflectance", rt.reflectance}, {"transmittance", rt.transmittance},
-                                 {"absorptance", rt.absorptance}}.dump()
+        std::cout << folio::Json{{"reflectance", rt.reflectance},
+                                 {"transmittance", rt.transmittance},
+                                 {"absorptance", rt.absorptance}}
+                         .dump()
                   << "\n";
     } else {
         std::cout << "R " << rt.reflectance << "  T " << rt.transmittance << "  A " << rt.absorptance << "\n";
@@ -150,19 +160,21 @@ int theory_sb(const TheoryArgs& a) {
 
 int theory_white_slab(double ior, double theta_deg, double step, const std::string& polarization) {
     if (!(ior > 0)) throw folio::Error("theory white-slab: --ior must be > 0");
-    if (!(theta_deg >= 0 && theta_deg < 90)) throw folio::Error("theory white-slab: --theta-deg must lie in [0, 90)");
+    if (!(theta_deg >= 0 && theta_deg < 90))
+        throw folio::Error("theory white-slab: --theta-deg must lie in [0, 90)");
     if (!(step > 0 && step <= 90)) throw folio::Error("theory white-slab: --step must lie in (0, 90]");
-    const folio::Polarization pol = folio::parse_polarization(polarization, "theory white-slab: --polarization");
+    const folio::Polarization pol =
+        folio::parse_polarization(polarization, "theory white-slab: --polarization");
     const double theta_i = folio::radians(theta_deg);
     const folio::theory::ClearSlabOnWhite slab(ior);
-    std::printf("# clear slab (ior %g) on a white Lambertian backing, incidence %g deg: mirror reflectance %.6f\n", ior,
-                theta_deg, slab.specular(theta_i, pol));
+    std::printf(
+        "# clear slab (ior %g) on a white Lambertian backing, incidence %g deg: mirror reflectance %.6f\n",
+        ior, theta_deg, slab.specular(theta_i, pol));
     std::printf("exit_deg,brdf_diffuse\n");
     const int n = static_cast<int>(std::floor(180.0 / step + 1e-9));
     for (int i = 0; i <= n; ++i) {
         const double exit = -90.0 + i * step;
-        std::printf("%g,%.8g\n", exit,
-                    slab.diffuse_brdf(theta_i, folio::radians(std::fabs(exit)), pol));
+        std::printf("%g,%.8g\n", exit, slab.diffuse_brdf(theta_i, folio::radians(std::fabs(exit)), pol));
     }
     return 0;
 }
@@ -193,23 +205,27 @@ int experiment(const std::string& name, const std::string& out_dir, int64_t rays
     const std::vector<folio::InPlaneCurve> curves = folio::in_plane_curves(table, 1.0);
     const std::string csv = dir + "/" + stem + ".inplane.csv";
     folio::write_output_text(csv, folio::curves_csv(curves));
-    std::printf("\nexperiment %s: in-plane curves (670 nm sweep -90..80 deg) in %s\n", stem.c_str(), csv.c_str());
+    std::printf("\nexperiment %s: in-plane curves (670 nm sweep -90..80 deg) in %s\n", stem.c_str(),
+                csv.c_str());
     std::printf("  theta   phi    mirror f(+theta)   retro f(-theta)   retro/mirror\n");
     for (const folio::InPlaneCurve& c : curves)
-        std::printf("  %5.1f %5.1f   %12.4g      %12.4g     %8.3f\n", c.theta_deg, c.phi_deg, c.mirror(), c.retro(),
-                    c.mirror() > 0 ? c.retro() / c.mirror() : 0.0);
+        std::printf("  %5.1f %5.1f   %12.4g      %12.4g     %8.3f\n", c.theta_deg, c.phi_deg, c.mirror(),
+                    c.retro(), c.mirror() > 0 ? c.retro() / c.mirror() : 0.0);
     for (const folio::InPlaneCurve& c : curves) {
         if (c.phi_deg != 0 || c.theta_deg == 0) continue;
         const folio::InPlaneCurve* cd = folio::find_curve(curves, c.theta_deg, 90);
         if (cd && cd->mirror() > 0)
-            std::printf("  MD/CD ratio of the mirror peak at %4.1f deg: %.3f\n", c.theta_deg, c.mirror() / cd->mirror());
+            std::printf("  MD/CD ratio of the mirror peak at %4.1f deg: %.3f\n", c.theta_deg,
+                        c.mirror() / cd->mirror());
     }
     const std::string plot = std::string(FOLIO_SOURCE_DIR) + "/assets/experiments/plot_inplane.py";
     const std::string png = dir + "/" + stem + ".png";
     if (std::ifstream(plot) && std::ifstream("/usr/bin/python3")) {
         const std::string cmd = "/usr/bin/python3 '" + plot + "' '" + csv + "' '" + png + "' '" + stem + "'";
-        if (std::system(cmd.c_str()) == 0) std::printf("  plot: %s\n", png.c_str());
-        else std::fprintf(stderr, "folio-sim: warning: the plot could not be made (%s)\n", cmd.c_str());
+        if (std::system(cmd.c_str()) == 0)
+            std::printf("  plot: %s\n", png.c_str());
+        else
+            std::fprintf(stderr, "folio-sim: warning: the plot could not be made (%s)\n", cmd.c_str());
     }
     return 0;
 }
@@ -225,11 +241,13 @@ int main(int argc, char** argv) {
     int64_t rays = 0, seed = -1;
     int threads = 0;
     bool quiet = false, print_json = false;
-    CLI::App* run = app.add_subcommand("run", "simulate a model file and report R, T, A with standard errors");
+    CLI::App* run =
+        app.add_subcommand("run", "simulate a model file and report R, T, A with standard errors");
     run->add_option("model", model_path, "model file (*.model.json)")->required();
     run->add_option("-o,--output", table_path, "capture the BRDF table and write it here (.gbrdf)");
     run->add_option("--report", report_path, "write the JSON report here");
-    run->add_option("--rays", rays, "rays per incidence (overrides rays_per_incidence)")->check(CLI::PositiveNumber);
+    run->add_option("--rays", rays, "rays per incidence (overrides rays_per_incidence)")
+        ->check(CLI::PositiveNumber);
     run->add_option("--seed", seed, "random seed (overrides the model's)")->check(CLI::NonNegativeNumber);
     run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     run->add_flag("--quiet", quiet, "no progress bar or summary");
@@ -238,7 +256,8 @@ int main(int argc, char** argv) {
     CLI::App* theory = app.add_subcommand("theory", "closed-form predictions");
     theory->require_subcommand(1);
     TheoryArgs ta;
-    CLI::App* sb = theory->add_subcommand("sb", "Scallan-Borch / stack of plates for flat cell-wall layers in air");
+    CLI::App* sb =
+        theory->add_subcommand("sb", "Scallan-Borch / stack of plates for flat cell-wall layers in air");
     sb->add_option("--layers", ta.layers, "number of layers")->check(CLI::NonNegativeNumber);
     sb->add_option("--ior", ta.ior, "refractive index of the cell wall");
     sb->add_option("--thickness-um", ta.thickness_um, "layer thickness (um)");
@@ -251,7 +270,8 @@ int main(int argc, char** argv) {
 
     double ws_ior = 1.5, ws_theta = 0, ws_step = 1;
     std::string ws_pol = "unpolarized";
-    CLI::App* ws = theory->add_subcommand("white-slab", "diffuse BRDF of a clear slab on the white backing (in-plane CSV)");
+    CLI::App* ws = theory->add_subcommand("white-slab",
+                                          "diffuse BRDF of a clear slab on the white backing (in-plane CSV)");
     ws->add_option("--ior", ws_ior, "refractive index of the slab");
     ws->add_option("--theta-deg", ws_theta, "incidence angle (deg)");
     ws->add_option("--step", ws_step, "exit angle step (deg)");
@@ -261,15 +281,18 @@ int main(int argc, char** argv) {
     int64_t ex_rays = 0;
     int ex_threads = 0;
     bool ex_quiet = false;
-    CLI::App* ex = app.add_subcommand("experiment", "run one of the paper's experiments (assets/experiments)");
-    ex->add_option("name", ex_name, "fig7, fig8a, fig8b, fig9, fig10a, fig10b, ... or a model file")->required();
+    CLI::App* ex =
+        app.add_subcommand("experiment", "run one of the paper's experiments (assets/experiments)");
+    ex->add_option("name", ex_name, "fig7, fig8a, fig8b, fig9, fig10a, fig10b, ... or a model file")
+        ->required();
     ex->add_option("-o,--output", ex_out, "output directory (default out/experiments/NAME)");
     ex->add_option("--rays", ex_rays, "rays per incidence")->check(CLI::PositiveNumber);
     ex->add_option("--threads", ex_threads, "worker threads")->check(CLI::PositiveNumber);
     ex->add_flag("--quiet", ex_quiet, "no progress bar or summary");
 
     return folio::tool_main("folio-sim", app, argc, argv, [&] {
-        if (run->parsed()) return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
+        if (run->parsed())
+            return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json);
         if (sb->parsed()) return theory_sb(ta);
         if (ws->parsed()) return theory_white_slab(ws_ior, ws_theta, ws_step, ws_pol);
         if (ex->parsed()) return experiment(ex_name, ex_out, ex_rays, ex_threads, ex_quiet);

@@ -10,12 +10,12 @@
 #include <benchmark/benchmark.h>
 
 #include "folio/fit/fit_json.h"
-#include "folio/sampling.h"
 #include "folio/lobes/fit_model.h"
 #include "folio/lobes/ggx.h"
 #include "folio/render/camera.h"
 #include "folio/render/gltf_loader.h"
 #include "folio/render/renderer.h"
+#include "folio/sampling.h"
 
 namespace {
 
@@ -30,13 +30,14 @@ std::unique_ptr<RenderScene> page(bool tables, bool fits = false) {
     SceneDesc d = load_gltf(kScene);
     RenderSceneOptions o;
     if (fits)
-        o.bindings.push_back(parse_binding("paper=" + kDefault + "paper.fit.json," + kDefault + "inked.fit.json," + kDefault +
-                                           "coverage.png", true));
+        o.bindings.push_back(parse_binding("paper=" + kDefault + "paper.fit.json," + kDefault +
+                                               "inked.fit.json," + kDefault + "coverage.png",
+                                           true));
     if (!tables) {
         o.default_bindings = false;
         o.wavelengths_nm = BrdfTable::load(kDefault + "paper.gbrdf").data().wavelengths_nm;  // same channels
         const int m = d.find_material("paper");
-        d.materials[static_cast<size_t>(m)].specular = 0;   // pure Lambertian
+        d.materials[static_cast<size_t>(m)].specular = 0;  // pure Lambertian
         d.materials[static_cast<size_t>(m)].base_color = {0.65, 0.65, 0.65};
     }
     return std::make_unique<RenderScene>(std::move(d), o);
@@ -82,7 +83,7 @@ RenderResult one_pass(const RenderScene& scene) {
     o.height = kHeight;
     o.spp = 1;
     o.threads = 1;
-        return folio::render::render(scene, o);
+    return folio::render::render(scene, o);
 }
 
 void BM_PageLambert(benchmark::State& state) {
@@ -111,7 +112,8 @@ void BM_PageTables(benchmark::State& state) {
     g_table_samples_per_second = samples / seconds;
     if (g_lambert_samples_per_second > 0)
         state.counters["table_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
-    if (g_bare_rays_per_second > 0) state.counters["rays_over_bare_embree"] = rays / seconds / g_bare_rays_per_second;
+    if (g_bare_rays_per_second > 0)
+        state.counters["rays_over_bare_embree"] = rays / seconds / g_bare_rays_per_second;
 }
 
 void BM_PageFits(benchmark::State& state) {
@@ -125,7 +127,8 @@ void BM_PageFits(benchmark::State& state) {
     state.counters["samples_per_s"] = samples / seconds;
     if (g_lambert_samples_per_second > 0)
         state.counters["fit_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
-    if (g_table_samples_per_second > 0) state.counters["table_time_over_fit"] = (samples / seconds) / g_table_samples_per_second;
+    if (g_table_samples_per_second > 0)
+        state.counters["table_time_over_fit"] = (samples / seconds) / g_table_samples_per_second;
 }
 
 // One evaluation of the default paper's table against its fitted lobes (8 wavelengths).
@@ -137,8 +140,7 @@ const FitModel& paper_fit() {
     static const FitModel m(fit::read_fit(kDefault + "paper.fit.json"));
     return m;
 }
-template <class F>
-void evaluate(benchmark::State& state, const BxDF& b) {
+template <class F> void evaluate(benchmark::State& state, const BxDF& b) {
     Rng rng(1, 2);
     std::vector<Vec3> wi, wo;
     for (int i = 0; i < 1024; ++i) {
@@ -154,7 +156,9 @@ void evaluate(benchmark::State& state, const BxDF& b) {
     }
 }
 struct EvalF {
-    void operator()(const BxDF& b, const Vec3& wi, const Vec3& wo, double* out, Rng&) const { b.f(wi, wo, out); }
+    void operator()(const BxDF& b, const Vec3& wi, const Vec3& wo, double* out, Rng&) const {
+        b.f(wi, wo, out);
+    }
 };
 struct EvalSample {
     void operator()(const BxDF& b, const Vec3& wi, const Vec3&, double* out, Rng& rng) const {
@@ -163,10 +167,18 @@ struct EvalSample {
         out[0] = s.pdf;
     }
 };
-void BM_TableF(benchmark::State& s) { evaluate<EvalF>(s, paper_table()); }
-void BM_FitF(benchmark::State& s) { evaluate<EvalF>(s, paper_fit()); }
-void BM_TableSample(benchmark::State& s) { evaluate<EvalSample>(s, paper_table()); }
-void BM_FitSample(benchmark::State& s) { evaluate<EvalSample>(s, paper_fit()); }
+void BM_TableF(benchmark::State& s) {
+    evaluate<EvalF>(s, paper_table());
+}
+void BM_FitF(benchmark::State& s) {
+    evaluate<EvalF>(s, paper_fit());
+}
+void BM_TableSample(benchmark::State& s) {
+    evaluate<EvalSample>(s, paper_table());
+}
+void BM_FitSample(benchmark::State& s) {
+    evaluate<EvalSample>(s, paper_fit());
+}
 
 BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);

@@ -20,7 +20,8 @@ using namespace folio;
 const BrdfTable& table() {
     static const BrdfTable t = [] {
         const test::AnalyticBrdf brdf{0.3, 0.4, 0.3, 0.12};
-        const TableData d = test::capture_analytic(brdf, {0, 15, 30, 45, 60, 75}, {0, 90, 180, 270}, 100000, 5);
+        const TableData d =
+            test::capture_analytic(brdf, {0, 15, 30, 45, 60, 75}, {0, 90, 180, 270}, 100000, 5);
         const std::vector<uint8_t> bytes = encode_gbrdf(d);
         return BrdfTable(decode_gbrdf(bytes.data(), bytes.size(), "bench"));
     }();
@@ -47,12 +48,12 @@ const Queries& queries() {
 
 double g_ggx_f_ns = 0, g_ggx_sample_ns = 0;
 
-template <class F>
-double time_ns_per_call(benchmark::State& state, F&& call) {
+template <class F> double time_ns_per_call(benchmark::State& state, F&& call) {
     const auto t0 = std::chrono::steady_clock::now();
     int64_t calls = 0;
     for (auto _ : state) {
-        for (int i = 0; i < 4096; ++i) call(i);
+        for (int i = 0; i < 4096; ++i)
+            call(i);
         calls += 4096;
     }
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count();
@@ -109,12 +110,14 @@ void BM_TableSampleF(benchmark::State& state) {
 void BM_TableBytesAgainstDenseGrid(benchmark::State& state) {
     const TableData& d = table().data();
     size_t bytes = 0;
-    for (auto _ : state) bytes = encode_gbrdf(d).size();
+    for (auto _ : state)
+        bytes = encode_gbrdf(d).size();
     const int depth = d.reflection.dome.max_leaf_depth();
     // Edge of a facet at that depth: the icosahedron's edge (63.43 deg) halved per level.
     const double step_deg = 63.4349 / std::pow(2.0, depth);
     const double cells = std::ceil(90.0 / step_deg) * std::ceil(360.0 / step_deg);
-    const double dense = static_cast<double>(d.incidences.size()) * cells * 4.0 * static_cast<double>(d.wavelength_count());
+    const double dense =
+        static_cast<double>(d.incidences.size()) * cells * 4.0 * static_cast<double>(d.wavelength_count());
     state.counters["table_bytes"] = static_cast<double>(bytes);
     state.counters["dense_grid_bytes"] = dense;
     state.counters["dense_over_table"] = dense / static_cast<double>(bytes);

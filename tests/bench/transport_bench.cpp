@@ -9,8 +9,8 @@
 #include <embree3/rtcore.h>
 
 #include "folio/geometry/scene_builder.h"
-#include "folio/run/simulate.h"
 #include "folio/rng.h"
+#include "folio/run/simulate.h"
 
 namespace {
 
@@ -39,8 +39,12 @@ ModelSpec paper_scene(bool coated) {
          "lumen_diameter_um": 10, "flatten": 0.5, "orientation": {"mean_deg": 0, "spread_deg": 15},
          "material": "cellulose"}]}})");
     if (coated)
-        j["sample"]["components"].push_back({{"type", "coating"}, {"radius_um", 0.5}, {"volume_fraction", 0.25},
-                                             {"thickness_um", 4}, {"pigment", "calcite"}, {"binder", "binder"},
+        j["sample"]["components"].push_back({{"type", "coating"},
+                                             {"radius_um", 0.5},
+                                             {"volume_fraction", 0.25},
+                                             {"thickness_um", 4},
+                                             {"pigment", "calcite"},
+                                             {"binder", "binder"},
                                              {"binder_fill", 0.6}});
     return parse_model(j, coated ? "bench-coating" : "bench-web");
 }
@@ -48,7 +52,8 @@ ModelSpec paper_scene(bool coated) {
 std::unique_ptr<SampleScene> build(const ModelSpec& m) {
     SceneBuilder b(m.materials, m.wavelengths_nm, m.tile_x_um, m.tile_y_um, m.backing, m.file);
     double z = 0;
-    for (const auto& c : m.components) z = c->build(b, z, 1);
+    for (const auto& c : m.components)
+        z = c->build(b, z, 1);
     return b.commit(z);
 }
 
@@ -79,7 +84,8 @@ double bare_closest_hits(const SampleScene& scene, Rng& rng, int64_t count) {
         rtcIntersect1(rtc, &ctx, &rh);
         benchmark::DoNotOptimize(rh.hit.geomID);
     }
-    return static_cast<double>(count) / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return static_cast<double>(count) /
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The bare rate of a scene over the benchmark's iterations.
@@ -143,10 +149,13 @@ void BM_TransportLayeredSheet(benchmark::State& state) {
     state.counters["segments_per_s"] = segments_per_s;
     state.counters["rays_per_s"] = static_cast<double>(rays) / seconds;
     if (g_bare_queries_per_second > 0)
-        state.counters["ratio_to_bare_1thread"] = segments_per_s / static_cast<double>(o.threads) / g_bare_queries_per_second;
+        state.counters["ratio_to_bare_1thread"] =
+            segments_per_s / static_cast<double>(o.threads) / g_bare_queries_per_second;
     const double per_run = seconds / static_cast<double>(state.iterations());
-    if (o.threads == 1) g_one_thread_seconds = per_run;
-    else if (g_one_thread_seconds > 0) state.counters["speedup_vs_1_thread"] = g_one_thread_seconds / per_run;
+    if (o.threads == 1)
+        g_one_thread_seconds = per_run;
+    else if (g_one_thread_seconds > 0)
+        state.counters["speedup_vs_1_thread"] = g_one_thread_seconds / per_run;
 }
 
 }  // namespace
@@ -154,5 +163,10 @@ void BM_TransportLayeredSheet(benchmark::State& state) {
 BENCHMARK(BM_BareClosestHit)->Arg(10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TransportLayeredSheet)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BarePaperScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_TransportPaperScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_TransportPaperScene)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
 BENCHMARK_MAIN();

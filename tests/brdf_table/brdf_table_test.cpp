@@ -19,7 +19,8 @@ const test::AnalyticBrdf kBrdf{0.3, 0.4, 0.3, 0.15};  // anisotropic: rougher al
 // Isotropic and anisotropic tables, read back through the file format (quantised).
 const BrdfTable& isotropic_table() {
     static const BrdfTable t = [] {
-        const TableData d = test::capture_analytic({0.3, 0.4, 0.25, 0.25}, {0, 20, 40, 60, 80}, {0}, 300000, 11);
+        const TableData d =
+            test::capture_analytic({0.3, 0.4, 0.25, 0.25}, {0, 20, 40, 60, 80}, {0}, 300000, 11);
         const std::vector<uint8_t> bytes = encode_gbrdf(d);
         return BrdfTable(decode_gbrdf(bytes.data(), bytes.size(), "iso"));
     }();
@@ -46,7 +47,8 @@ double facet_average(const BrdfTable& table, const test::AnalyticBrdf& brdf, uin
     constexpr int kN = 24;
     for (int i = 0; i < kN; ++i)
         for (int j = 0; j < kN; ++j) {
-            const Vec3 wo = m.to_sheet(sample_spherical_triangle(v[0], v[1], v[2], area, (i + 0.5) / kN, (j + 0.5) / kN));
+            const Vec3 wo =
+                m.to_sheet(sample_spherical_triangle(v[0], v[1], v[2], area, (i + 0.5) / kN, (j + 0.5) / kN));
             if (!(wo.z > 0)) continue;
             num += brdf.f(wi, wo) * wo.z;
             den += wo.z;
@@ -56,7 +58,8 @@ double facet_average(const BrdfTable& table, const test::AnalyticBrdf& brdf, uin
 
 TEST(BrdfTable, ReproducesTheAnalyticBrdfAtSampledIncidences) {
     for (const BrdfTable* table : {&isotropic_table(), &anisotropic_table()}) {
-        const test::AnalyticBrdf brdf = table == &isotropic_table() ? test::AnalyticBrdf{0.3, 0.4, 0.25, 0.25} : kBrdf;
+        const test::AnalyticBrdf brdf =
+            table == &isotropic_table() ? test::AnalyticBrdf{0.3, 0.4, 0.25, 0.25} : kBrdf;
         const TaggedDome& d = table->data().reflection;
         int checked = 0, outside = 0;
         double worst = 0;
@@ -65,17 +68,20 @@ TEST(BrdfTable, ReproducesTheAnalyticBrdfAtSampledIncidences) {
                 if (table->projected_solid_angle(d.tag[e], l) < 1e-4) continue;  // slivers at the horizon
                 const double expected = facet_average(*table, brdf, d.tag[e], l);
                 const double sigma = d.stderr_[e];
-                const double tol = 4 * sigma + 2 * LogQuantizer::max_relative_error() * expected + 0.01 * expected;
+                const double tol =
+                    4 * sigma + 2 * LogQuantizer::max_relative_error() * expected + 0.01 * expected;
                 ++checked;
                 if (std::fabs(d.value[e] - expected) > tol) ++outside;
                 worst = std::max(worst, std::fabs(d.value[e] - expected) / std::max(sigma, 1e-12));
             }
         }
         std::printf("%s table: %d leaves, %d facet values checked, %d beyond tolerance, worst %.2f sigma\n",
-                    table->data().isotropic ? "isotropic" : "anisotropic", d.dome.leaf_count(), checked, outside, worst);
+                    table->data().isotropic ? "isotropic" : "anisotropic", d.dome.leaf_count(), checked,
+                    outside, worst);
         EXPECT_GT(checked, 200);
         // 4 sigma: at most a handful of facets among hundreds may stray (Gaussian tails, 6e-5 each).
-        EXPECT_LE(outside, checked / 500 + 1) << outside << " of " << checked << " facets; worst " << worst << " sigma";
+        EXPECT_LE(outside, checked / 500 + 1)
+            << outside << " of " << checked << " facets; worst " << worst << " sigma";
     }
 }
 
@@ -84,7 +90,8 @@ TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
         for (size_t k = 0; k < table->data().incidences.size(); ++k) {
             const TableIncidence& inc = table->data().incidences[k];
             const double integral = table->table_albedo(static_cast<uint16_t>(k), 0);
-            EXPECT_NEAR(integral, inc.albedo[0], 2 * LogQuantizer::max_relative_error() * inc.albedo[0] + 1e-6)
+            EXPECT_NEAR(integral, inc.albedo[0],
+                        2 * LogQuantizer::max_relative_error() * inc.albedo[0] + 1e-6)
                 << "incidence " << k;
             // And by importance sampling with the table's own sample_f: E[f cos / pdf] = albedo.
             const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
@@ -150,13 +157,14 @@ TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
 TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
     // Cells are the dome's leaves as seen from the query (pdf is constant on each), clipped to the
     // sheet's upper hemisphere; expected counts are exact. Sampled and interpolated incidences.
-    struct Case { const BrdfTable* table; Vec3 wi; };
-    const std::vector<Case> cases = {{&isotropic_table(), direction_deg(40, 0)},
-                                     {&isotropic_table(), direction_deg(53, 117)},
-                                     {&isotropic_table(), direction_deg(0, 0)},
-                                     {&isotropic_table(), direction_deg(85, 10)},
-                                     {&anisotropic_table(), direction_deg(30, 90)},
-                                     {&anisotropic_table(), direction_deg(47, 222)}};
+    struct Case {
+        const BrdfTable* table;
+        Vec3 wi;
+    };
+    const std::vector<Case> cases = {
+        {&isotropic_table(), direction_deg(40, 0)},    {&isotropic_table(), direction_deg(53, 117)},
+        {&isotropic_table(), direction_deg(0, 0)},     {&isotropic_table(), direction_deg(85, 10)},
+        {&anisotropic_table(), direction_deg(30, 90)}, {&anisotropic_table(), direction_deg(47, 222)}};
     const double alpha = test::sidak(0.01, static_cast<int>(cases.size()));
     for (const Case& c : cases) {
         const BrdfTable& t = *c.table;
@@ -173,8 +181,10 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
             if (above.empty()) continue;
             double area = 0;
             Vec3 centre;
-            for (size_t i = 1; i + 1 < above.size(); ++i) area += spherical_triangle_solid_angle(above[0], above[i], above[i + 1]);
-            for (const Vec3& p : above) centre += p;
+            for (size_t i = 1; i + 1 < above.size(); ++i)
+                area += spherical_triangle_solid_angle(above[0], above[i], above[i + 1]);
+            for (const Vec3& p : above)
+                centre += p;
             const Vec3 wo = t.sheet_direction(c.wi, normalize(centre));
             ASSERT_EQ(dome.locate(t.dome_direction(c.wi, wo)), l);
             expected[l] = t.pdf(c.wi, wo) * area * samples;
@@ -185,7 +195,10 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
         int failures = 0;
         for (int i = 0; i < samples; ++i) {
             BxdfSample s;
-            if (!t.sample_f(c.wi, u(gen), u(gen), u(gen), s)) { ++failures; continue; }
+            if (!t.sample_f(c.wi, u(gen), u(gen), u(gen), s)) {
+                ++failures;
+                continue;
+            }
             ASSERT_TRUE(is_finite(s.wo));
             ASSERT_EQ(t.pdf(c.wi, s.wo), s.pdf);  // pdf(sample.wo) == sample.pdf
             observed[dome.locate(t.dome_direction(c.wi, s.wo))] += 1;
@@ -194,9 +207,10 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
         EXPECT_LE(total_probability, 1.0 + 1e-9);
         EXPECT_NEAR(total_probability, 1.0 - static_cast<double>(failures) / samples, 0.005);
         const test::Chi2Result r = test::chi2_test(observed, expected);
-        std::printf("chi2: %d dof, statistic %.1f, p %.3f, %d failed samples\n", r.dof, r.statistic, r.p_value, failures);
-        EXPECT_GT(r.p_value, alpha) << "wi " << c.wi.x << "," << c.wi.y << "," << c.wi.z << ": chi2 " << r.statistic
-                                    << " dof " << r.dof;
+        std::printf("chi2: %d dof, statistic %.1f, p %.3f, %d failed samples\n", r.dof, r.statistic,
+                    r.p_value, failures);
+        EXPECT_GT(r.p_value, alpha) << "wi " << c.wi.x << "," << c.wi.y << "," << c.wi.z << ": chi2 "
+                                    << r.statistic << " dof " << r.dof;
     }
 }
 

@@ -55,7 +55,8 @@ TEST(GbrdfFormat, RoundTripWithinTheStatedQuantisation) {
         EXPECT_NEAR(back.reflection.value[i], t.reflection.value[i],
                     t.reflection.value[i] * LogQuantizer::max_relative_error() * 1.0001 + 1e-9);
         // The quantisation is far below the Monte Carlo error of every value.
-        EXPECT_LT(t.reflection.value[i] * LogQuantizer::max_relative_error(), 0.05 * t.reflection.stderr_[i] + 1e-9);
+        EXPECT_LT(t.reflection.value[i] * LogQuantizer::max_relative_error(),
+                  0.05 * t.reflection.stderr_[i] + 1e-9);
     }
     EXPECT_EQ(back.incidences.size(), 2u);
     EXPECT_NEAR(back.incidences[1].albedo[0], t.incidences[1].albedo[0], 1e-6);

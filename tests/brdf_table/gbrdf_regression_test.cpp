@@ -16,7 +16,8 @@ namespace {
 
 TEST(GbrdfRegression, EveryCorpusFileDecodesOrFailsCleanly) {
     const char* dir = std::getenv("FOLIO_GBRDF_CORPUS");
-    const std::filesystem::path corpus = dir ? dir : std::string(FOLIO_SOURCE_DIR) + "/tests/data/gbrdf_corpus";
+    const std::filesystem::path corpus =
+        dir ? dir : std::string(FOLIO_SOURCE_DIR) + "/tests/data/gbrdf_corpus";
     ASSERT_TRUE(std::filesystem::is_directory(corpus)) << corpus;
     int files = 0, valid = 0;
     for (const auto& entry : std::filesystem::directory_iterator(corpus)) {

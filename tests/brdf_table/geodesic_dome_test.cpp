@@ -15,7 +15,8 @@ TEST(GeodesicDome, SolidAnglesCoverTheSphere) {
         const GeodesicDome dome(depth);
         EXPECT_EQ(dome.leaf_count(), 20 * (1 << (2 * depth)));
         double total = 0;
-        for (int32_t i = 0; i < dome.leaf_count(); ++i) total += dome.solid_angle(i);
+        for (int32_t i = 0; i < dome.leaf_count(); ++i)
+            total += dome.solid_angle(i);
         EXPECT_NEAR(total, 4 * kPi, 1e-9) << "depth " << depth;
     }
 }
@@ -27,7 +28,8 @@ TEST(GeodesicDome, SphericalTriangleOctant) {
 
 TEST(GeodesicDome, LocateFindsTheFacetHoldingTheDirection) {
     const GeodesicDome dome(3);
-    for (int32_t i = 0; i < dome.leaf_count(); ++i) EXPECT_EQ(dome.locate(dome.centre(i)), i);
+    for (int32_t i = 0; i < dome.leaf_count(); ++i)
+        EXPECT_EQ(dome.locate(dome.centre(i)), i);
     std::mt19937_64 gen(3);
     std::normal_distribution<double> n;
     for (int k = 0; k < 20000; ++k) {

@@ -23,18 +23,28 @@ LobeParams one_lobe(Lobe l, bool oren_nayar = false) {
     p.cy = -0.7;
     p.cz = 1.0;
     p.n = 12;
-    for (int k = 0; k < kLobeCount; ++k) p.amplitude(static_cast<Lobe>(k)) = {static_cast<Lobe>(k) == l ? 1.0 : 0.0};
+    for (int k = 0; k < kLobeCount; ++k)
+        p.amplitude(static_cast<Lobe>(k)) = {static_cast<Lobe>(k) == l ? 1.0 : 0.0};
     return p;
 }
 
-struct Named { const char* name; LobeParams p; };
+struct Named {
+    const char* name;
+    LobeParams p;
+};
 
 std::vector<Named> cases() {
     LobeParams mix = LobeParams::of_model("lambert+ggx+retro+lafortune", {550});
-    mix.kd = {0.4}; mix.ks = {0.3}; mix.kr = {0.1}; mix.kl = {0.2};
-    mix.alpha_x = 0.1; mix.alpha_y = 0.3; mix.alpha_r = 0.3; mix.n = 8;
-    return {{"lambert", one_lobe(Lobe::Diffuse)}, {"oren-nayar", one_lobe(Lobe::Diffuse, true)},
-            {"ggx", one_lobe(Lobe::Specular)},    {"retro", one_lobe(Lobe::Retro)},
+    mix.kd = {0.4};
+    mix.ks = {0.3};
+    mix.kr = {0.1};
+    mix.kl = {0.2};
+    mix.alpha_x = 0.1;
+    mix.alpha_y = 0.3;
+    mix.alpha_r = 0.3;
+    mix.n = 8;
+    return {{"lambert", one_lobe(Lobe::Diffuse)},     {"oren-nayar", one_lobe(Lobe::Diffuse, true)},
+            {"ggx", one_lobe(Lobe::Specular)},        {"retro", one_lobe(Lobe::Retro)},
             {"lafortune", one_lobe(Lobe::Lafortune)}, {"mixture", mix}};
 }
 
@@ -48,7 +58,8 @@ TEST(Lobes, SamplingMatchesThePdf) {
         const FitModel m(c.p);
         for (double theta : {0.0, 30.0, 60.0, 85.0}) {
             const Vec3 wi = direction_deg(theta, 20);
-            std::vector<double> observed(static_cast<size_t>(n_theta * n_phi), 0), expected(observed.size(), 0);
+            std::vector<double> observed(static_cast<size_t>(n_theta * n_phi), 0),
+                expected(observed.size(), 0);
             Rng rng(7, static_cast<uint64_t>(theta));
             for (int s = 0; s < samples; ++s) {
                 BxdfSample out;
@@ -68,10 +79,12 @@ TEST(Lobes, SamplingMatchesThePdf) {
                             const double st = std::sqrt(std::max(0.0, 1 - cz * cz));
                             sum += m.pdf(wi, {st * std::cos(ph), st * std::sin(ph), cz});
                         }
-                    expected[static_cast<size_t>(it * n_phi + ip)] = sum / 64 * (1.0 / n_theta) * (2 * kPi / n_phi) * samples;
+                    expected[static_cast<size_t>(it * n_phi + ip)] =
+                        sum / 64 * (1.0 / n_theta) * (2 * kPi / n_phi) * samples;
                 }
             const test::Chi2Result r = test::chi2_test(observed, expected);
-            EXPECT_GT(r.p_value, test::sidak(0.01, tests)) << c.name << " at " << theta << " deg: chi2 " << r.statistic << ", " << r.dof << " dof";
+            EXPECT_GT(r.p_value, test::sidak(0.01, tests))
+                << c.name << " at " << theta << " deg: chi2 " << r.statistic << ", " << r.dof << " dof";
         }
     }
 }
@@ -89,7 +102,8 @@ TEST(Lobes, EnergyIsBounded) {
             for (int i = 0; i < n; ++i) {
                 BxdfSample out;
                 double w = 0;
-                if (m.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), out)) w = out.f[0] * out.wo.z / out.pdf;
+                if (m.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), out))
+                    w = out.f[0] * out.wo.z / out.pdf;
                 s += w;
                 s2 += w * w;
             }
@@ -116,8 +130,13 @@ TEST(Lobes, EnergyIsBounded) {
 }
 
 TEST(Lobes, FiniteAtNormalGrazingMirrorAndRetroDirections) {
-    const std::vector<Vec3> dirs = {{0, 0, 1}, direction_deg(89.999, 0), direction_deg(89.999, 90), direction_deg(30, 45),
-                                    direction_deg(30, 225), {1e-9, 0, 1}, {0, 1, 1e-12}};
+    const std::vector<Vec3> dirs = {{0, 0, 1},
+                                    direction_deg(89.999, 0),
+                                    direction_deg(89.999, 90),
+                                    direction_deg(30, 45),
+                                    direction_deg(30, 225),
+                                    {1e-9, 0, 1},
+                                    {0, 1, 1e-12}};
     for (const Named& c : cases()) {
         const FitModel m(c.p);
         for (const Vec3& a : dirs)

@@ -42,7 +42,7 @@ TEST(OutputFile, AFullDiskIsAClearErrorAndTheDeviceStays) {
     if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
     const std::string msg = error_of([] { write_output_text("/dev/full", std::string(1 << 16, 'x')); });
     EXPECT_NE(msg.find("/dev/full: cannot write: No space left on device"), std::string::npos) << msg;
-    EXPECT_TRUE(fs::is_character_file("/dev/full")); // written in place, never replaced
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));  // written in place, never replaced
     EXPECT_FALSE(fs::exists("/dev/full.tmp"));
 }
 
@@ -74,5 +74,5 @@ TEST(OutputFile, AFailedWriteKeepsTheOldFile) {
     EXPECT_FALSE(fs::exists(path + ".tmp"));
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

@@ -19,7 +19,7 @@ TEST(RunningStats, TinySpreadAroundAHugeMean) {
     double sum = 0, sum_sq = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
-        const double x = 1e8 + 0.1 * (rng.uniform() - 0.5) * std::sqrt(12.0); // sd 0.1
+        const double x = 1e8 + 0.1 * (rng.uniform() - 0.5) * std::sqrt(12.0);  // sd 0.1
         s.add(x);
         sum += x;
         sum_sq += x * x;
@@ -46,7 +46,7 @@ TEST(RunningStats, MergeEqualsOnePassInAnyGrouping) {
     merged.merge(c);
     EXPECT_EQ(merged.n, all.n);
     EXPECT_NEAR(merged.mean, all.mean, 1e-7);
-    EXPECT_NEAR(merged.variance(), all.variance(), 1e-7 * all.variance()); // both stable: rounding only
+    EXPECT_NEAR(merged.variance(), all.variance(), 1e-7 * all.variance());  // both stable: rounding only
     EXPECT_NEAR(all.variance(), 1.0 / 12, 0.005);
 }
 
@@ -73,9 +73,9 @@ TEST(RunningStats, NoVariationGivesTheUnseenOutcomeBound) {
     const Estimate e = estimate(ones, 1000, 1000);
     EXPECT_DOUBLE_EQ(e.mean, 1.0);
     EXPECT_TRUE(e.bounded);
-    EXPECT_NEAR(e.stderr_, 3.0 / 1000, 0.0001);                // about 3/N
-    EXPECT_NEAR(unseen_outcome_bound(1), 0.95, 1e-12);         // one trial: 1 - 0.05
-    const Estimate never = estimate(RunningStats{}, 500, 500); // an event never observed
+    EXPECT_NEAR(e.stderr_, 3.0 / 1000, 0.0001);                 // about 3/N
+    EXPECT_NEAR(unseen_outcome_bound(1), 0.95, 1e-12);          // one trial: 1 - 0.05
+    const Estimate never = estimate(RunningStats{}, 500, 500);  // an event never observed
     EXPECT_EQ(never.mean, 0.0);
     EXPECT_GT(never.stderr_, 0.0);
     EXPECT_TRUE(never.bounded);
@@ -92,5 +92,5 @@ TEST(RunningStats, NoVariationGivesTheUnseenOutcomeBound) {
     EXPECT_NEAR(c.stderr_, std::sqrt(0.25 * 100 / 99 / 100), 1e-12);
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

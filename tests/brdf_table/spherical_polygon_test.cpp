@@ -23,7 +23,8 @@ TEST(SphericalPolygon, DomeLeavesTileTheHemisphereExactlyForAnyNormal) {
     // Facets straddling the horizon are clipped exactly: the leaves' projected solid angles
     // above any horizon sum to pi.
     const GeodesicDome dome(3);
-    for (const Vec3& n : {Vec3{0, 0, 1}, normalize(Vec3{0.3, -0.2, 0.9}), Vec3{1, 0, 0}, normalize(Vec3{1, 1, 1e-9})}) {
+    for (const Vec3& n :
+         {Vec3{0, 0, 1}, normalize(Vec3{0.3, -0.2, 0.9}), Vec3{1, 0, 0}, normalize(Vec3{1, 1, 1e-9})}) {
         double total = 0;
         for (int32_t l = 0; l < dome.leaf_count(); ++l) {
             const auto& v = dome.leaf(l).v;
@@ -37,7 +38,8 @@ TEST(SphericalPolygon, ClippingKeepsThePartAbove) {
     const Vec3 a{1, 0, 0.2}, b{0, 1, 0.2}, c{0, 0, -1};
     const std::vector<Vec3> clipped = clip_to_hemisphere({normalize(a), normalize(b), c}, {0, 0, 1});
     ASSERT_EQ(clipped.size(), 4u);
-    for (const Vec3& v : clipped) EXPECT_GE(v.z, -1e-15);
+    for (const Vec3& v : clipped)
+        EXPECT_GE(v.z, -1e-15);
     EXPECT_TRUE(clip_to_hemisphere({{0, 0, -1}, {1, 0, -0.1}, {0, 1, -0.1}}, {0, 0, 1}).empty());
 }
 

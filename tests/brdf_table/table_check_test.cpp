@@ -62,10 +62,11 @@ TEST(TableCheck, TheShippedTablesPass) {
     for (const char* name : {"paper.gbrdf", "inked.gbrdf"}) {
         const BrdfTable t = BrdfTable::load(std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + name);
         const ReciprocityCheck r = check_reciprocity(t);
-        EXPECT_TRUE(r.passed()) << name << ": " << r.beyond_4_sigma << " of " << r.pairs << ", largest " << r.largest_z;
+        EXPECT_TRUE(r.passed()) << name << ": " << r.beyond_4_sigma << " of " << r.pairs << ", largest "
+                                << r.largest_z;
         EXPECT_TRUE(check_energy(t).passed()) << name;
     }
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

@@ -20,8 +20,8 @@ namespace {
 
 // A table whose every facet value is the model at the facet's centre (what the fit samples),
 // with relative noise `noise` (and that as its standard error).
-BrdfTable table_of(const FitModel& model, const std::vector<double>& thetas, const std::vector<double>& phis, double noise,
-                   int depth = 3) {
+BrdfTable table_of(const FitModel& model, const std::vector<double>& thetas, const std::vector<double>& phis,
+                   double noise, int depth = 3) {
     TableData d;
     d.name = "model-table";
     d.isotropic = phis.size() == 1;
@@ -43,9 +43,11 @@ BrdfTable table_of(const FitModel& model, const std::vector<double>& thetas, con
     d.reflection.dome = GeodesicDome(depth);
     const int32_t leaves = d.reflection.dome.leaf_count();
     const size_t K = d.incidences.size();
-    for (int32_t l = 0; l <= leaves; ++l) d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
+    for (int32_t l = 0; l <= leaves; ++l)
+        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
     for (int32_t l = 0; l < leaves; ++l)
-        for (size_t k = 0; k < K; ++k) d.reflection.tag.push_back(static_cast<uint16_t>(k));
+        for (size_t k = 0; k < K; ++k)
+            d.reflection.tag.push_back(static_cast<uint16_t>(k));
     d.reflection.value.assign(d.reflection.tag.size() * W, 0.0);
     d.reflection.stderr_ = d.reflection.value;
     const BrdfTable frames(d);
@@ -63,7 +65,8 @@ BrdfTable table_of(const FitModel& model, const std::vector<double>& thetas, con
             }
         }
     for (size_t k = 0; k < K; ++k)  // albedo from the values themselves, so sampling works
-        for (size_t w = 0; w < W; ++w) d.incidences[k].albedo[w] = 0.5;
+        for (size_t w = 0; w < W; ++w)
+            d.incidences[k].albedo[w] = 0.5;
     return BrdfTable(d);
 }
 
@@ -89,10 +92,12 @@ TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
         int64_t rays;
         double alpha, retro, kd, ks, kr;
     };
-    for (const Bound& b : {Bound{100000, 0.10, 0.12, 0.03, 0.06, 0.12}, Bound{1000000, 0.03, 0.06, 0.01, 0.015, 0.05}}) {
+    for (const Bound& b :
+         {Bound{100000, 0.10, 0.12, 0.03, 0.06, 0.12}, Bound{1000000, 0.03, 0.06, 0.01, 0.015, 0.05}}) {
         CaptureSettings settings;
         settings.max_depth = 6;
-        const BrdfTable table(test::capture_bxdf(model, t.wavelengths_nm, {0, 20, 40, 60, 75}, {0, 90}, b.rays, 8, settings));
+        const BrdfTable table(
+            test::capture_bxdf(model, t.wavelengths_nm, {0, 20, 40, 60, 75}, {0, 90}, b.rays, 8, settings));
         FitOptions o;
         o.robust = true;
         const FitResult r = fit_table(table, o);
@@ -103,11 +108,13 @@ TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
             ks = std::max(ks, rel(r.params.ks[l], t.ks[l]));
             kr = std::max(kr, rel(r.params.kr[l], t.kr[l]));
         }
-        std::printf("captured, %lld rays: alpha %.4f %.4f (%.1f%%, %.1f%%) retro %.4f (%.1f%%), worst kd %.1f%% ks %.1f%% "
+        std::printf("captured, %lld rays: alpha %.4f %.4f (%.1f%%, %.1f%%) retro %.4f (%.1f%%), worst kd "
+                    "%.1f%% ks %.1f%% "
                     "kr %.1f%%, log_rmse %.4f, %.2f s\n",
-                    static_cast<long long>(b.rays), r.params.alpha_x, r.params.alpha_y, 100 * rel(r.params.alpha_x, t.alpha_x),
-                    100 * rel(r.params.alpha_y, t.alpha_y), r.params.alpha_r, 100 * rel(r.params.alpha_r, t.alpha_r), 100 * kd,
-                    100 * ks, 100 * kr, r.errors.log_rmse, r.seconds);
+                    static_cast<long long>(b.rays), r.params.alpha_x, r.params.alpha_y,
+                    100 * rel(r.params.alpha_x, t.alpha_x), 100 * rel(r.params.alpha_y, t.alpha_y),
+                    r.params.alpha_r, 100 * rel(r.params.alpha_r, t.alpha_r), 100 * kd, 100 * ks, 100 * kr,
+                    r.errors.log_rmse, r.seconds);
         EXPECT_LT(rel(r.params.alpha_x, t.alpha_x), b.alpha) << b.rays;
         EXPECT_LT(rel(r.params.alpha_y, t.alpha_y), b.alpha) << b.rays;
         EXPECT_LT(rel(r.params.alpha_r, t.alpha_r), b.retro) << b.rays;
@@ -120,10 +127,11 @@ TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
 // The default sheets (simulated, 20 000 rays per incidence): the stated error bound.
 TEST(Fit, DefaultSheetsFitWithinTheStatedBound) {
     for (const auto& [file, bound] : {std::pair{"paper.gbrdf", 0.04}, std::pair{"inked.gbrdf", 0.1}}) {
-        const BrdfTable table = BrdfTable::load(std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + file);
+        const BrdfTable table =
+            BrdfTable::load(std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + file);
         const FitResult r = fit_table(table, FitOptions{});
-        std::printf("%s: l2_cos %.4f log_rmse %.4f below 80 %.4f (%.2f s)\n", file, r.errors.l2_cos, r.errors.log_rmse,
-                    r.errors.log_rmse_below_80, r.seconds);
+        std::printf("%s: l2_cos %.4f log_rmse %.4f below 80 %.4f (%.2f s)\n", file, r.errors.l2_cos,
+                    r.errors.log_rmse, r.errors.log_rmse_below_80, r.seconds);
         EXPECT_LT(r.errors.log_rmse, bound) << file;
         EXPECT_LT(r.errors.log_rmse_below_80, bound) << file;
     }
@@ -144,10 +152,12 @@ TEST(Fit, AMirrorSpikeIsReportedAsAPoorFit) {
         const Vec3 wi = direction_deg(d.incidences[k].theta_deg, 0);
         const int32_t hit = d.reflection.dome.locate(smooth.dome_direction(wi, mirror_direction(wi)));
         for (int32_t l = 0; l < d.reflection.dome.leaf_count(); ++l)
-            d.reflection.value[static_cast<size_t>(l) * K + k] = l == hit ? 0.9 / d.reflection.dome.solid_angle(l) / wi.z : 0.0;
+            d.reflection.value[static_cast<size_t>(l) * K + k] =
+                l == hit ? 0.9 / d.reflection.dome.solid_angle(l) / wi.z : 0.0;
     }
     const FitResult r = fit_table(BrdfTable(d), FitOptions{});
-    std::printf("mirror spike: l2_cos %.3f log_rmse %.3f, alpha %.4f\n", r.errors.l2_cos, r.errors.log_rmse, r.params.alpha_x);
+    std::printf("mirror spike: l2_cos %.3f log_rmse %.3f, alpha %.4f\n", r.errors.l2_cos, r.errors.log_rmse,
+                r.params.alpha_x);
     EXPECT_TRUE(std::isfinite(r.errors.l2_cos) && std::isfinite(r.errors.log_rmse));
     EXPECT_GT(r.errors.l2_cos, 0.1);  // a table of the model's own form fits to ~1e-12
     EXPECT_TRUE(std::isfinite(r.params.alpha_x) && r.params.alpha_x > 0);
@@ -157,16 +167,19 @@ TEST(Fit, AMirrorSpikeIsReportedAsAPoorFit) {
 // mirror and exactly retro directions, and at sigma = 0.
 TEST(Fit, AutodiffDerivativesAreFiniteAtTheStiffDirections) {
     using J = ceres::Jet<double, 6>;
-    const std::vector<Vec3> dirs = {{0, 0, 1}, direction_deg(89.999, 0), direction_deg(40, 30), direction_deg(40, 210)};
+    const std::vector<Vec3> dirs = {
+        {0, 0, 1}, direction_deg(89.999, 0), direction_deg(40, 30), direction_deg(40, 210)};
     const J ax(0.2, 0), ay(0.05, 1), sigma(0.0, 2), cx(-0.9, 3), cz(0.8, 4), n(20.0, 5);
     for (const Vec3& a : dirs)
         for (const Vec3& b0 : dirs)
             for (const Vec3& b : {b0, mirror_direction(a), a}) {
                 const lobes::V3<J> wi{J(a.x), J(a.y), J(a.z)}, wo{J(b.x), J(b.y), J(b.z)};
                 for (const J& v : {lobes::ggx_value(ax, ay, wi, wo), lobes::retro_value(ax, ay, wi, wo),
-                                   lobes::oren_nayar_value(sigma, wi, wo), lobes::lafortune_value(cx, cx, cz, n, wi, wo)}) {
+                                   lobes::oren_nayar_value(sigma, wi, wo),
+                                   lobes::lafortune_value(cx, cx, cz, n, wi, wo)}) {
                     ASSERT_TRUE(std::isfinite(v.a));
-                    for (int i = 0; i < 6; ++i) ASSERT_TRUE(std::isfinite(v.v[i])) << i;
+                    for (int i = 0; i < 6; ++i)
+                        ASSERT_TRUE(std::isfinite(v.v[i])) << i;
                 }
             }
 }
@@ -182,7 +195,8 @@ TEST(FitJson, RoundTripAndClearErrors) {
         params_from_json(j, "t.json");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("t.json: params.ks: expected 3 numbers"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("t.json: params.ks: expected 3 numbers"), std::string::npos)
+            << e.what();
     }
     j["model"] = "phong";
     EXPECT_THROW(params_from_json(j, "t.json"), Error);

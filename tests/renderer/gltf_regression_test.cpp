@@ -39,5 +39,5 @@ TEST(GltfRegression, EveryCorpusFileLoadsOrFailsCleanly) {
     std::printf("%d corpus files, %d valid scenes\n", files, valid);
 }
 
-} // namespace
-} // namespace folio::render
+}  // namespace
+}  // namespace folio::render

@@ -90,7 +90,8 @@ TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
     RenderSceneOptions o;
     o.bindings.push_back(parse_binding("paper=paper.gbrdf"));
     const std::string msg = error_of([&] { RenderScene s(load_gltf(path), o); });
-    EXPECT_NE(msg.find("--bind paper: no material of that name (the scene has \"desk\")"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("--bind paper: no material of that name (the scene has \"desk\")"), std::string::npos)
+        << msg;
     EXPECT_THROW(parse_binding("paper"), Error);
     EXPECT_THROW(parse_binding("paper=a.gbrdf,,c.png"), Error);
     EXPECT_THROW(parse_binding("paper=a,b,c,d"), Error);
@@ -112,8 +113,9 @@ TEST(Gltf, APolarisedTableIsRefused) {
         RenderSceneOptions o;
         o.bindings.push_back(parse_binding("paper=" + table));
         const std::string msg = error_of([&] { RenderScene s(load_gltf(path), o); });
-        EXPECT_NE(msg.find(table + ": the table was simulated with " + (pol == 1 ? "s" : "p") + "-polarised light"),
-                  std::string::npos)
+        EXPECT_NE(
+            msg.find(table + ": the table was simulated with " + (pol == 1 ? "s" : "p") + "-polarised light"),
+            std::string::npos)
             << msg;
         EXPECT_NE(msg.find("\"polarization\": \"unpolarized\""), std::string::npos) << msg;
     }
@@ -152,7 +154,8 @@ TEST(Subdivision, RefinesACurledPageSmoothly) {
         }
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
-            const uint32_t a = static_cast<uint32_t>(j * (n + 1) + i), bb = a + 1, c = a + static_cast<uint32_t>(n + 1), d = c + 1;
+            const uint32_t a = static_cast<uint32_t>(j * (n + 1) + i), bb = a + 1,
+                           c = a + static_cast<uint32_t>(n + 1), d = c + 1;
             grid.indices.insert(grid.indices.end(), {a, c, d, a, d, bb});
         }
     test::GltfBuilder b;

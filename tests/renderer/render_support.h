@@ -15,12 +15,12 @@ inline std::string temp_path(const std::string& name) {
     return (dir / name).string();
 }
 
-inline render::RenderResult render_built(GltfBuilder& b, const std::string& name, const render::RenderSceneOptions& so,
-                                         render::RenderOptions ro) {
+inline render::RenderResult render_built(GltfBuilder& b, const std::string& name,
+                                         const render::RenderSceneOptions& so, render::RenderOptions ro) {
     const std::string path = temp_path(name + ".gltf");
     b.write(path);
     const render::RenderScene scene(render::load_gltf(path), so);
-        return render::render(scene, ro);
+    return render::render(scene, ro);
 }
 
 }  // namespace folio::test

@@ -49,7 +49,10 @@ TEST(RenderValidation, LambertianSphereUnderADirectionalLight) {
                     Vec3 o, d;
                     cam.generate(x + (sx + 0.5) / 16, y + (sy + 0.5) / 16, o, d);
                     const double bq = dot(o, d), c = dot(o, o) - 1, disc = bq * bq - c;
-                    if (disc <= 0.05) { all_hit = false; break; }  // misses or grazes the silhouette
+                    if (disc <= 0.05) {
+                        all_hit = false;
+                        break;
+                    }  // misses or grazes the silhouette
                     const Vec3 n = o + d * (-bq - std::sqrt(disc));
                     const double cos_l = dot(n, to_light);
                     min_cos = std::min(min_cos, cos_l);
@@ -62,7 +65,8 @@ TEST(RenderValidation, LambertianSphereUnderADirectionalLight) {
             EXPECT_NEAR(got, expected, 4 * sigma + 0.005 * expected) << x << "," << y;
             ++compared;
         }
-    std::printf("%d pixels compared, worst deviation %.2f of the tolerance (4 sigma + 0.5%%)\n", compared, worst);
+    std::printf("%d pixels compared, worst deviation %.2f of the tolerance (4 sigma + 0.5%%)\n", compared,
+                worst);
     EXPECT_GT(compared, 300);
 }
 
@@ -72,7 +76,9 @@ TEST(RenderValidation, LambertianSphereUnderADirectionalLight) {
 // integral is the table's own directional albedo at the 45 deg incidence: a non-absorbing
 // Lambertian table returns (its estimate of) 1, a Lambert + GGX one its albedo.
 TEST(RenderValidation, WhiteFurnaceReturnsTheTableAlbedo) {
-    struct Case { double kd, ks, floor; };
+    struct Case {
+        double kd, ks, floor;
+    };
     for (const Case& k : {Case{1.0, 0.0, 0.002}, Case{0.55, 0.4, 0.002}}) {
         test::AnalyticBrdf brdf;
         brdf.kd = k.kd;
@@ -101,8 +107,10 @@ TEST(RenderValidation, WhiteFurnaceReturnsTheTableAlbedo) {
             ro.width = ro.height = 24;
             ro.spp = 256;
             const RenderResult r = test::render_built(b, "furnace", so, ro);
-            std::printf("kd %.2f ks %.2f, %s sampling: furnace %.5f +- %.5f, expected %.5f +- %.5f, %.3g samples/s\n", k.kd, k.ks,
-                        cosine ? "cosine" : "table", r.mean[1], r.mean_stderr[1], albedo, albedo_err, r.samples_per_second);
+            std::printf(
+                "kd %.2f ks %.2f, %s sampling: furnace %.5f +- %.5f, expected %.5f +- %.5f, %.3g samples/s\n",
+                k.kd, k.ks, cosine ? "cosine" : "table", r.mean[1], r.mean_stderr[1], albedo, albedo_err,
+                r.samples_per_second);
             EXPECT_EQ(r.invalid_samples, 0u);
             for (int c = 0; c < 3; ++c)
                 EXPECT_NEAR(r.mean[static_cast<size_t>(c)], albedo,
@@ -128,8 +136,10 @@ TEST(RenderValidation, MisMaterialOnlyAndLightOnlyAgree) {
     const int card = b.material("card", {1, 1, 1}, 0.0, 1.0);
     const int lamp = b.material("lamp", {0, 0, 0}, 0.0, 1.0, {6, 6, 5});
     b.mesh("floor", test::quad_xz(4, 4), floor);
-    b.mesh("card", test::quad_xz(1, 1), card, nullptr, {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0.4, 0.5, -0.6, 1});
-    b.mesh("lamp", test::quad_xz(0.8, 0.8), lamp, nullptr, {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, -0.5, 1.6, 0.2, 1});
+    b.mesh("card", test::quad_xz(1, 1), card, nullptr,
+           {1, 0, 0, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0.4, 0.5, -0.6, 1});
+    b.mesh("lamp", test::quad_xz(0.8, 0.8), lamp, nullptr,
+           {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, -0.5, 1.6, 0.2, 1});
     b.environment_color({0.15, 0.17, 0.2});
     b.camera(0.9, {0, 1.2, 2.2}, {0, 0.2, 0});
     RenderSceneOptions so;
@@ -148,20 +158,25 @@ TEST(RenderValidation, MisMaterialOnlyAndLightOnlyAgree) {
     const auto half_mean = [&](const RenderResult& x, bool left) {
         double s = 0;
         for (int yy = 0; yy < ro.height; ++yy)
-            for (int xx = left ? 0 : ro.width / 2; xx < (left ? ro.width / 2 : ro.width); ++xx) s += static_cast<double>(x.image.pixel(xx, yy)[1]);
+            for (int xx = left ? 0 : ro.width / 2; xx < (left ? ro.width / 2 : ro.width); ++xx)
+                s += static_cast<double>(x.image.pixel(xx, yy)[1]);
         return s / (ro.height * ro.width / 2);
     };
     for (size_t k = 1; k < 3; ++k) {
-        std::printf("MIS %.5f +- %.5f vs %s %.5f +- %.5f\n", r[0].mean[1], r[0].mean_stderr[1], k == 1 ? "material-only" : "light-only",
-                    r[k].mean[1], r[k].mean_stderr[1]);
+        std::printf("MIS %.5f +- %.5f vs %s %.5f +- %.5f\n", r[0].mean[1], r[0].mean_stderr[1],
+                    k == 1 ? "material-only" : "light-only", r[k].mean[1], r[k].mean_stderr[1]);
         for (int c = 0; c < 3; ++c) {
-            const double sigma = std::hypot(r[0].mean_stderr[static_cast<size_t>(c)], r[k].mean_stderr[static_cast<size_t>(c)]);
-            EXPECT_NEAR(r[0].mean[static_cast<size_t>(c)], r[k].mean[static_cast<size_t>(c)], 4 * sigma + 1e-4) << k << " " << c;
+            const double sigma = std::hypot(r[0].mean_stderr[static_cast<size_t>(c)],
+                                            r[k].mean_stderr[static_cast<size_t>(c)]);
+            EXPECT_NEAR(r[0].mean[static_cast<size_t>(c)], r[k].mean[static_cast<size_t>(c)],
+                        4 * sigma + 1e-4)
+                << k << " " << c;
         }
         for (bool left : {true, false}) {
             // each half holds about half the variance of the whole: sigma_half ~ sqrt(2) sigma
             const double sigma = std::sqrt(2.0) * std::hypot(r[0].mean_stderr[1], r[k].mean_stderr[1]);
-            EXPECT_NEAR(half_mean(r[0], left), half_mean(r[k], left), 4 * sigma + 1e-4) << k << (left ? " left" : " right");
+            EXPECT_NEAR(half_mean(r[0], left), half_mean(r[k], left), 4 * sigma + 1e-4)
+                << k << (left ? " left" : " right");
         }
     }
     // MIS is the least noisy of the three.
@@ -211,7 +226,8 @@ TEST(Render, GrazingRaysAndDegenerateTrianglesStayFinite) {
     ro.spp = 16;
     const RenderResult r = test::render_built(b, "grazing", so, ro);
     EXPECT_EQ(r.invalid_samples, 0u);
-    for (float v : r.image.rgba) ASSERT_TRUE(std::isfinite(v) && v >= 0);
+    for (float v : r.image.rgba)
+        ASSERT_TRUE(std::isfinite(v) && v >= 0);
 }
 
 }  // namespace

@@ -22,10 +22,11 @@ Json web_model(const Json& web, double tile_x, double tile_y) {
     return j;
 }
 
-Json web(const Json& orientation, int per_layer, int layers, double length, double flatten, double lumen = 10) {
-    return {{"type", "fiber_web"}, {"fibers_per_layer", per_layer}, {"layers", layers}, {"length_um", length},
-            {"outer_diameter_um", 20}, {"lumen_diameter_um", lumen}, {"flatten", flatten},
-            {"orientation", orientation}, {"material", "cellulose"}};
+Json web(const Json& orientation, int per_layer, int layers, double length, double flatten,
+         double lumen = 10) {
+    return {{"type", "fiber_web"}, {"fibers_per_layer", per_layer}, {"layers", layers},
+            {"length_um", length}, {"outer_diameter_um", 20},       {"lumen_diameter_um", lumen},
+            {"flatten", flatten},  {"orientation", orientation},    {"material", "cellulose"}};
 }
 
 TEST(EllipticCylinder, IntersectionIsOnTheSurface) {
@@ -75,7 +76,8 @@ TEST(FiberWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
         const Vec3 uF = F.axis(), vF{-uF.y, uF.x, 0};
         for (int i = 0; i <= 600; ++i)
             for (int j = 0; j <= 200; ++j) {
-                const double s = -F.half_length + 2 * F.half_length * i / 600.0, l = -F.a + 2 * F.a * j / 200.0;
+                const double s = -F.half_length + 2 * F.half_length * i / 600.0,
+                             l = -F.a + 2 * F.a * j / 200.0;
                 const double x = s * uF.x + l * vF.x, y = s * uF.y + l * vF.y;
                 const double a = F.half_thickness_at(x, y), b = G.half_thickness_at(x, y);
                 if (a >= 0 && b >= 0) brute = std::max(brute, a + b);
@@ -91,7 +93,8 @@ TEST(FiberWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
 }
 
 TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
-    for (const Json& orientation : {Json("random"), Json{{"mean_deg", 0}, {"spread_deg", 15}}, Json("aligned")}) {
+    for (const Json& orientation :
+         {Json("random"), Json{{"mean_deg", 0}, {"spread_deg", 15}}, Json("aligned")}) {
         FiberWebSpec s;
         s.per_layer = 40;
         s.layers = 4;
@@ -99,8 +102,9 @@ TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
         s.outer_d = 20;
         s.lumen_d = 8;
         s.flatten = 0.4;
-        s.orientation = orientation.is_string() ? (orientation == "random" ? FiberOrientation::Random : FiberOrientation::Aligned)
-                                                : FiberOrientation::Spread;
+        s.orientation = orientation.is_string()
+                            ? (orientation == "random" ? FiberOrientation::Random : FiberOrientation::Aligned)
+                            : FiberOrientation::Spread;
         s.spread_deg = 15;
         const double W = 300, H = 260;
         const std::vector<EllipticCylinder> placed = place_fiber_web(s, W, H, 0, 9, "test");
@@ -116,7 +120,8 @@ TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
                 const double along = (2 * u(gen) - 1) * f.half_length, ang = 2 * kPi * u(gen);
                 const Vec3 local{along, 0.999 * f.a * std::cos(ang), 0.999 * f.b * std::sin(ang)};
                 const double cu = std::cos(f.angle_rad), su = std::sin(f.angle_rad);
-                const Vec3 p = f.centre + Vec3{cu * local.x - su * local.y, su * local.x + cu * local.y, local.z};
+                const Vec3 p =
+                    f.centre + Vec3{cu * local.x - su * local.y, su * local.x + cu * local.y, local.z};
                 for (size_t j = 0; j < placed.size(); ++j) {
                     if (j == i) continue;
                     for (int sx = -1; sx <= 1; ++sx)
@@ -131,7 +136,8 @@ TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
                 ++tested;
             }
         }
-        EXPECT_EQ(inside, 0) << orientation.dump() << ": " << inside << " of " << tested << " surface points inside another fibre";
+        EXPECT_EQ(inside, 0) << orientation.dump() << ": " << inside << " of " << tested
+                             << " surface points inside another fibre";
     }
 }
 
@@ -149,7 +155,8 @@ TEST(FiberWeb, StiffCasesBuildAndConserveEnergy) {
         // for ever, which the safety caps would then report as lost.)
         const Report r = test::run(j, 3000);
         for (const IncidenceResult& inc : r.incidences) {
-            EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean + inc.absorptance[0].mean + inc.lost[0].mean,
+            EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean + inc.absorptance[0].mean +
+                            inc.lost[0].mean,
                         1.0, 1e-9);
             EXPECT_LT(inc.lost[0].mean, 1e-3);
             EXPECT_TRUE(std::isfinite(inc.reflectance[0].mean));

@@ -18,28 +18,34 @@ using optics::Complex;
 using optics::FilmLayerIndex;
 using optics::FilmMode;
 
-optics::FilmResponse respond(const std::vector<FilmLayerIndex>& l, Complex n_in, Complex n_out, double theta_deg, double lambda,
-                             FilmMode mode = FilmMode::Analytic, double tol = 1e-10) {
-    return optics::film_response(l, n_in, n_out, std::cos(theta_deg * 3.141592653589793 / 180), lambda, mode, tol);
+optics::FilmResponse respond(const std::vector<FilmLayerIndex>& l, Complex n_in, Complex n_out,
+                             double theta_deg, double lambda, FilmMode mode = FilmMode::Analytic,
+                             double tol = 1e-10) {
+    return optics::film_response(l, n_in, n_out, std::cos(theta_deg * 3.141592653589793 / 180), lambda, mode,
+                                 tol);
 }
 
 std::vector<theory::FilmLayerSpec> spec(const std::vector<FilmLayerIndex>& l) {
     std::vector<theory::FilmLayerSpec> s;
-    for (const FilmLayerIndex& x : l) s.push_back({x.n, x.thickness_nm});
+    for (const FilmLayerIndex& x : l)
+        s.push_back({x.n, x.thickness_nm});
     return s;
 }
 
 TEST(Film, SingleFilmOnGlassMatchesAiryAndTheCharacteristicMatrix) {
-    for (const auto& [n1, d] : {std::pair{Complex(1.38), 100.0}, std::pair{Complex(2.0), 250.0}, std::pair{Complex(1.6), 700.0}})
+    for (const auto& [n1, d] :
+         {std::pair{Complex(1.38), 100.0}, std::pair{Complex(2.0), 250.0}, std::pair{Complex(1.6), 700.0}})
         for (double theta : {0.0, 30.0, 60.0, 85.0})
             for (double lambda : {450.0, 550.0, 650.0})
                 for (bool s : {true, false}) {
                     const double c = std::cos(theta * 3.141592653589793 / 180);
                     const theory::FilmRT airy = theory::airy_single_film(1.0, n1, d, 1.52, c, lambda, s);
-                    const theory::FilmRT tmm = theory::characteristic_matrix(1.0, {{n1, d}}, 1.52, c, lambda, s);
+                    const theory::FilmRT tmm =
+                        theory::characteristic_matrix(1.0, {{n1, d}}, 1.52, c, lambda, s);
                     const std::vector<FilmLayerIndex> l = {{n1, d, true}};
                     const optics::FilmResponse a = respond(l, 1.0, 1.52, theta, lambda);
-                    const optics::FilmResponse b = respond(l, 1.0, 1.52, theta, lambda, FilmMode::Branch, 1e-9);
+                    const optics::FilmResponse b =
+                        respond(l, 1.0, 1.52, theta, lambda, FilmMode::Branch, 1e-9);
                     const double R = s ? a.f.Rs : a.f.Rp, T = s ? a.f.Ts : a.f.Tp;
                     EXPECT_NEAR(airy.R, tmm.R, 1e-12);
                     EXPECT_NEAR(airy.T, tmm.T, 1e-12);
@@ -102,16 +108,19 @@ TEST(Film, AbsorbingFilmAndTotalInternalReflectionInsideAFilm) {
 // Branch tracing converges to Rouard's result as its tolerance falls (slowly for strongly
 // reflecting stacks, where many small waves add up: the exponential cost the analytic mode saves).
 TEST(Film, TheTwoModesAgreeOnAStack) {
-    const std::vector<FilmLayerIndex> l = {{1.7, 80, true}, {1.45, 120, true}, {Complex(1.6, 0.02), 60, true}};
+    const std::vector<FilmLayerIndex> l = {
+        {1.7, 80, true}, {1.45, 120, true}, {Complex(1.6, 0.02), 60, true}};
     for (double theta : {0.0, 40.0, 75.0}) {
         const optics::FilmResponse a = respond(l, 1.0, 1.52, theta, 500);
         const optics::FilmResponse b = respond(l, 1.0, 1.52, theta, 500, FilmMode::Branch, 1e-9);
         EXPECT_NEAR(a.f.Rs, b.f.Rs, 1e-6) << theta;
         EXPECT_NEAR(a.f.Rp, b.f.Rp, 1e-6) << theta;
         EXPECT_NEAR(a.f.Ts, b.f.Ts, 1e-6) << theta;
-        EXPECT_NEAR(std::abs(a.amp.rs * std::conj(a.amp.rp) - b.amp.rs * std::conj(b.amp.rp)), 0.0, 1e-5) << theta;
+        EXPECT_NEAR(std::abs(a.amp.rs * std::conj(a.amp.rp) - b.amp.rs * std::conj(b.amp.rp)), 0.0, 1e-5)
+            << theta;
         EXPECT_GT(b.partial_waves, 100u);
-        for (double v : {a.f.Rs, a.f.Rp, a.f.Ts, a.f.Tp}) EXPECT_TRUE(std::isfinite(v));
+        for (double v : {a.f.Rs, a.f.Rp, a.f.Ts, a.f.Tp})
+            EXPECT_TRUE(std::isfinite(v));
     }
 }
 
@@ -140,7 +149,9 @@ TEST(Film, StiffCases) {
             EXPECT_NEAR(std::abs(a.amp.rs - bare.rs), 0.0, 1e-12) << theta;
             EXPECT_NEAR(std::abs(a.amp.rp - bare.rp), 0.0, 1e-12) << theta;
             // transmission may gain a common phase (the film's optical path), never a relative one
-            EXPECT_NEAR(std::abs(std::arg(a.amp.ts * std::conj(a.amp.tp) * std::conj(bare.ts * std::conj(bare.tp)))), 0.0, 1e-9)
+            EXPECT_NEAR(
+                std::abs(std::arg(a.amp.ts * std::conj(a.amp.tp) * std::conj(bare.ts * std::conj(bare.tp)))),
+                0.0, 1e-9)
                 << theta;
         }
         // a film matched to the incidence medium is no film either
@@ -152,7 +163,8 @@ TEST(Film, StiffCases) {
     const std::vector<FilmLayerIndex> thick = {{1.5, 1.0e7, true}};
     ASSERT_TRUE(optics::film_is_coherent(thick[0], 20000));
     const optics::FilmResponse a = respond(thick, 1.0, 1.52, 30, 20000);
-    const theory::FilmRT t = theory::characteristic_matrix(1.0, spec(thick), 1.52, std::cos(30 * 3.141592653589793 / 180), 20000, true);
+    const theory::FilmRT t = theory::characteristic_matrix(
+        1.0, spec(thick), 1.52, std::cos(30 * 3.141592653589793 / 180), 20000, true);
     EXPECT_TRUE(std::isfinite(a.f.Rs));
     EXPECT_NEAR(a.f.Rs, t.R, 1e-6);
 }
@@ -160,17 +172,25 @@ TEST(Film, StiffCases) {
 // The Monte Carlo with a film: (HL)^5 on a glass substrate, and a single coherent film on glass
 // at 45 deg unpolarised, within 4 sigma of the oracle; branch tracing gives the same.
 TEST(Film, SimulatedFilmsMatchTheOracle) {
-    const auto model = [](const std::vector<std::pair<double, double>>& films, double theta, const char* mode) {
+    const auto model = [](const std::vector<std::pair<double, double>>& films, double theta,
+                          const char* mode) {
         Json j;
         j["name"] = "film";
         j["light"] = {{"wavelengths_nm", {550}}, {"polarization", "unpolarized"}};
         j["incidence"] = {{"theta_deg", {theta}}, {"phi_deg", {0}}};
         j["rays_per_incidence"] = 20000;
         j["seed"] = 3;
-        j["materials"] = {{"glass", {{"ior", 1.52}}}, {"h", {{"ior", 2.35}}}, {"l", {{"ior", 1.46}}}, {"mgf2", {{"ior", 1.38}}}};
+        j["materials"] = {{"glass", {{"ior", 1.52}}},
+                          {"h", {{"ior", 2.35}}},
+                          {"l", {{"ior", 1.46}}},
+                          {"mgf2", {{"ior", 1.38}}}};
         Json comps = Json::array({{{"type", "halfspace"}, {"material", "glass"}}});
         for (const auto& [n, d] : films)
-            comps.push_back({{"type", "film"}, {"material", n == 2.35 ? "h" : n == 1.46 ? "l" : "mgf2"}, {"thickness_nm", d}});
+            comps.push_back({{"type", "film"},
+                             {"material", n == 2.35   ? "h"
+                                          : n == 1.46 ? "l"
+                                                      : "mgf2"},
+                             {"thickness_nm", d}});
         j["sample"] = {{"tile_um", {50, 50}}, {"backing", "none"}, {"components", comps}};
         j["capture"] = {{"film_mode", mode}};
         return j;
@@ -182,7 +202,8 @@ TEST(Film, SimulatedFilmsMatchTheOracle) {
     }
     // the film components are listed bottom up: the stack's first film lies on the glass
     std::vector<theory::FilmLayerSpec> hl_top_down;
-    for (auto it = hl.rbegin(); it != hl.rend(); ++it) hl_top_down.push_back({it->first, it->second});
+    for (auto it = hl.rbegin(); it != hl.rend(); ++it)
+        hl_top_down.push_back({it->first, it->second});
     const double R_hl = theory::characteristic_matrix(1.0, hl_top_down, 1.52, 1.0, 550, true).R;
     const Report r = test::run(model(hl, 0, "analytic"), 20000, 3);
     const auto& Rh = r.incidences[0].reflectance[0];
@@ -197,7 +218,8 @@ TEST(Film, SimulatedFilmsMatchTheOracle) {
         j["capture"]["film_tolerance"] = 1e-8;
         const Report r1 = test::run(j, 40000, 5);
         const auto& R = r1.incidences[0].reflectance[0];
-        std::printf("MgF2 180 nm on glass at 45 deg, %s mode: R %.5f +- %.5f vs %.5f (%.2f s)\n", mode, R.mean, R.stderr_, R1, r1.seconds);
+        std::printf("MgF2 180 nm on glass at 45 deg, %s mode: R %.5f +- %.5f vs %.5f (%.2f s)\n", mode,
+                    R.mean, R.stderr_, R1, r1.seconds);
         EXPECT_TRUE(test::within(R.mean, R1, R.stderr_)) << mode;
     }
 }
@@ -213,11 +235,13 @@ TEST(Film, NeedsAFlatSurfaceBelowIt) {
         test::run(j, 100);
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("a film needs a flat surface below it"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("a film needs a flat surface below it"), std::string::npos)
+            << e.what();
     }
     // on a flat ink (full coverage, no relief) it lies fine
     j["materials"]["ink"] = {{"ior", 1.5}, {"k", 0.05}};
-    j["sample"]["components"][1] = {{"type", "ink"}, {"material", "ink"}, {"thickness_um", 1}, {"coverage", 1.0}, {"roughness_um", 0}};
+    j["sample"]["components"][1] = {
+        {"type", "ink"}, {"material", "ink"}, {"thickness_um", 1}, {"coverage", 1.0}, {"roughness_um", 0}};
     j["sample"]["components"].push_back({{"type", "film"}, {"material", "tio2"}, {"thickness_nm", 100}});
     const Report r = test::run(j, 2000);
     EXPECT_GT(r.incidences[0].reflectance[0].mean, 0.0);

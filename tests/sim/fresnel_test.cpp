@@ -50,7 +50,8 @@ TEST(Fresnel, EnergyConservedAtLosslessInterfaces) {
     // |r|^2 + (n2 cos_t / n1 cos_i) |t|^2 = 1, from the amplitudes alone.
     for (double n2 : {1.2, 1.56, 2.35}) {
         for (double deg = 0; deg < 90; deg += 7.5) {
-            for (const auto& [a, b] : {std::pair<double, double>{1.0, n2}, std::pair<double, double>{n2, 1.0}}) {
+            for (const auto& [a, b] :
+                 {std::pair<double, double>{1.0, n2}, std::pair<double, double>{n2, 1.0}}) {
                 const double cos_i = std::cos(radians(deg));
                 const FresnelAmplitudes amp = fresnel_amplitudes(cos_i, a, b);
                 if (amp.total_internal_reflection) continue;

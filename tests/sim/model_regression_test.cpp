@@ -34,5 +34,5 @@ TEST(ModelRegression, EveryCorpusFileParsesOrFailsCleanly) {
     std::printf("%d corpus files, %d valid models\n", files, valid);
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

@@ -25,14 +25,18 @@ std::string error_of(const Json& j) {
 
 void expect_error(const Json& j, const std::string& fragment) {
     const std::string e = error_of(j);
-    EXPECT_NE(e.find(fragment), std::string::npos) << "got: '" << e << "', expected to contain: '" << fragment << "'";
+    EXPECT_NE(e.find(fragment), std::string::npos)
+        << "got: '" << e << "', expected to contain: '" << fragment << "'";
     EXPECT_EQ(e.rfind("bad.model.json", 0), 0u) << e;
 }
 
-Json good() { return test::layers_json({}); }
+Json good() {
+    return test::layers_json({});
+}
 
 TEST(ModelSpec, TheExampleModelParses) {
-    const ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/scallan-borch-10.model.json");
+    const ModelSpec m =
+        load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/scallan-borch-10.model.json");
     EXPECT_EQ(m.wavelengths_nm.size(), 1u);
     EXPECT_EQ(m.components.size(), 1u);
 }
@@ -112,8 +116,12 @@ TEST(ModelSpec, WavelengthOutsideAMaterialTable) {
 
 TEST(ModelSpec, FormationCellsMustTileThePeriodicSample) {
     Json j = good();
-    j["sample"]["components"] = Json::array({{{"type", "formation"}, {"mean_layers", 5}, {"distribution", "poisson"},
-                                              {"cell_um", 30}, {"material", "cellulose"}, {"thickness_um", 5},
+    j["sample"]["components"] = Json::array({{{"type", "formation"},
+                                              {"mean_layers", 5},
+                                              {"distribution", "poisson"},
+                                              {"cell_um", 30},
+                                              {"material", "cellulose"},
+                                              {"thickness_um", 5},
                                               {"gap_um", 5}}});
     expect_error(j, "cell_um 30 must divide the tile's x size 100 um");
     j["sample"]["components"][0]["distribution"] = "gaussian";
@@ -137,16 +145,23 @@ Json aligned_web_model(const std::vector<double>& phi_deg) {
     Json j = test::layers_json({});
     j["incidence"]["phi_deg"] = phi_deg;
     j["sample"]["tile_um"] = {150, 150};
-    j["sample"]["components"] = Json::array({{{"type", "fiber_web"}, {"fibers_per_layer", 4}, {"layers", 1},
-                                              {"length_um", 100}, {"outer_diameter_um", 20}, {"lumen_diameter_um", 10},
-                                              {"flatten", 0.5}, {"orientation", "aligned"}, {"material", "cellulose"}}});
+    j["sample"]["components"] = Json::array({{{"type", "fiber_web"},
+                                              {"fibers_per_layer", 4},
+                                              {"layers", 1},
+                                              {"length_um", 100},
+                                              {"outer_diameter_um", 20},
+                                              {"lumen_diameter_um", 10},
+                                              {"flatten", 0.5},
+                                              {"orientation", "aligned"},
+                                              {"material", "cellulose"}}});
     return j;
 }
 
 // One azimuth writes an isotropic table: refused for an anisotropic sample, naming the component
 // and the fix, unless the model assumes isotropy -- which the table then records.
 TEST(ModelSpec, AnisotropicSampleWithOneAzimuthIsRefused) {
-    expect_error(aligned_web_model({0}), "sample.components[0].type: fiber_web is anisotropic (its fibres are aligned)");
+    expect_error(aligned_web_model({0}),
+                 "sample.components[0].type: fiber_web is anisotropic (its fibres are aligned)");
     expect_error(aligned_web_model({0}), "sample phi_deg over [0, 360)");
     expect_error(aligned_web_model({0}), "\"assume_isotropic\": true");
     Json rough_ink = test::layers_json({});
@@ -172,7 +187,8 @@ TEST(ModelSpec, AnisotropicSampleWithOneAzimuthIsRefused) {
     const TableData back = decode_gbrdf(bytes.data(), bytes.size(), "assumed");
     EXPECT_TRUE(back.isotropy_assumed);
 
-    const Report sampled = simulate(parse_model(aligned_web_model({0, 90, 180, 270}), "sampled.model.json"), o);
+    const Report sampled =
+        simulate(parse_model(aligned_web_model({0, 90, 180, 270}), "sampled.model.json"), o);
     EXPECT_FALSE(sampled.table->isotropic);
     EXPECT_FALSE(sampled.table->isotropy_assumed);
 }
@@ -182,15 +198,22 @@ TEST(ModelSpec, AnisotropicSampleWithOneAzimuthIsRefused) {
 TEST(ModelSpec, WhatCannotFitInMemoryIsRefusedWithTheEstimate) {
     Json spheres = test::layers_json({});
     spheres["sample"]["tile_um"] = {1000, 1000};
-    spheres["sample"]["components"] = Json::array({{{"type", "spheres"}, {"radius_um", 0.1}, {"volume_fraction", 0.3},
-                                                    {"thickness_um", 100}, {"material", "cellulose"}}});
+    spheres["sample"]["components"] = Json::array({{{"type", "spheres"},
+                                                    {"radius_um", 0.1},
+                                                    {"volume_fraction", 0.3},
+                                                    {"thickness_um", 100},
+                                                    {"material", "cellulose"}}});
     expect_error(spheres, "sample.components[0].type: the sample needs an estimated");
     expect_error(spheres, "spheres (7.2e+09 spheres");
     Json tile = test::layers_json({});
     tile["sample"]["tile_um"] = {1e7, 1e7};
-    tile["sample"]["components"] = Json::array({{{"type", "formation"}, {"mean_layers", 5}, {"distribution", "poisson"},
-                                                {"cell_um", 50}, {"material", "cellulose"}, {"thickness_um", 5},
-                                                {"gap_um", 5}}});
+    tile["sample"]["components"] = Json::array({{{"type", "formation"},
+                                                 {"mean_layers", 5},
+                                                 {"distribution", "poisson"},
+                                                 {"cell_um", 50},
+                                                 {"material", "cellulose"},
+                                                 {"thickness_um", 5},
+                                                 {"gap_um", 5}}});
     expect_error(tile, "formation (4e+10 formation cells");
     // The same at a sensible size parses.
     tile["sample"]["tile_um"] = {100, 100};

@@ -31,10 +31,13 @@ TEST(Mueller, DegreeOfPolarizationNeverExceedsOne) {
     for (int k = 0; k < 2000; ++k) {
         Stokes s{1, u(gen), u(gen), u(gen)};
         const double p = std::sqrt(s[1] * s[1] + s[2] * s[2] + s[3] * s[3]);
-        if (p > 1) for (int i = 1; i < 4; ++i) s[i] /= p;
+        if (p > 1)
+            for (int i = 1; i < 4; ++i)
+                s[i] /= p;
         const double cos_i = std::abs(u(gen));
         const Complex n2(1.0 + 2 * std::abs(u(gen)), 0.1 * std::abs(u(gen)));
-        for (const auto& [a, b] : {std::pair<Complex, Complex>{1.0, n2}, std::pair<Complex, Complex>{n2.real(), 1.0}}) {
+        for (const auto& [a, b] :
+             {std::pair<Complex, Complex>{1.0, n2}, std::pair<Complex, Complex>{n2.real(), 1.0}}) {
             const FresnelAmplitudes amp = fresnel_amplitudes(cos_i, a, b);
             const FresnelIntensities f = fresnel_intensities(cos_i, a, b);
             for (const FresnelMueller& m : {reflection_mueller(amp), transmission_mueller(amp, f)}) {

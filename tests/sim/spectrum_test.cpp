@@ -22,7 +22,8 @@ TEST(Spectrum, RefusesWavelengthsOutsideItsTable) {
         s.at(800, "m.json: materials.mgf2.ior");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("800 nm is outside the table's range [400, 700]"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("800 nm is outside the table's range [400, 700]"),
+                  std::string::npos)
             << e.what();
         EXPECT_NE(std::string(e.what()).find("materials.mgf2.ior"), std::string::npos);
     }

@@ -8,8 +8,8 @@
 
 #include "folio/conventions.h"
 #include "folio/error.h"
-#include "folio/transport/path_tracer.h"
 #include "folio/theory/stack_of_plates.h"
+#include "folio/transport/path_tracer.h"
 #include "support/models.h"
 
 namespace folio {
@@ -46,25 +46,38 @@ TEST(SpherePacking, ReachesTheTargetWithoutOverlap) {
 }
 
 TEST(SpherePacking, ATargetAboveTheJammingLimitSaysTheMaximum) {
-    const Json j = sphere_model({{"type", "spheres"}, {"radius_um", 0.5}, {"volume_fraction", 0.5},
-                                 {"thickness_um", 3}, {"material", "calcite"}}, 6);
+    const Json j = sphere_model({{"type", "spheres"},
+                                 {"radius_um", 0.5},
+                                 {"volume_fraction", 0.5},
+                                 {"thickness_um", 3},
+                                 {"material", "calcite"}},
+                                6);
     try {
         test::run(j, 100);
         FAIL();
     } catch (const Error& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("volume_fraction 0.5 is above what random insertion reaches ("), std::string::npos) << what;
+        EXPECT_NE(what.find("volume_fraction 0.5 is above what random insertion reaches ("),
+                  std::string::npos)
+            << what;
         EXPECT_NE(what.find("sample.components[0] (spheres)"), std::string::npos) << what;
     }
     // A pack near its maximum still builds and traces.
-    const Json near = sphere_model({{"type", "spheres"}, {"radius_um", 0.5}, {"volume_fraction", 0.28},
-                                    {"thickness_um", 3}, {"material", "calcite"}}, 6);
+    const Json near = sphere_model({{"type", "spheres"},
+                                    {"radius_um", 0.5},
+                                    {"volume_fraction", 0.28},
+                                    {"thickness_um", 3},
+                                    {"material", "calcite"}},
+                                   6);
     const Report r = test::run(near, 2000);
     EXPECT_NEAR(r.incidences[0].reflectance[0].mean + r.incidences[0].transmittance[0].mean, 1.0, 1e-9);
 }
 
 TEST(Spheres, LosslessSpheresConserveEnergy) {
-    Json j = sphere_model({{"type", "spheres"}, {"radius_um", 0.5}, {"volume_fraction", 0.3}, {"thickness_um", 4},
+    Json j = sphere_model({{"type", "spheres"},
+                           {"radius_um", 0.5},
+                           {"volume_fraction", 0.3},
+                           {"thickness_um", 4},
                            {"material", "calcite"}});
     j["incidence"]["theta_deg"] = {0, 60};
     const Report r = test::run(j, 4000);
@@ -77,7 +90,10 @@ TEST(Spheres, LosslessSpheresConserveEnergy) {
 }
 
 TEST(Spheres, IndexMatchedSpheresAreInvisible) {
-    Json j = sphere_model({{"type", "spheres"}, {"radius_um", 0.5}, {"volume_fraction", 0.3}, {"thickness_um", 4},
+    Json j = sphere_model({{"type", "spheres"},
+                           {"radius_um", 0.5},
+                           {"volume_fraction", 0.3},
+                           {"thickness_um", 4},
                            {"material", "matched"}});
     j["materials"]["matched"]["ior"] = 1.0;
     const Report r = test::run(j, 2000);
@@ -89,8 +105,13 @@ TEST(Spheres, IndexMatchedSpheresAreInvisible) {
 // exactly a flat binder slab, a single Scallan-Borch layer -- nested media resolved right.
 TEST(Coating, PigmentMatchedToItsBinderIsAFlatSlab) {
     for (double theta : {0.0, 50.0}) {
-        Json j = sphere_model({{"type", "coating"}, {"radius_um", 0.5}, {"volume_fraction", 0.3}, {"thickness_um", 4},
-                               {"pigment", "matched"}, {"binder", "binder"}, {"binder_fill", 1.0}});
+        Json j = sphere_model({{"type", "coating"},
+                               {"radius_um", 0.5},
+                               {"volume_fraction", 0.3},
+                               {"thickness_um", 4},
+                               {"pigment", "matched"},
+                               {"binder", "binder"},
+                               {"binder_fill", 1.0}});
         j["incidence"]["theta_deg"] = {theta};
         j["light"]["polarization"] = "s";
         const Report r = test::run(j, 20000, 5);
@@ -101,13 +122,19 @@ TEST(Coating, PigmentMatchedToItsBinderIsAFlatSlab) {
         s.theta_deg = theta;
         const double expected = theory::stack_of_plates(s, Polarization::S).reflectance;
         const Estimate& R = r.incidences[0].reflectance[0];
-        EXPECT_TRUE(test::within(R.mean, expected, R.stderr_, 2e-4)) << theta << ": " << R.mean << " vs " << expected;
+        EXPECT_TRUE(test::within(R.mean, expected, R.stderr_, 2e-4))
+            << theta << ": " << R.mean << " vs " << expected;
     }
 }
 
 TEST(Coating, SpheresStickingOutOfTheBinder) {
-    Json j = sphere_model({{"type", "coating"}, {"radius_um", 0.5}, {"volume_fraction", 0.3}, {"thickness_um", 4},
-                           {"pigment", "calcite"}, {"binder", "binder"}, {"binder_fill", 0.6}});
+    Json j = sphere_model({{"type", "coating"},
+                           {"radius_um", 0.5},
+                           {"volume_fraction", 0.3},
+                           {"thickness_um", 4},
+                           {"pigment", "calcite"},
+                           {"binder", "binder"},
+                           {"binder_fill", 0.6}});
     j["incidence"]["theta_deg"] = {0, 75};
     const Report r = test::run(j, 4000);
     for (const IncidenceResult& inc : r.incidences) {

@@ -26,7 +26,8 @@ theory::SheetSpec sheet_of(const LayersModel& m, double theta) {
 void expect_all_finite(const Report& r) {
     for (const IncidenceResult& inc : r.incidences) {
         for (size_t l = 0; l < inc.reflectance.size(); ++l) {
-            for (const Estimate& e : {inc.reflectance[l], inc.transmittance[l], inc.absorptance[l], inc.lost[l]}) {
+            for (const Estimate& e :
+                 {inc.reflectance[l], inc.transmittance[l], inc.absorptance[l], inc.lost[l]}) {
                 EXPECT_TRUE(std::isfinite(e.mean) && std::isfinite(e.stderr_));
             }
         }
@@ -37,7 +38,8 @@ TEST(Transport, SameSeedSameEstimatesWhateverTheThreadCount) {
     LayersModel m;
     m.theta_deg = {0, 45};
     const Json j = test::layers_json(m);
-    const Report one = test::run(j, 9000, 3, 1), two = test::run(j, 9000, 3, 2), three = test::run(j, 9000, 3, 3);
+    const Report one = test::run(j, 9000, 3, 1), two = test::run(j, 9000, 3, 2),
+                 three = test::run(j, 9000, 3, 3);
     for (size_t i = 0; i < one.incidences.size(); ++i) {
         EXPECT_EQ(one.incidences[i].reflectance[0].mean, two.incidences[i].reflectance[0].mean);
         EXPECT_EQ(one.incidences[i].reflectance[0].mean, three.incidences[i].reflectance[0].mean);
@@ -53,7 +55,8 @@ TEST(Transport, EnergyIsAccountedFor) {
     m.theta_deg = {0, 60};
     const Report r = test::run(test::layers_json(m), 5000);
     for (const IncidenceResult& inc : r.incidences) {
-        EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean + inc.absorptance[0].mean + inc.lost[0].mean,
+        EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean + inc.absorptance[0].mean +
+                        inc.lost[0].mean,
                     1.0, 1e-12);
         EXPECT_EQ(inc.lost[0].mean, 0.0);
         EXPECT_GT(inc.reflectance[0].stderr_, 0.0);
@@ -114,8 +117,10 @@ TEST(Transport, EnormousAbsorptionLeavesOnlyTheFirstSurface) {
     const Report r = test::run(test::layers_json(m), 8000);
     const double r0 = optics::normal_incidence_reflectance(1.0, 1.56);
     const double rs50 = optics::fresnel_intensities(std::cos(50 * 3.14159265358979 / 180), 1.0, 1.56).Rs;
-    EXPECT_TRUE(test::within(r.incidences[0].reflectance[0].mean, r0, r.incidences[0].reflectance[0].stderr_));
-    EXPECT_TRUE(test::within(r.incidences[1].reflectance[0].mean, rs50, r.incidences[1].reflectance[0].stderr_));
+    EXPECT_TRUE(
+        test::within(r.incidences[0].reflectance[0].mean, r0, r.incidences[0].reflectance[0].stderr_));
+    EXPECT_TRUE(
+        test::within(r.incidences[1].reflectance[0].mean, rs50, r.incidences[1].reflectance[0].stderr_));
     EXPECT_EQ(r.incidences[0].transmittance[0].mean, 0.0);
     expect_all_finite(r);
 }
@@ -127,7 +132,8 @@ TEST(Transport, GrazingIncidenceAt89_9Degrees) {
     const Report r = test::run(test::layers_json(m), 4000);
     const theory::LayerRT expected = theory::stack_of_plates(sheet_of(m, 89.9), Polarization::P);
     const Estimate& R = r.incidences[0].reflectance[0];
-    EXPECT_TRUE(test::within(R.mean, expected.reflectance, R.stderr_)) << R.mean << " vs " << expected.reflectance;
+    EXPECT_TRUE(test::within(R.mean, expected.reflectance, R.stderr_))
+        << R.mean << " vs " << expected.reflectance;
     EXPECT_EQ(r.incidences[0].lost[0].mean, 0.0);
     expect_all_finite(r);
 }

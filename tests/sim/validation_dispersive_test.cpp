@@ -12,8 +12,8 @@
 namespace folio {
 namespace {
 
-constexpr double kN400 = 1.50, kN700 = 1.60;  // index at 400 and 700 nm, linear between
-constexpr double kA400 = 0.02, kA700 = 0.002; // absorption per um at 400 and 700 nm
+constexpr double kN400 = 1.50, kN700 = 1.60;   // index at 400 and 700 nm, linear between
+constexpr double kA400 = 0.02, kA700 = 0.002;  // absorption per um at 400 and 700 nm
 
 double lerp_400_700(double nm, double a, double b) {
     return a + (b - a) * (nm - 400) / 300;
@@ -127,5 +127,5 @@ TEST(ValidationDispersive, EnergyBalancesAtEveryWavelength) {
     }
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

@@ -34,7 +34,8 @@ TEST(ValidationFigure3, NormalIncidenceOneToFiftyLayers) {
         EXPECT_TRUE(test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_))
             << n << " layers: R " << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs "
             << expected.reflectance;
-        EXPECT_TRUE(test::within(inc.transmittance[0].mean, expected.transmittance, inc.transmittance[0].stderr_))
+        EXPECT_TRUE(
+            test::within(inc.transmittance[0].mean, expected.transmittance, inc.transmittance[0].stderr_))
             << n << " layers: T " << inc.transmittance[0].mean << " vs " << expected.transmittance;
         EXPECT_TRUE(test::within(inc.absorptance[0].mean, expected.absorptance, inc.absorptance[0].stderr_))
             << n << " layers: A " << inc.absorptance[0].mean << " vs " << expected.absorptance;
@@ -54,11 +55,13 @@ TEST(ValidationFigure3, ObliqueIncidencePerPolarization) {
                 const theory::LayerRT expected =
                     theory::stack_of_plates(sheet_of(m, theta), parse_polarization(pol, "test"));
                 const IncidenceResult& inc = r.incidences[0];
-                EXPECT_TRUE(test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_))
-                    << pol << " " << theta << " deg " << to_string(inc.mode) << ": R " << inc.reflectance[0].mean
-                    << " +- " << inc.reflectance[0].stderr_ << " vs " << expected.reflectance;
                 EXPECT_TRUE(
-                    test::within(inc.transmittance[0].mean, expected.transmittance, inc.transmittance[0].stderr_))
+                    test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_))
+                    << pol << " " << theta << " deg " << to_string(inc.mode) << ": R "
+                    << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs "
+                    << expected.reflectance;
+                EXPECT_TRUE(test::within(inc.transmittance[0].mean, expected.transmittance,
+                                         inc.transmittance[0].stderr_))
                     << pol << " " << theta << " deg: T " << inc.transmittance[0].mean << " vs "
                     << expected.transmittance;
             }
@@ -80,7 +83,8 @@ TEST(ValidationFigure3, FiftyLosslessLayers) {
         << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs " << expected;
     EXPECT_NEAR(inc.reflectance[0].mean + inc.transmittance[0].mean, 1.0, 1e-9);
     EXPECT_EQ(inc.lost[0].mean, 0.0);
-    std::printf("50 lossless layers: %.1f segments per ray\n", static_cast<double>(r.segments) / static_cast<double>(r.rays));
+    std::printf("50 lossless layers: %.1f segments per ray\n",
+                static_cast<double>(r.segments) / static_cast<double>(r.rays));
 }
 
 // One Fresnel coefficient averaged over s and p is not unpolarised light: at 60 deg it is off
@@ -93,7 +97,8 @@ TEST(ValidationFigure3, AveragedFresnelCoefficientIsWrong) {
     const double right = theory::stack_of_plates(sheet_of(m, 60), Polarization::Unpolarized).reflectance;
     const double wrong = theory::stack_of_plates_averaged_fresnel(sheet_of(m, 60)).reflectance;
     EXPECT_TRUE(test::within(R.mean, right, R.stderr_));
-    EXPECT_GT(std::abs(R.mean - wrong), 20 * R.stderr_) << "averaged " << wrong << " vs " << R.mean << " +- " << R.stderr_;
+    EXPECT_GT(std::abs(R.mean - wrong), 20 * R.stderr_)
+        << "averaged " << wrong << " vs " << R.mean << " +- " << R.stderr_;
 }
 
 // A black backing in optical contact with the lowest wall: that wall has one interface, above.
@@ -105,18 +110,20 @@ TEST(ValidationFigure3, BlackBackingInOpticalContact) {
     const theory::LayerRT wall = theory::sheet_layer(sheet_of(m, 0), Polarization::S);
     const theory::LayerRT above = theory::stack_closed_form(wall, m.layers - 1);
     const double r_contact = std::pow(0.56 / 2.56, 2);  // the lowest wall reflects at its top only
-    const double expected =
-        above.reflectance + above.transmittance * above.transmittance * r_contact / (1 - above.reflectance * r_contact);
+    const double expected = above.reflectance + above.transmittance * above.transmittance * r_contact /
+                                                    (1 - above.reflectance * r_contact);
     const Estimate& R = r.incidences[0].reflectance[0];
-    EXPECT_TRUE(test::within(R.mean, expected, R.stderr_)) << R.mean << " +- " << R.stderr_ << " vs " << expected;
+    EXPECT_TRUE(test::within(R.mean, expected, R.stderr_))
+        << R.mean << " +- " << R.stderr_ << " vs " << expected;
 }
 
 Json formation_json(double mean, const std::string& distribution, double sigma) {
     LayersModel m;
     m.tile_um = 1000;
     Json j = test::layers_json(m);
-    Json c = {{"type", "formation"}, {"mean_layers", mean}, {"distribution", distribution}, {"cell_um", 50},
-              {"material", "cellulose"}, {"thickness_um", 5}, {"gap_um", 5}};
+    Json c = {{"type", "formation"}, {"mean_layers", mean},     {"distribution", distribution},
+              {"cell_um", 50},       {"material", "cellulose"}, {"thickness_um", 5},
+              {"gap_um", 5}};
     if (distribution == "gaussian") c["sigma"] = sigma;
     j["sample"]["components"] = Json::array({c});
     return j;
@@ -143,7 +150,8 @@ TEST(ValidationFigure4, PoissonFormationAgainstEq5AndEq6) {
         const std::vector<double> fractions = realised["fractions"].get<std::vector<double>>();
         const Estimate& R = r.incidences[0].reflectance[0];
         const double eq5 = theory::formation_reflectance(wall, fractions);
-        EXPECT_TRUE(test::within(R.mean, eq5, R.stderr_)) << "mean " << mean << ": " << R.mean << " vs Eq. 5 " << eq5;
+        EXPECT_TRUE(test::within(R.mean, eq5, R.stderr_))
+            << "mean " << mean << ": " << R.mean << " vs Eq. 5 " << eq5;
         // Spread of Eq. 5 over histograms of 400 cells: sd of R_k over the Poisson law / sqrt(400).
         const std::vector<double> p = theory::poisson_pmf(mean, 80);
         double m1 = 0, m2 = 0;
@@ -190,11 +198,15 @@ TEST(ValidationFigure3, LayersWithAnImaginaryIndexAreTheStackOfPlates) {
         j["materials"]["cellulose"] = {{"ior", m.ior}, {"k", k}};
         const Report r = test::run(j, 30000, 21);
         m.absorption_per_um = 4 * 3.141592653589793 * k / lambda_um;
-        const theory::LayerRT expected = theory::stack_of_plates(sheet_of(m, theta), Polarization::Unpolarized);
+        const theory::LayerRT expected =
+            theory::stack_of_plates(sheet_of(m, theta), Polarization::Unpolarized);
         const IncidenceResult& inc = r.incidences[0];
-        EXPECT_TRUE(test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_, 3e-3))
-            << theta << " deg: R " << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_ << " vs " << expected.reflectance;
-        EXPECT_TRUE(test::within(inc.absorptance[0].mean, expected.absorptance, inc.absorptance[0].stderr_, 3e-3))
+        EXPECT_TRUE(
+            test::within(inc.reflectance[0].mean, expected.reflectance, inc.reflectance[0].stderr_, 3e-3))
+            << theta << " deg: R " << inc.reflectance[0].mean << " +- " << inc.reflectance[0].stderr_
+            << " vs " << expected.reflectance;
+        EXPECT_TRUE(
+            test::within(inc.absorptance[0].mean, expected.absorptance, inc.absorptance[0].stderr_, 3e-3))
             << theta << " deg: A " << inc.absorptance[0].mean << " vs " << expected.absorptance;
     }
 }

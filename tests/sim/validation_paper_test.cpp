@@ -26,9 +26,9 @@ Json paper_model(const Json& components, double tile, std::vector<double> thetas
 }
 
 Json web(const Json& orientation, int per_layer, int layers, double length) {
-    return {{"type", "fiber_web"}, {"fibers_per_layer", per_layer}, {"layers", layers}, {"length_um", length},
-            {"outer_diameter_um", 20}, {"lumen_diameter_um", 10}, {"flatten", 0.5},
-            {"orientation", orientation}, {"material", "cellulose"}};
+    return {{"type", "fiber_web"}, {"fibers_per_layer", per_layer}, {"layers", layers},
+            {"length_um", length}, {"outer_diameter_um", 20},       {"lumen_diameter_um", 10},
+            {"flatten", 0.5},      {"orientation", orientation},    {"material", "cellulose"}};
 }
 
 std::vector<InPlaneCurve> curves_of(const Json& model, int64_t rays) {
@@ -45,7 +45,10 @@ double mean_over(const InPlaneCurve& c, double from, double to) {
     double s = 0;
     int n = 0;
     for (size_t i = 0; i < c.exit_deg.size(); ++i)
-        if (c.exit_deg[i] >= from && c.exit_deg[i] <= to) { s += c.brdf[i]; ++n; }
+        if (c.exit_deg[i] >= from && c.exit_deg[i] <= to) {
+            s += c.brdf[i];
+            ++n;
+        }
     return n ? s / n : 0.0;
 }
 
@@ -56,17 +59,20 @@ double mean_over(const InPlaneCurve& c, double from, double to) {
 // fibres' end caps add a weak cone through the retro direction). Light along CD keeps
 // wo.x = 0: everything leaves in the plane of incidence, so the CD sweep is broad.
 TEST(ValidationPaper, Figure7OrientedWebConservesTheDirectionAlongTheFibres) {
-    const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({web("aligned", 10, 5, 200)}), 220, {45, 75}), 40000);
+    const std::vector<InPlaneCurve> c =
+        curves_of(paper_model(Json::array({web("aligned", 10, 5, 200)}), 220, {45, 75}), 40000);
     for (double theta : {45.0, 75.0}) {
         const InPlaneCurve* md = find_curve(c, theta, 0);
         const InPlaneCurve* cd = find_curve(c, theta, 90);
         ASSERT_TRUE(md && cd);
         const double md_elsewhere = mean_over(*md, -60, theta - 15);
         const double cd_elsewhere = mean_over(*cd, -60, theta - 15);
-        std::printf("%g deg: MD mirror %.4g, MD elsewhere %.3g, CD mirror %.4g, CD elsewhere %.3g, MD/CD %.3f\n", theta,
-                    md->mirror(), md_elsewhere, cd->mirror(), cd_elsewhere, md->mirror() / cd->mirror());
+        std::printf(
+            "%g deg: MD mirror %.4g, MD elsewhere %.3g, CD mirror %.4g, CD elsewhere %.3g, MD/CD %.3f\n",
+            theta, md->mirror(), md_elsewhere, cd->mirror(), cd_elsewhere, md->mirror() / cd->mirror());
         double md_max = 0;
-        for (double v : md->brdf) md_max = std::max(md_max, v);
+        for (double v : md->brdf)
+            md_max = std::max(md_max, v);
         EXPECT_EQ(md->mirror(), md_max) << theta;
         EXPECT_LT(md_elsewhere, 0.02 * md->mirror()) << theta;
         EXPECT_GT(cd_elsewhere, 10 * md_elsewhere) << theta;
@@ -81,7 +87,8 @@ TEST(ValidationPaper, Figure7OrientedWebConservesTheDirectionAlongTheFibres) {
 // broader than the MD one, and at 75 deg the MD specular peak stays above the CD one.
 TEST(ValidationPaper, Figure8aSpreadWebKeepsTheGrainDirection) {
     const Json spread = {{"mean_deg", 0}, {"spread_deg", 15}};
-    const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({web(spread, 10, 5, 200)}), 220, {75}), 40000);
+    const std::vector<InPlaneCurve> c =
+        curves_of(paper_model(Json::array({web(spread, 10, 5, 200)}), 220, {75}), 40000);
     const InPlaneCurve* md = find_curve(c, 75, 0);
     const InPlaneCurve* cd = find_curve(c, 75, 90);
     ASSERT_TRUE(md && cd);
@@ -96,7 +103,8 @@ TEST(ValidationPaper, Figure8aSpreadWebKeepsTheGrainDirection) {
 
 // Fig. 8b: a randomly oriented web has no machine direction: MD and CD sweeps agree.
 TEST(ValidationPaper, Figure8bRandomWebIsIsotropic) {
-    const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({web("random", 150, 3, 100)}), 400, {45}), 40000);
+    const std::vector<InPlaneCurve> c =
+        curves_of(paper_model(Json::array({web("random", 150, 3, 100)}), 400, {45}), 40000);
     const InPlaneCurve* md = find_curve(c, 45, 0);
     const InPlaneCurve* cd = find_curve(c, 45, 90);
     ASSERT_TRUE(md && cd);
@@ -115,7 +123,8 @@ TEST(ValidationPaper, Figure8bRandomWebIsIsotropic) {
         }
         m /= n;
         c2 /= n;
-        const double sigma = std::sqrt(var) / n * std::sqrt(static_cast<double>(n) / 4);  // facets span ~4 samples
+        const double sigma =
+            std::sqrt(var) / n * std::sqrt(static_cast<double>(n) / 4);  // facets span ~4 samples
         std::printf("exits %g..%g: MD %.4g CD %.4g +- %.2g\n", from, to, m, c2, sigma);
         EXPECT_LE(std::fabs(m - c2), 4 * sigma + 0.1 * std::max(m, c2)) << from << ".." << to;
     }
@@ -123,14 +132,21 @@ TEST(ValidationPaper, Figure8bRandomWebIsIsotropic) {
 
 // Fig. 9: a volume of transparent CaCO3 spheres scatters most towards the light.
 TEST(ValidationPaper, Figure9SpheresPeakAtTheRetroDirection) {
-    const Json spheres = {{"type", "spheres"}, {"radius_um", 0.5}, {"volume_fraction", 0.3}, {"thickness_um", 15},
+    const Json spheres = {{"type", "spheres"},
+                          {"radius_um", 0.5},
+                          {"volume_fraction", 0.3},
+                          {"thickness_um", 15},
                           {"material", "calcite"}};
     const std::vector<InPlaneCurve> c = curves_of(paper_model(Json::array({spheres}), 30, {45}), 30000);
     for (const InPlaneCurve& k : c) {
         double max = 0, at = 0;
         for (size_t i = 0; i < k.exit_deg.size(); ++i)
-            if (k.brdf[i] > max) { max = k.brdf[i]; at = k.exit_deg[i]; }
-        std::printf("spheres, phi %g: retro %.4g mirror %.4g, maximum %.4g at %g deg\n", k.phi_deg, k.retro(), k.mirror(), max, at);
+            if (k.brdf[i] > max) {
+                max = k.brdf[i];
+                at = k.exit_deg[i];
+            }
+        std::printf("spheres, phi %g: retro %.4g mirror %.4g, maximum %.4g at %g deg\n", k.phi_deg, k.retro(),
+                    k.mirror(), max, at);
         EXPECT_LT(std::fabs(at + 45), 20.0);  // the maximum is on the light's side, around retro
         EXPECT_GT(k.retro(), 1.5 * k.mirror());
     }
@@ -140,8 +156,9 @@ TEST(ValidationPaper, Figure9SpheresPeakAtTheRetroDirection) {
 // no retro peak.
 TEST(ValidationPaper, Figure10CoatingAddsARetroPeak) {
     const Json w = web("random", 20, 2, 150);
-    const Json coat = {{"type", "coating"}, {"radius_um", 0.5}, {"volume_fraction", 0.25}, {"thickness_um", 4},
-                       {"pigment", "calcite"}, {"binder", "binder"}, {"binder_fill", 0.6}};
+    const Json coat = {{"type", "coating"}, {"radius_um", 0.5},     {"volume_fraction", 0.25},
+                       {"thickness_um", 4}, {"pigment", "calcite"}, {"binder", "binder"},
+                       {"binder_fill", 0.6}};
     const std::vector<InPlaneCurve> coated = curves_of(paper_model(Json::array({w, coat}), 170, {45}), 30000);
     const std::vector<InPlaneCurve> bare = curves_of(paper_model(Json::array({w}), 170, {45}), 30000);
     for (double phi : {0.0, 90.0}) {
@@ -149,8 +166,9 @@ TEST(ValidationPaper, Figure10CoatingAddsARetroPeak) {
         const InPlaneCurve* b = find_curve(bare, 45, phi);
         ASSERT_TRUE(a && b);
         const double a_side = mean_over(*a, -15, 15), b_side = mean_over(*b, -15, 15);
-        std::printf("phi %g: coated retro %.4g mirror %.4g side %.4g; uncoated retro %.4g mirror %.4g side %.4g\n", phi,
-                    a->retro(), a->mirror(), a_side, b->retro(), b->mirror(), b_side);
+        std::printf(
+            "phi %g: coated retro %.4g mirror %.4g side %.4g; uncoated retro %.4g mirror %.4g side %.4g\n",
+            phi, a->retro(), a->mirror(), a_side, b->retro(), b->mirror(), b_side);
         EXPECT_GT(a->retro(), 1.2 * a_side);   // a retro peak above the curve between the peaks
         EXPECT_GT(a->mirror(), 1.2 * a_side);  // and a specular one
         EXPECT_LT(b->retro(), 1.2 * b_side);   // no retro peak without the coating

@@ -19,10 +19,10 @@
 namespace folio {
 namespace {
 
-constexpr double kRadius = 5, kTile = 70, kIndex = 2.5; // 1.6 % of the tile covered
+constexpr double kRadius = 5, kTile = 70, kIndex = 2.5;  // 1.6 % of the tile covered
 constexpr double kThetaIn = 50;
 constexpr int kThetaCells = 3, kPhiCells = 8;
-constexpr double kThetaMaxDeg = 72; // exits above elevation 18 deg: no copy of the sphere in their way
+constexpr double kThetaMaxDeg = 72;  // exits above elevation 18 deg: no copy of the sphere in their way
 
 struct Cell {
     double theta0, theta1, phi0, phi1;
@@ -135,5 +135,5 @@ TEST(ValidationStokes, OpaqueSpheresFollowTheirLocalPlanesOfIncidence) {
     }
 }
 
-} // namespace
-} // namespace folio
+}  // namespace
+}  // namespace folio

@@ -53,15 +53,19 @@ double expected_f(const BrdfTable& t, const Vec3& wi, const Vec3& wo, bool& spec
             above = 0;
             for (int i = 0; i < kN; ++i)
                 for (int j = 0; j < kN; ++j) {
-                    const Vec3 w = m.to_sheet(sample_spherical_triangle(v[0], v[1], v[2], area, (i + 0.5) / kN, (j + 0.5) / kN));
+                    const Vec3 w = m.to_sheet(
+                        sample_spherical_triangle(v[0], v[1], v[2], area, (i + 0.5) / kN, (j + 0.5) / kN));
                     if (!(w.z > 0)) continue;
-                    num += kSlab.diffuse_brdf(radians(inc.theta_deg), theta_of(w), Polarization::Unpolarized) * w.z;
+                    num +=
+                        kSlab.diffuse_brdf(radians(inc.theta_deg), theta_of(w), Polarization::Unpolarized) *
+                        w.z;
                     den += w.z;
                     ++above;
                 }
         }
         if (den > 0) f += n[c].weight * num / den;
-        const double expected_rays = (den > 0 ? num / den : 0) * t.projected_solid_angle(n[c].incidence, leaf) *
+        const double expected_rays = (den > 0 ? num / den : 0) *
+                                     t.projected_solid_angle(n[c].incidence, leaf) *
                                      static_cast<double>(inc.rays);
         if (n[c].weight > 0 && expected_rays < 30) resolved = false;
     }
@@ -97,21 +101,23 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
                     worst = std::max(worst, dev / s);
                     if (dev > 4 * s + 2e-3 * expected) {
                         ++outside;
-                        ADD_FAILURE_AT(__FILE__, __LINE__) << "wi " << theta_i << "," << phi_i << " wo " << theta_o << ","
-                                                           << phi_o << ": table " << f << " +- " << s << ", closed form "
-                                                           << expected;
+                        ADD_FAILURE_AT(__FILE__, __LINE__)
+                            << "wi " << theta_i << "," << phi_i << " wo " << theta_o << "," << phi_o
+                            << ": table " << f << " +- " << s << ", closed form " << expected;
                     }
                     // Against the point value of the closed form at the query's own incidence, with
                     // the facet averaging as the allowance (away from the horizon, where 1 - R
                     // falls steeply across a facet).
                     if (theta_o > 70) continue;
-                    const double point = kSlab.diffuse_brdf(radians(theta_i), radians(theta_o), Polarization::Unpolarized);
+                    const double point =
+                        kSlab.diffuse_brdf(radians(theta_i), radians(theta_o), Polarization::Unpolarized);
                     EXPECT_NEAR(f, point, 4 * s + 0.25 * point) << theta_i << " " << theta_o;
                 }
             }
         }
     }
-    std::printf("clear slab on white: %d table values, %d beyond 4 sigma, worst %.2f sigma\n", checked, outside, worst);
+    std::printf("clear slab on white: %d table values, %d beyond 4 sigma, worst %.2f sigma\n", checked,
+                outside, worst);
     EXPECT_GT(checked, 1000);
 }
 
@@ -150,12 +156,14 @@ TEST(ValidationTable, SimulatedTablesPassTheReciprocityCheckAndBrokenOnesFail) {
                                  << " beyond 4 sigma, largest " << ok.largest_z;
         TableData broken = *r.table;
         for (size_t e = 0; e < broken.reflection.entries(); ++e)
-            broken.reflection.value[e] *= 1 + 0.5 * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
+            broken.reflection.value[e] *=
+                1 + 0.5 * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
         const ReciprocityCheck bad = check_reciprocity(BrdfTable(broken));
         if (rays >= 200000) EXPECT_FALSE(bad.passed());
-        std::printf("%lld rays: simulated %zu/%zu beyond 4 sigma (largest %.1f), broken %zu/%zu (largest %.1f, p %.2g)\n",
-                    static_cast<long long>(rays), ok.beyond_4_sigma, ok.pairs, ok.largest_z, bad.beyond_4_sigma, bad.pairs,
-                    bad.largest_z, bad.p_value);
+        std::printf("%lld rays: simulated %zu/%zu beyond 4 sigma (largest %.1f), broken %zu/%zu (largest "
+                    "%.1f, p %.2g)\n",
+                    static_cast<long long>(rays), ok.beyond_4_sigma, ok.pairs, ok.largest_z,
+                    bad.beyond_4_sigma, bad.pairs, bad.largest_z, bad.p_value);
     }
 }
 

@@ -8,8 +8,8 @@
 #include "folio/bxdf.h"
 #include "folio/conventions.h"
 #include "folio/lobes/ggx.h"
-#include "folio/table_builder.h"
 #include "folio/rng.h"
+#include "folio/table_builder.h"
 
 namespace folio::test {
 
@@ -24,8 +24,9 @@ struct AnalyticBrdf {
 
 /// The Lambert + GGX BRDF as a BxDF, sampled by the 50/50 mixture of the two lobes.
 class AnalyticBxdf final : public BxDF {
-public:
-    explicit AnalyticBxdf(const AnalyticBrdf& b) : m_brdf(b), m_ggx(b.alpha_x, b.alpha_y, {1.0}), m_lambert({1.0}) {}
+  public:
+    explicit AnalyticBxdf(const AnalyticBrdf& b)
+        : m_brdf(b), m_ggx(b.alpha_x, b.alpha_y, {1.0}), m_lambert({1.0}) {}
     int wavelength_count() const override { return 1; }
     void f(const Vec3& wi, const Vec3& wo, double* out) const override { out[0] = m_brdf.f(wi, wo); }
     bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& s) const override {
@@ -35,9 +36,11 @@ public:
         s.f[0] = m_brdf.f(wi, s.wo);
         return true;
     }
-    double pdf(const Vec3& wi, const Vec3& wo) const override { return 0.5 * m_lambert.pdf(wi, wo) + 0.5 * m_ggx.pdf(wi, wo); }
+    double pdf(const Vec3& wi, const Vec3& wo) const override {
+        return 0.5 * m_lambert.pdf(wi, wo) + 0.5 * m_ggx.pdf(wi, wo);
+    }
 
-private:
+  private:
     AnalyticBrdf m_brdf;
     GgxLobe m_ggx;
     LambertLobe m_lambert;
@@ -47,18 +50,22 @@ private:
 /// of incidence k leaves in a direction the BxDF samples, with weight f cos / pdf per
 /// wavelength, and goes through the same TableBuilder (pilot, refinement, tallies). The facet
 /// values are then facet averages with Monte Carlo noise, like a simulated table's.
-inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavelengths_nm, const std::vector<double>& thetas,
-                              const std::vector<double>& phis, int64_t rays, uint64_t seed, CaptureSettings settings = {}) {
+inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavelengths_nm,
+                              const std::vector<double>& thetas, const std::vector<double>& phis,
+                              int64_t rays, uint64_t seed, CaptureSettings settings = {}) {
     std::vector<std::pair<double, double>> incs;
     for (double p : phis)
-        for (double t : thetas) incs.emplace_back(t, p);
+        for (double t : thetas)
+            incs.emplace_back(t, p);
     TableBuilder builder(wavelengths_nm, incs, settings);
     const size_t W = wavelengths_nm.size();
     // One exit of incidence k: its direction and weights; false when it carries no energy.
     const auto exit = [&](size_t k, Rng& rng, Vec3& wo, double* w) {
         const Vec3 wi = direction_deg(incs[k].first, incs[k].second);
         BxdfSample s;
-        if (!bxdf.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s) || !(s.pdf > 0) || !(s.wo.z > 0)) return false;
+        if (!bxdf.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s) || !(s.pdf > 0) ||
+            !(s.wo.z > 0))
+            return false;
         wo = s.wo;
         bool any = false;
         for (size_t l = 0; l < W; ++l) {
@@ -75,7 +82,8 @@ inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavel
             Vec3 wo;
             if (!exit(k, rng, wo, w.data())) continue;
             double mean = 0;
-            for (double x : w) mean += x / static_cast<double>(W);
+            for (double x : w)
+                mean += x / static_cast<double>(W);
             builder.add_pilot(k, false, wo, mean);
         }
     }

@@ -67,6 +67,8 @@ inline Chi2Result chi2_test(const std::vector<double>& observed, const std::vect
 }
 
 /// Sidak-corrected significance for `tests` tests at overall level alpha.
-inline double sidak(double alpha, int tests) { return 1.0 - std::pow(1.0 - alpha, 1.0 / tests); }
+inline double sidak(double alpha, int tests) {
+    return 1.0 - std::pow(1.0 - alpha, 1.0 / tests);
+}
 
 }  // namespace folio::test

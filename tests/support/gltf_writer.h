@@ -18,14 +18,22 @@ inline std::string base64(const std::vector<unsigned char>& in) {
     size_t i = 0;
     for (; i + 2 < in.size(); i += 3) {
         const unsigned v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
-        out += t[(v >> 18) & 63]; out += t[(v >> 12) & 63]; out += t[(v >> 6) & 63]; out += t[v & 63];
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += t[(v >> 6) & 63];
+        out += t[v & 63];
     }
     if (i + 1 == in.size()) {
         const unsigned v = in[i] << 16;
-        out += t[(v >> 18) & 63]; out += t[(v >> 12) & 63]; out += "==";
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += "==";
     } else if (i + 2 == in.size()) {
         const unsigned v = (in[i] << 16) | (in[i + 1] << 8);
-        out += t[(v >> 18) & 63]; out += t[(v >> 12) & 63]; out += t[(v >> 6) & 63]; out += '=';
+        out += t[(v >> 18) & 63];
+        out += t[(v >> 12) & 63];
+        out += t[(v >> 6) & 63];
+        out += '=';
     }
     return out;
 }
@@ -67,7 +75,7 @@ inline MeshData uv_sphere(double r, int rings, int segments) {
 }
 
 class GltfBuilder {
-public:
+  public:
     GltfBuilder() {
         m_j["asset"] = {{"version", "2.0"}};
         m_j["scene"] = 0;
@@ -75,10 +83,13 @@ public:
     }
 
     int material(const std::string& name, std::array<double, 3> base, double metallic, double roughness,
-                 std::array<double, 3> emissive = {0, 0, 0}, double specular = 1.0, bool double_sided = false) {
+                 std::array<double, 3> emissive = {0, 0, 0}, double specular = 1.0,
+                 bool double_sided = false) {
         nlohmann::json m = {{"name", name},
-                            {"pbrMetallicRoughness", {{"baseColorFactor", {base[0], base[1], base[2], 1.0}},
-                                                      {"metallicFactor", metallic}, {"roughnessFactor", roughness}}},
+                            {"pbrMetallicRoughness",
+                             {{"baseColorFactor", {base[0], base[1], base[2], 1.0}},
+                              {"metallicFactor", metallic},
+                              {"roughnessFactor", roughness}}},
                             {"doubleSided", double_sided}};
         const double emax = std::max({emissive[0], emissive[1], emissive[2]});
         if (emax > 0) {
@@ -113,17 +124,21 @@ public:
 
     /// A perspective camera at eye looking at target.
     void camera(double yfov_rad, const Vec3& eye, const Vec3& target, const Vec3& up = {0, 1, 0}) {
-        m_j["cameras"].push_back({{"type", "perspective"}, {"perspective", {{"yfov", yfov_rad}, {"znear", 0.001}}}});
-        node_({{"camera", static_cast<int>(m_j["cameras"].size()) - 1}, {"matrix", look_at(eye, target, up)}});
+        m_j["cameras"].push_back(
+            {{"type", "perspective"}, {"perspective", {{"yfov", yfov_rad}, {"znear", 0.001}}}});
+        node_(
+            {{"camera", static_cast<int>(m_j["cameras"].size()) - 1}, {"matrix", look_at(eye, target, up)}});
     }
 
-    void light(const std::string& type, std::array<double, 3> color, double intensity, const Vec3& position, const Vec3& target) {
+    void light(const std::string& type, std::array<double, 3> color, double intensity, const Vec3& position,
+               const Vec3& target) {
         m_j["extensionsUsed"] = {"KHR_lights_punctual"};
         nlohmann::json l = {{"type", type}, {"color", color}, {"intensity", intensity}};
         if (type == "spot") l["spot"] = {{"innerConeAngle", 0.3}, {"outerConeAngle", 0.6}};
         m_j["extensions"]["KHR_lights_punctual"]["lights"].push_back(l);
         const int li = static_cast<int>(m_j["extensions"]["KHR_lights_punctual"]["lights"].size()) - 1;
-        node_({{"extensions", {{"KHR_lights_punctual", {{"light", li}}}}}, {"matrix", look_at(position, target, {0, 1, 0.001})}});
+        node_({{"extensions", {{"KHR_lights_punctual", {{"light", li}}}}},
+               {"matrix", look_at(position, target, {0, 1, 0.001})}});
     }
 
     void environment_color(std::array<double, 3> c) { m_j["scenes"][0]["extras"]["environment_color"] = c; }
@@ -131,11 +146,12 @@ public:
     nlohmann::json& json() { return m_j; }
 
     void write(const std::string& path) {
-        m_j["buffers"] = {{{"byteLength", m_bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
+        m_j["buffers"] = {
+            {{"byteLength", m_bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(m_bin)}}};
         std::ofstream(path) << m_j.dump();
     }
 
-private:
+  private:
     static std::vector<double> look_at(const Vec3& eye, const Vec3& target, const Vec3& up) {
         const Vec3 f = normalize(target - eye);
         Vec3 r = cross(f, up);
@@ -154,9 +170,9 @@ private:
         m_j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}});
         return static_cast<int>(m_j["bufferViews"].size()) - 1;
     }
-    template <class T>
-    size_t append(const std::vector<T>& values) {
-        while (m_bin.size() % 4) m_bin.push_back(0);
+    template <class T> size_t append(const std::vector<T>& values) {
+        while (m_bin.size() % 4)
+            m_bin.push_back(0);
         const size_t at = m_bin.size();
         const auto* p = reinterpret_cast<const unsigned char*>(values.data());
         m_bin.insert(m_bin.end(), p, p + values.size() * sizeof(T));
@@ -166,25 +182,41 @@ private:
         std::vector<float> f;
         std::array<double, 3> lo{1e30, 1e30, 1e30}, hi{-1e30, -1e30, -1e30};
         for (const Vec3& p : v) {
-            for (int k = 0; k < 3; ++k) { lo[k] = std::min(lo[k], p[k]); hi[k] = std::max(hi[k], p[k]); }
+            for (int k = 0; k < 3; ++k) {
+                lo[k] = std::min(lo[k], p[k]);
+                hi[k] = std::max(hi[k], p[k]);
+            }
             f.insert(f.end(), {static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z)});
         }
         const size_t at = append(f);
-        nlohmann::json a = {{"bufferView", view(at, f.size() * 4)}, {"componentType", 5126}, {"count", v.size()}, {"type", "VEC3"}};
-        if (bounds) { a["min"] = lo; a["max"] = hi; }
+        nlohmann::json a = {{"bufferView", view(at, f.size() * 4)},
+                            {"componentType", 5126},
+                            {"count", v.size()},
+                            {"type", "VEC3"}};
+        if (bounds) {
+            a["min"] = lo;
+            a["max"] = hi;
+        }
         m_j["accessors"].push_back(a);
         return static_cast<int>(m_j["accessors"].size()) - 1;
     }
     int accessor_vec2(const std::vector<std::array<double, 2>>& v) {
         std::vector<float> f;
-        for (const auto& p : v) f.insert(f.end(), {static_cast<float>(p[0]), static_cast<float>(p[1])});
+        for (const auto& p : v)
+            f.insert(f.end(), {static_cast<float>(p[0]), static_cast<float>(p[1])});
         const size_t at = append(f);
-        m_j["accessors"].push_back({{"bufferView", view(at, f.size() * 4)}, {"componentType", 5126}, {"count", v.size()}, {"type", "VEC2"}});
+        m_j["accessors"].push_back({{"bufferView", view(at, f.size() * 4)},
+                                    {"componentType", 5126},
+                                    {"count", v.size()},
+                                    {"type", "VEC2"}});
         return static_cast<int>(m_j["accessors"].size()) - 1;
     }
     int accessor_u32(const std::vector<uint32_t>& v) {
         const size_t at = append(v);
-        m_j["accessors"].push_back({{"bufferView", view(at, v.size() * 4)}, {"componentType", 5125}, {"count", v.size()}, {"type", "SCALAR"}});
+        m_j["accessors"].push_back({{"bufferView", view(at, v.size() * 4)},
+                                    {"componentType", 5125},
+                                    {"count", v.size()},
+                                    {"type", "SCALAR"}});
         return static_cast<int>(m_j["accessors"].size()) - 1;
     }
 

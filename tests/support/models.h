@@ -39,7 +39,9 @@ inline Json layers_json(const LayersModel& m) {
     return j;
 }
 
-inline ModelSpec model_from(const Json& j) { return parse_model(j, "test.model.json"); }
+inline ModelSpec model_from(const Json& j) {
+    return parse_model(j, "test.model.json");
+}
 
 inline Report run(const Json& j, int64_t rays, int64_t seed = 7, int threads = 2, bool force_stokes = false) {
     SimOptions o;

@@ -36,12 +36,15 @@ Vec3 to_local(const Vec3& n, const Vec3& w) {
 TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
     for (const char* fit_name : {"paper.fit.json", "inked.fit.json"}) {
         const std::string fit = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + fit_name;
-        const std::string png = (std::filesystem::temp_directory_path() / ("folio_view_test_" + std::string(fit_name) + ".png")).string();
+        const std::string png =
+            (std::filesystem::temp_directory_path() / ("folio_view_test_" + std::string(fit_name) + ".png"))
+                .string();
         std::filesystem::remove(png);
         const int W = 480, H = 240;
-        const std::string cmd = "xvfb-run -a -s '-screen 0 1024x768x24' '" + std::string(FOLIO_VIEW) + "' '" + fit +
-                                "' --no-ui --size 480x240 --ambient 0 --light 35,20 --exposure 0.5 --frames 2 --screenshot '" + png +
-                                "' > /dev/null";
+        const std::string cmd =
+            "xvfb-run -a -s '-screen 0 1024x768x24' '" + std::string(FOLIO_VIEW) + "' '" + fit +
+            "' --no-ui --size 480x240 --ambient 0 --light 35,20 --exposure 0.5 --frames 2 --screenshot '" +
+            png + "' > /dev/null";
         ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
         int w = 0, h = 0, c = 0;
         unsigned char* img = stbi_load(png.c_str(), &w, &h, &c, 3);
@@ -68,11 +71,14 @@ TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
                 model.f(wi, wo, f.data());
                 const Rgb3 rgb = spectrum_to_linear_srgb(weights, f.data());
                 for (int k = 0; k < 3; ++k) {
-                    const double expected = 255 * srgb(rgb[static_cast<size_t>(k)] * std::max(0.0, wi.z) * std::exp2(0.5));
-                    const double got = img[(static_cast<size_t>(y) * W + static_cast<size_t>(x)) * 3 + static_cast<size_t>(k)];
+                    const double expected =
+                        255 * srgb(rgb[static_cast<size_t>(k)] * std::max(0.0, wi.z) * std::exp2(0.5));
+                    const double got = img[(static_cast<size_t>(y) * W + static_cast<size_t>(x)) * 3 +
+                                           static_cast<size_t>(k)];
                     worst = std::max(worst, std::fabs(got - expected));
                     // One code value: the 8-bit rounding (0.5) plus the GPU's float arithmetic.
-                    EXPECT_NEAR(got, expected, 1.0) << fit_name << " pixel " << x << "," << y << " channel " << k;
+                    EXPECT_NEAR(got, expected, 1.0)
+                        << fit_name << " pixel " << x << "," << y << " channel " << k;
                 }
                 ++compared;
             }
@@ -87,7 +93,8 @@ TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
 TEST(Viewer, BadInputIsAClearErrorBeforeAnyWindow) {
     const std::string out = (std::filesystem::temp_directory_path() / "folio_view_err.txt").string();
     const auto run = [&](const std::string& args) {
-        const int r = std::system(("'" + std::string(FOLIO_VIEW) + "' " + args + " > /dev/null 2> '" + out + "'").c_str());
+        const int r = std::system(
+            ("'" + std::string(FOLIO_VIEW) + "' " + args + " > /dev/null 2> '" + out + "'").c_str());
         std::ifstream f(out);
         std::stringstream text;
         text << f.rdbuf();

@@ -5,9 +5,9 @@
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 #include <stb_image_write.h>
 
 #include <cmath>
@@ -59,7 +59,8 @@ GLuint program() {
 }
 
 void parse_pair(const std::string& s, double& a, double& b, const char* flag) {
-    if (std::sscanf(s.c_str(), "%lf,%lf", &a, &b) != 2) throw Error(std::string(flag) + " " + s + ": expected THETA,PHI in degrees");
+    if (std::sscanf(s.c_str(), "%lf,%lf", &a, &b) != 2)
+        throw Error(std::string(flag) + " " + s + ": expected THETA,PHI in degrees");
 }
 
 struct Curves {
@@ -68,11 +69,17 @@ struct Curves {
 
 // In-plane luminance curves, exit -89..89 deg, for the incidence (theta, phi); recomputed each
 // frame (358 evaluations), since lobe toggles change the fit's.
-Curves in_plane_curves(const FitModel& model, const BrdfTable* table, const SpectralWeights& w, double theta, double phi) {
+Curves in_plane_curves(const FitModel& model, const BrdfTable* table, const SpectralWeights& w, double theta,
+                       double phi) {
     Curves c;
     const Vec3 wi = direction_deg(theta, phi);
     std::vector<double> f(w.y.size());
-    const auto lum = [&] { double y = 0; for (size_t i = 0; i < f.size(); ++i) y += w.y[i] * f[i]; return y; };
+    const auto lum = [&] {
+        double y = 0;
+        for (size_t i = 0; i < f.size(); ++i)
+            y += w.y[i] * f[i];
+        return y;
+    };
     for (int e = -89; e <= 89; ++e) {
         const Vec3 wo = in_plane_exit_direction(phi, e);
         model.f(wi, wo, f.data());
@@ -94,26 +101,38 @@ void plot_curves(const Curves& c) {
     float lo = 1e30f, hi = -1e30f;
     for (const std::vector<float>* v : {&c.table, &c.fit})
         for (float x : *v)
-            if (x > 1e-6f) { lo = std::min(lo, std::log10(x)); hi = std::max(hi, std::log10(x)); }
-    if (!(hi > lo)) { lo = -3; hi = 1; }
+            if (x > 1e-6f) {
+                lo = std::min(lo, std::log10(x));
+                hi = std::max(hi, std::log10(x));
+            }
+    if (!(hi > lo)) {
+        lo = -3;
+        hi = 1;
+    }
     const auto draw = [&](const std::vector<float>& v, ImU32 colour) {
         for (size_t i = 1; i < v.size(); ++i) {
-            const auto y = [&](float x) { return p0.y + size.y * (1 - (std::log10(std::max(x, 1e-6f)) - lo) / (hi - lo)); };
+            const auto y = [&](float x) {
+                return p0.y + size.y * (1 - (std::log10(std::max(x, 1e-6f)) - lo) / (hi - lo));
+            };
             const float n = static_cast<float>(v.size() - 1);
-            const float x0 = p0.x + size.x * static_cast<float>(i - 1) / n, x1 = p0.x + size.x * static_cast<float>(i) / n;
+            const float x0 = p0.x + size.x * static_cast<float>(i - 1) / n,
+                        x1 = p0.x + size.x * static_cast<float>(i) / n;
             dl->AddLine(ImVec2(x0, y(v[i - 1])), ImVec2(x1, y(v[i])), colour, 1.5f);
         }
     };
     draw(c.table, IM_COL32(230, 230, 230, 255));
     draw(c.fit, IM_COL32(255, 90, 60, 255));
     ImGui::Dummy(size);
-    ImGui::Text("white: table, red: fit (luminance, log scale %.1f..%.1f)", static_cast<double>(lo), static_cast<double>(hi));
+    ImGui::Text("white: table, red: fit (luminance, log scale %.1f..%.1f)", static_cast<double>(lo),
+                static_cast<double>(hi));
 }
 
-int run(const std::string& fit_path, const std::string& table_path, const std::string& size, const std::string& screenshot,
-        int frames, const std::string& light, double exposure, double ambient, bool no_ui) {
+int run(const std::string& fit_path, const std::string& table_path, const std::string& size,
+        const std::string& screenshot, int frames, const std::string& light, double exposure, double ambient,
+        bool no_ui) {
     int width = 1100, height = 560;
-    if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 64 || width > 8192 || height > 8192)
+    if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 64 || height < 64 ||
+        width > 8192 || height > 8192)
         throw Error("--size " + size + ": expected WIDTHxHEIGHT, each 64..8192");
     FitModel model(fit::read_fit(fit_path));
     nlohmann::json fit_json = nlohmann::json::parse(std::ifstream(fit_path), nullptr, false);
@@ -135,7 +154,8 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
     GLFWwindow* window = glfwCreateWindow(width, height, "folio-view", nullptr, nullptr);
     if (!window) {
         glfwTerminate();
-        throw Error("cannot open an OpenGL 3.3 core window (no display or no GL 3.3? run under xvfb-run with Mesa)");
+        throw Error(
+            "cannot open an OpenGL 3.3 core window (no display or no GL 3.3? run under xvfb-run with Mesa)");
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(screenshot.empty() ? 1 : 0);
@@ -161,7 +181,8 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
         // Dragging in the views turns the light.
         double mx, my;
         glfwGetCursorPos(window, &mx, &my);
-        const bool down = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS && !(ui && ImGui::GetIO().WantCaptureMouse);
+        const bool down = glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS &&
+                          !(ui && ImGui::GetIO().WantCaptureMouse);
         if (down && dragging) {
             s.light_phi_deg = std::fmod(s.light_phi_deg + (mx - last_x) * 0.5 + 360.0, 360.0);
             s.light_theta_deg = std::clamp(s.light_theta_deg + (my - last_y) * 0.3, 0.0, 89.0);
@@ -180,13 +201,15 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
         const Vec3 l = light_direction(s);
         const double tilt = radians(s.page_tilt_deg);
         glUniform2f(uni("u_window"), static_cast<float>(fw), static_cast<float>(fh));
-        glUniform3f(uni("u_light"), static_cast<float>(l.x), static_cast<float>(l.y), static_cast<float>(l.z));
+        glUniform3f(uni("u_light"), static_cast<float>(l.x), static_cast<float>(l.y),
+                    static_cast<float>(l.z));
         glUniform1f(uni("u_irradiance"), static_cast<float>(s.irradiance));
         glUniform1f(uni("u_exposure"), static_cast<float>(s.exposure_stops));
         glUniform1f(uni("u_ambient"), static_cast<float>(s.ambient));
         const char* names[kLobeCount] = {"u_kd", "u_ks", "u_kr", "u_kl"};
         for (int k = 0; k < kLobeCount; ++k)
-            glUniform3f(uni(names[k]), static_cast<float>(amp[static_cast<size_t>(k)][0]), static_cast<float>(amp[static_cast<size_t>(k)][1]),
+            glUniform3f(uni(names[k]), static_cast<float>(amp[static_cast<size_t>(k)][0]),
+                        static_cast<float>(amp[static_cast<size_t>(k)][1]),
                         static_cast<float>(amp[static_cast<size_t>(k)][2]));
         glUniform1i(uni("u_oren_nayar"), p.oren_nayar ? 1 : 0);
         glUniform1f(uni("u_sigma"), static_cast<float>(p.sigma));
@@ -197,7 +220,8 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
         glUniform1f(uni("u_cy"), static_cast<float>(p.cy));
         glUniform1f(uni("u_cz"), static_cast<float>(p.cz));
         glUniform1f(uni("u_n"), static_cast<float>(p.n));
-        glUniform3f(uni("u_page_normal"), 0.0f, static_cast<float>(std::sin(tilt)), static_cast<float>(std::cos(tilt)));
+        glUniform3f(uni("u_page_normal"), 0.0f, static_cast<float>(std::sin(tilt)),
+                    static_cast<float>(std::cos(tilt)));
         for (int shape = 0; shape < 2; ++shape) {
             const int left = ui ? kPanelWidth : 0;
             const Disk d = shape == 0 ? sphere_layout(fw, fh, left) : page_layout(fw, fh, left);
@@ -211,13 +235,15 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
             ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
-            ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(fh)), ImGuiCond_Always);
-            ImGui::Begin("folio-view", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+            ImGui::SetNextWindowSize(ImVec2(static_cast<float>(kPanelWidth), static_cast<float>(fh)),
+                                     ImGuiCond_Always);
+            ImGui::Begin("folio-view", nullptr,
+                         ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
             ImGui::Text("%s  (%s)", p.model_name().c_str(), fit_path.c_str());
             if (fit_json.is_object() && fit_json.contains("error")) {
                 const auto& e = fit_json["error"];
-                ImGui::Text("fit error: l2_cos %.3f  log_rmse %.4f  below 80: %.4f", e.value("l2_cos", 0.0), e.value("log_rmse", 0.0),
-                            e.value("log_rmse_below_80", 0.0));
+                ImGui::Text("fit error: l2_cos %.3f  log_rmse %.4f  below 80: %.4f", e.value("l2_cos", 0.0),
+                            e.value("log_rmse", 0.0), e.value("log_rmse_below_80", 0.0));
             }
             float lt = static_cast<float>(s.light_theta_deg), lp = static_cast<float>(s.light_phi_deg);
             if (ImGui::SliderFloat("light theta", &lt, 0, 89)) s.light_theta_deg = lt;
@@ -228,7 +254,8 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
             const char* lobe_names[kLobeCount] = {"diffuse", "specular (GGX)", "retro", "Lafortune"};
             for (int k = 0; k < kLobeCount; ++k) {
                 if (!p.has[k]) continue;
-                if (ImGui::Checkbox(lobe_names[k], &s.enabled[k])) model.set_enabled(static_cast<Lobe>(k), s.enabled[k]);
+                if (ImGui::Checkbox(lobe_names[k], &s.enabled[k]))
+                    model.set_enabled(static_cast<Lobe>(k), s.enabled[k]);
             }
             float it = static_cast<float>(inc_theta), ip = static_cast<float>(inc_phi);
             if (ImGui::SliderFloat("incidence theta", &it, 0, 89)) inc_theta = it;
@@ -241,19 +268,24 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
         }
         ++frame;
         if (!screenshot.empty() && frame >= frames) {
-            std::vector<unsigned char> px(static_cast<size_t>(fw) * static_cast<size_t>(fh) * 3), flipped(px.size());
+            std::vector<unsigned char> px(static_cast<size_t>(fw) * static_cast<size_t>(fh) * 3),
+                flipped(px.size());
             glPixelStorei(GL_PACK_ALIGNMENT, 1);
             glReadBuffer(GL_BACK);
             glReadPixels(0, 0, fw, fh, GL_RGB, GL_UNSIGNED_BYTE, px.data());
             const size_t row = static_cast<size_t>(fw) * 3;
             for (int y = 0; y < fh; ++y)
                 std::copy(px.begin() + static_cast<long>(static_cast<size_t>(fh - 1 - y) * row),
-                          px.begin() + static_cast<long>(static_cast<size_t>(fh - y) * row), flipped.begin() + static_cast<long>(static_cast<size_t>(y) * row));
+                          px.begin() + static_cast<long>(static_cast<size_t>(fh - y) * row),
+                          flipped.begin() + static_cast<long>(static_cast<size_t>(y) * row));
             std::vector<unsigned char> png;  // encoded in memory, written through write_output
-            if (!stbi_write_png_to_func([](void* out, void* data, int bytes) {
-                    auto* v = static_cast<std::vector<unsigned char>*>(out);
-                    v->insert(v->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + bytes);
-                }, &png, fw, fh, 3, flipped.data(), fw * 3))
+            if (!stbi_write_png_to_func(
+                    [](void* out, void* data, int bytes) {
+                        auto* v = static_cast<std::vector<unsigned char>*>(out);
+                        v->insert(v->end(), static_cast<unsigned char*>(data),
+                                  static_cast<unsigned char*>(data) + bytes);
+                    },
+                    &png, fw, fh, 3, flipped.data(), fw * 3))
                 throw Error(screenshot + ": cannot encode PNG");
             write_output_bytes(screenshot, png.data(), png.size());
             std::printf("folio-view: %d frames, wrote %s (%dx%d)\n", frame, screenshot.c_str(), fw, fh);
@@ -282,18 +314,23 @@ int main(int argc, char** argv) {
     int64_t seed = 0;
     double exposure = 0, ambient = 0.05;
     bool no_ui = false, quiet = false;
-    app.add_option("fit", fit_path, "fit file from folio-fit (default: the default paper's)")->capture_default_str();
+    app.add_option("fit", fit_path, "fit file from folio-fit (default: the default paper's)")
+        ->capture_default_str();
     app.add_option("--table", table_path, "the table the fit came from: its in-plane curve beside the fit's");
     app.add_option("--size", size, "window size WxH")->capture_default_str();
     app.add_option("--screenshot", screenshot, "render --frames frames, write the last as PNG, exit");
-    app.add_option("--frames", frames, "frames before the screenshot")->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--frames", frames, "frames before the screenshot")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     app.add_option("--light", light, "light direction THETA,PHI (deg, from the view axis)");
     app.add_option("--exposure", exposure, "stops");
-    app.add_option("--ambient", ambient, "constant radiance times the diffuse albedo")->check(CLI::NonNegativeNumber);
+    app.add_option("--ambient", ambient, "constant radiance times the diffuse albedo")
+        ->check(CLI::NonNegativeNumber);
     app.add_flag("--no-ui", no_ui, "the two views only, no controls");
     app.add_option("--threads", threads, "accepted for uniformity (the GPU does the work)");
     app.add_option("--seed", seed, "accepted for uniformity (nothing is random)");
     app.add_flag("--quiet", quiet, "accepted for uniformity");
-    return folio::tool_main("folio-view", app, argc, argv,
-                            [&] { return run(fit_path, table_path, size, screenshot, frames, light, exposure, ambient, no_ui); });
+    return folio::tool_main("folio-view", app, argc, argv, [&] {
+        return run(fit_path, table_path, size, screenshot, frames, light, exposure, ambient, no_ui);
+    });
 }

@@ -19,7 +19,8 @@ double number(const nlohmann::json& j, const char* key, const std::string& where
 std::vector<double> spectrum(const nlohmann::json& j, const char* key, size_t n, const std::string& where) {
     if (!j.contains(key)) throw Error(where + ": params." + key + ": missing");
     if (!j[key].is_array() || j[key].size() != n)
-        throw Error(where + ": params." + key + ": expected " + std::to_string(n) + " numbers (one per wavelength)");
+        throw Error(where + ": params." + key + ": expected " + std::to_string(n) +
+                    " numbers (one per wavelength)");
     std::vector<double> v;
     for (const auto& x : j[key]) {
         if (!x.is_number() || !(x.get<double>() >= 0) || !std::isfinite(x.get<double>()))
@@ -56,7 +57,8 @@ nlohmann::json params_to_json(const LobeParams& p) {
 LobeParams params_from_json(const nlohmann::json& root, const std::string& where) {
     if (!root.is_object() || !root.contains("model") || !root["model"].is_string())
         throw Error(where + ": model: expected the model name (e.g. \"lambert+ggx+retro\")");
-    if (!root.contains("params") || !root["params"].is_object()) throw Error(where + ": params: expected an object");
+    if (!root.contains("params") || !root["params"].is_object())
+        throw Error(where + ": params: expected an object");
     const nlohmann::json& j = root["params"];
     if (!j.contains("wavelengths_nm") || !j["wavelengths_nm"].is_array() || j["wavelengths_nm"].empty())
         throw Error(where + ": params.wavelengths_nm: expected a list of wavelengths");

@@ -21,8 +21,7 @@ struct LogResidual {
     double cos_o, target, weight;
     bool oren_nayar, isotropic;
 
-    template <class T>
-    bool operator()(const T* shape, const T* amp, T* r) const {
+    template <class T> bool operator()(const T* shape, const T* amp, T* r) const {
         using std::exp;
         using std::log;
         const lobes::V3<T> i{T(wi.x), T(wi.y), T(wi.z)}, o{T(wo.x), T(wo.y), T(wo.z)};
@@ -30,7 +29,8 @@ struct LogResidual {
         const T ay = isotropic ? ax : exp(shape[1]);
         const T ar = exp(shape[2]);
         const T diffuse = oren_nayar ? lobes::oren_nayar_value(shape[3], i, o) : T(kInvPi);
-        const T f = amp[0] * diffuse + amp[1] * lobes::ggx_value(ax, ay, i, o) + amp[2] * lobes::retro_value(ar, ar, i, o) +
+        const T f = amp[0] * diffuse + amp[1] * lobes::ggx_value(ax, ay, i, o) +
+                    amp[2] * lobes::retro_value(ar, ar, i, o) +
                     amp[3] * lobes::lafortune_value(shape[4], shape[5], shape[6], exp(shape[7]), i, o);
         r[0] = T(weight) * (log(T(1) + T(cos_o) * f) - T(target));
         return true;
@@ -43,18 +43,20 @@ struct Solved {
     int iterations;
 };
 
-Solved solve(const std::vector<FitSample>& samples, const TableData& d, const std::string& model, double alpha0,
-             const FitOptions& o) {
+Solved solve(const std::vector<FitSample>& samples, const TableData& d, const std::string& model,
+             double alpha0, const FitOptions& o) {
     const size_t W = d.wavelength_count();
     LobeParams p = LobeParams::of_model(model, d.wavelengths_nm);
-    double shape[kShape] = {std::log(alpha0), std::log(alpha0), std::log(0.3), 0.3, -0.9, -0.9, 0.9, std::log(10.0)};
+    double shape[kShape] = {std::log(alpha0), std::log(alpha0), std::log(0.3), 0.3, -0.9, -0.9, 0.9,
+                            std::log(10.0)};
     std::vector<std::array<double, kAmp>> amp(W);
     // Start the diffuse amplitude at the albedo of the most normal incidence.
     size_t k0 = 0;
     for (size_t k = 0; k < d.incidences.size(); ++k)
         if (d.incidences[k].theta_deg < d.incidences[k0].theta_deg) k0 = k;
     for (size_t l = 0; l < W; ++l)
-        amp[l] = {std::clamp(0.8 * d.incidences[k0].albedo[l], 0.0, 1.0), 0.1, p.has[2] ? 0.03 : 0.0, p.has[3] ? 0.03 : 0.0};
+        amp[l] = {std::clamp(0.8 * d.incidences[k0].albedo[l], 0.0, 1.0), 0.1, p.has[2] ? 0.03 : 0.0,
+                  p.has[3] ? 0.03 : 0.0};
 
     ceres::Problem::Options po;
     ceres::Problem problem(po);
@@ -66,7 +68,8 @@ Solved solve(const std::vector<FitSample>& samples, const TableData& d, const st
             const double w = std::sqrt(s.solid_angle_sr / (sigma_log * sigma_log + tau * tau));
             auto* cost = new ceres::AutoDiffCostFunction<LogResidual, 1, kShape, kAmp>(
                 new LogResidual{s.wi, s.wo, c, std::log1p(c * s.value[l]), w, p.oren_nayar, d.isotropic});
-            problem.AddResidualBlock(cost, o.robust ? new ceres::CauchyLoss(o.robust_scale) : nullptr, shape, amp[l].data());
+            problem.AddResidualBlock(cost, o.robust ? new ceres::CauchyLoss(o.robust_scale) : nullptr, shape,
+                                     amp[l].data());
         }
     }
     // What the model does not have stays fixed.
@@ -80,7 +83,8 @@ Solved solve(const std::vector<FitSample>& samples, const TableData& d, const st
     if (!p.has[2]) fixed_amp.push_back(2);
     if (!p.has[3]) fixed_amp.push_back(3);
     for (size_t l = 0; l < W; ++l) {
-        if (!fixed_amp.empty()) problem.SetManifold(amp[l].data(), new ceres::SubsetManifold(kAmp, fixed_amp));
+        if (!fixed_amp.empty())
+            problem.SetManifold(amp[l].data(), new ceres::SubsetManifold(kAmp, fixed_amp));
         for (int a = 0; a < kAmp; ++a) {
             problem.SetParameterLowerBound(amp[l].data(), a, 0.0);
             problem.SetParameterUpperBound(amp[l].data(), a, 1.0);
@@ -134,7 +138,8 @@ FitResult fit_table(const BrdfTable& table, const FitOptions& o) {
     const std::vector<FitSample> samples = collect_samples(table);
     if (samples.empty()) throw Error(d.name + ": the table has no facet values above the horizon to fit");
     std::vector<std::string> models;
-    if (o.model == "auto") models = {"lambert+ggx", "lambert+ggx+retro", "oren-nayar+ggx+retro", "lambert+ggx+retro+lafortune"};
+    if (o.model == "auto")
+        models = {"lambert+ggx", "lambert+ggx+retro", "oren-nayar+ggx+retro", "lambert+ggx+retro+lafortune"};
     else {
         LobeParams::of_model(o.model, d.wavelengths_nm);  // the name is valid
         models = {o.model};
@@ -154,7 +159,8 @@ FitResult fit_table(const BrdfTable& table, const FitOptions& o) {
         best_per_model.push_back(std::move(best));
     }
     double lowest = 1e301;
-    for (const Solved& s : best_per_model) lowest = std::min(lowest, s.cost);
+    for (const Solved& s : best_per_model)
+        lowest = std::min(lowest, s.cost);
     for (const Solved& s : best_per_model)
         if (s.cost <= 1.02 * lowest) {
             result.params = s.params;

@@ -27,8 +27,10 @@ void write_compare(const std::string& path, const BrdfTable& table, const FitMod
     const TableData& d = table.data();
     std::ostringstream f;
     f << "theta_i,phi_i,exit_deg";
-    for (double w : d.wavelengths_nm) f << ",table_" << w;
-    for (double w : d.wavelengths_nm) f << ",fit_" << w;
+    for (double w : d.wavelengths_nm)
+        f << ",table_" << w;
+    for (double w : d.wavelengths_nm)
+        f << ",fit_" << w;
     f << "\n";
     std::vector<double> a(d.wavelength_count()), b(a.size());
     for (const TableIncidence& inc : d.incidences) {
@@ -38,8 +40,10 @@ void write_compare(const std::string& path, const BrdfTable& table, const FitMod
             table.f(wi, wo, a.data());
             model.f(wi, wo, b.data());
             f << inc.theta_deg << "," << inc.phi_deg << "," << e;
-            for (double x : a) f << "," << x;
-            for (double x : b) f << "," << x;
+            for (double x : a)
+                f << "," << x;
+            for (double x : b)
+                f << "," << x;
             f << "\n";
         }
     }
@@ -58,15 +62,17 @@ int main(int argc, char** argv) {
     double step = 1.0;
     app.add_option("table", table_path, "table (.gbrdf)")->required();
     app.add_option("-o,--output", out, "fit file (.json)")->required();
-    app.add_option("--model", model,
-                   "lambert+ggx | lambert+ggx+retro | oren-nayar+ggx+retro | lambert+ggx+retro+lafortune | auto")
+    app.add_option(
+           "--model", model,
+           "lambert+ggx | lambert+ggx+retro | oren-nayar+ggx+retro | lambert+ggx+retro+lafortune | auto")
         ->capture_default_str();
     app.add_flag("--robust", robust, "Cauchy loss for noisy tables");
     app.add_option("--starts", starts, "initial roughnesses, comma-separated")->capture_default_str();
     app.add_option("--compare", compare, "in-plane curves of table and fit (CSV; a PNG beside it)");
     app.add_option("--step", step, "exit angle step of --compare (deg)")->check(CLI::Range(0.1, 30.0));
     app.add_option("--threads", threads, "solver threads")->check(CLI::PositiveNumber);
-    app.add_option("--seed", seed, "accepted for uniformity; the fit is deterministic")->check(CLI::NonNegativeNumber);
+    app.add_option("--seed", seed, "accepted for uniformity; the fit is deterministic")
+        ->check(CLI::NonNegativeNumber);
     app.add_flag("--quiet", quiet, "no summary");
     return tool_main("folio-fit", app, argc, argv, [&] {
         fit::FitOptions o;
@@ -78,7 +84,8 @@ int main(int argc, char** argv) {
         for (std::string s; std::getline(ss, s, ',');) {
             char* end = nullptr;
             const double a = std::strtod(s.c_str(), &end);
-            if (end == s.c_str() || *end != '\0' || !(a > 0)) throw Error("--starts " + starts + ": expected positive numbers");
+            if (end == s.c_str() || *end != '\0' || !(a > 0))
+                throw Error("--starts " + starts + ": expected positive numbers");
             o.initial_roughness.push_back(a);
         }
         const BrdfTable table = BrdfTable::load(table_path);
@@ -101,7 +108,10 @@ int main(int argc, char** argv) {
         j["per_incidence"] = per;
         nlohmann::json st = nlohmann::json::array();
         for (const fit::FitStart& s : r.starts)
-            st.push_back({{"model", s.model}, {"initial_roughness", s.initial_roughness}, {"cost", s.cost}, {"iterations", s.iterations}});
+            st.push_back({{"model", s.model},
+                          {"initial_roughness", s.initial_roughness},
+                          {"cost", s.cost},
+                          {"iterations", s.iterations}});
         j["starts"] = st;
         write_output_text(out, j.dump(2) + "\n");
         if (!compare.empty()) {
@@ -109,14 +119,15 @@ int main(int argc, char** argv) {
             const std::string script = std::string(FOLIO_SOURCE_DIR) + "/brdf_table/fit/plot_compare.py";
             if (std::filesystem::exists(script) && std::filesystem::exists("/usr/bin/python3")) {
                 const std::string cmd = "/usr/bin/python3 '" + script + "' '" + compare + "' > /dev/null";
-                if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "folio-fit: warning: the plot of %s failed\n", compare.c_str());
+                if (std::system(cmd.c_str()) != 0)
+                    std::fprintf(stderr, "folio-fit: warning: the plot of %s failed\n", compare.c_str());
             }
         }
         if (!quiet) {
-            std::printf("folio-fit: %s -> %s (%s, %zu values, %zu starts, %.2f s)\n", table_path.c_str(), out.c_str(),
-                        r.params.model_name().c_str(), r.samples, r.starts.size(), r.seconds);
-            std::printf("  l2_cos %.4f  log_rmse %.4f  log_rmse_below_80 %.4f\n", r.errors.l2_cos, r.errors.log_rmse,
-                        r.errors.log_rmse_below_80);
+            std::printf("folio-fit: %s -> %s (%s, %zu values, %zu starts, %.2f s)\n", table_path.c_str(),
+                        out.c_str(), r.params.model_name().c_str(), r.samples, r.starts.size(), r.seconds);
+            std::printf("  l2_cos %.4f  log_rmse %.4f  log_rmse_below_80 %.4f\n", r.errors.l2_cos,
+                        r.errors.log_rmse, r.errors.log_rmse_below_80);
             std::printf("  alpha_x %.4f alpha_y %.4f", r.params.alpha_x, r.params.alpha_y);
             if (r.params.has[2]) std::printf(" alpha_r %.4f", r.params.alpha_r);
             if (r.params.oren_nayar) std::printf(" sigma %.4f", r.params.sigma);

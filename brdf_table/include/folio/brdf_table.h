@@ -24,7 +24,7 @@
 namespace folio {
 
 class BrdfTable final : public BxDF {
-public:
+  public:
     explicit BrdfTable(TableData data, const std::string& where = "table");
     static BrdfTable load(const std::string& path);
 
@@ -67,9 +67,9 @@ public:
     /// Projected solid angle (sr) of a reflection leaf in the frame of an incidence.
     double projected_solid_angle(uint16_t incidence, int32_t leaf) const;
 
-private:
+  private:
     struct Query {
-        SpecularFrame frame;  // M_q
+        SpecularFrame frame;              // M_q
         double rot_cos = 1, rot_sin = 0;  // isotropic tables: turn the query's azimuth onto the stored one
         Neighbour n[4];
         int count = 0;
@@ -83,13 +83,13 @@ private:
     Vec3 from_frame(const Query& q, const Vec3& v) const;
 
     TableData m_data;
-    std::vector<double> m_thetas, m_phis;       // distinct sampled values (radians), sorted
-    double m_phi0_cos = 1, m_phi0_sin = 0;      // the stored azimuth of an isotropic table
-    std::vector<int32_t> m_grid;                // incidence index of (theta i, phi j): i * phis + j
-    std::vector<SpecularFrame> m_frames;        // reflection frame per incidence
-    std::vector<double> m_entry_energy;         // per reflection entry: mean_l f * Omega_p
-    std::vector<double> m_entry_omega_p;        // per reflection entry: projected solid angle
-    std::vector<double> m_incidence_energy;     // per incidence: sum of entry energies
+    std::vector<double> m_thetas, m_phis;              // distinct sampled values (radians), sorted
+    double m_phi0_cos = 1, m_phi0_sin = 0;             // the stored azimuth of an isotropic table
+    std::vector<int32_t> m_grid;                       // incidence index of (theta i, phi j): i * phis + j
+    std::vector<SpecularFrame> m_frames;               // reflection frame per incidence
+    std::vector<double> m_entry_energy;                // per reflection entry: mean_l f * Omega_p
+    std::vector<double> m_entry_omega_p;               // per reflection entry: projected solid angle
+    std::vector<double> m_incidence_energy;            // per incidence: sum of entry energies
     std::vector<std::vector<uint32_t>> m_cdf_entries;  // per incidence: its entries, leaf order
     std::vector<std::vector<double>> m_cdf;            // per incidence: cumulative energies
     std::vector<double> m_leaf_solid_angle;

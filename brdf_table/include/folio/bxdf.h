@@ -12,12 +12,12 @@ inline constexpr int kMaxBxdfWavelengths = 64;
 
 struct BxdfSample {
     Vec3 wo;
-    double pdf = 0;                                 ///< solid-angle density of wo
-    std::array<double, kMaxBxdfWavelengths> f{};    ///< f(wi, wo) per wavelength (1/sr)
+    double pdf = 0;                               ///< solid-angle density of wo
+    std::array<double, kMaxBxdfWavelengths> f{};  ///< f(wi, wo) per wavelength (1/sr)
 };
 
 class BxDF {
-public:
+  public:
     virtual ~BxDF() = default;
     virtual int wavelength_count() const = 0;
     /// f(wi, wo) per wavelength into out[0 .. wavelength_count()).

@@ -15,7 +15,7 @@
 namespace folio {
 
 class SpecularFrame {
-public:
+  public:
     SpecularFrame() = default;
     /// Reflection frame of the incidence (theta_i, phi_i), radians.
     static SpecularFrame reflection(double theta_rad, double phi_rad);
@@ -41,7 +41,7 @@ public:
     /// The sheet normal in this frame.
     Vec3 normal() const { return {m[0][2], m[1][2], m[2][2]}; }
 
-private:
+  private:
     double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 };
 

@@ -38,7 +38,7 @@ struct TableIncidence {
 
 /// A dome whose leaves hold values tagged by incidence.
 struct TaggedDome {
-    GeodesicDome dome{0};            ///< leaves numbered depth-first
+    GeodesicDome dome{0};              ///< leaves numbered depth-first
     std::vector<uint32_t> leaf_begin;  ///< entries of leaf l: [leaf_begin[l], leaf_begin[l+1])
     std::vector<uint16_t> tag;         ///< incidence index of each entry
     std::vector<double> value;         ///< entry * W + wavelength, BRDF in 1/sr

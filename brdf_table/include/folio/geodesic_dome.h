@@ -12,7 +12,7 @@
 namespace folio {
 
 class GeodesicDome {
-public:
+  public:
     /// A spherical triangle; vertices are unit vectors in counter-clockwise order seen from
     /// outside the sphere. children[0] == -1 marks a leaf.
     struct Node {
@@ -36,7 +36,8 @@ public:
     std::vector<bool> split_bits() const;
     /// Rebuilds a tree from split_bits(); throws folio::Error (naming `where`) when the bits
     /// do not describe a tree of depth <= max_depth or leave bits over.
-    static GeodesicDome from_split_bits(const std::vector<bool>& bits, int max_depth, const std::string& where);
+    static GeodesicDome from_split_bits(const std::vector<bool>& bits, int max_depth,
+                                        const std::string& where);
     /// Numbers the leaves in depth-first order (the order of the file format).
     void renumber_leaves_depth_first();
     int max_leaf_depth() const;
@@ -55,7 +56,7 @@ public:
     /// Unit vector through the centroid of a leaf facet.
     Vec3 centre(int32_t leaf_index) const;
 
-private:
+  private:
     std::vector<Node> m_nodes;
     std::array<Vec3, 20> m_root_centres{};
     std::vector<int32_t> m_leaves;

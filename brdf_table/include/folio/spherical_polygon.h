@@ -23,6 +23,7 @@ double projected_solid_angle_above(const Vec3& a, const Vec3& b, const Vec3& c, 
 
 /// A uniformly distributed direction in the spherical triangle (a, b, c) of solid angle `area`
 /// from two uniform numbers (Arvo 1995, "Stratified sampling of spherical triangles").
-Vec3 sample_spherical_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double area, double u1, double u2);
+Vec3 sample_spherical_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double area, double u1,
+                               double u2);
 
 }  // namespace folio

@@ -38,7 +38,7 @@ struct DomeTally {
 };
 
 class TableBuilder {
-public:
+  public:
     TableBuilder(std::vector<double> wavelengths_nm, std::vector<std::pair<double, double>> incidences_deg,
                  CaptureSettings settings);
 
@@ -54,12 +54,15 @@ public:
     /// Builds the subdivision trees from the pilot exits (deterministic).
     void refine();
 
-    const GeodesicDome& dome(bool transmitted) const { return transmitted ? m_transmission_dome : m_reflection_dome; }
+    const GeodesicDome& dome(bool transmitted) const {
+        return transmitted ? m_transmission_dome : m_reflection_dome;
+    }
 
     /// The main pass's tallies of one incidence and its albedo / transmittance estimates.
-    void set_result(size_t incidence, uint64_t rays, const DomeTally& reflection, const DomeTally* transmission,
-                    const std::vector<double>& albedo, const std::vector<double>& albedo_stderr,
-                    const std::vector<double>& transmittance, const std::vector<double>& transmittance_stderr);
+    void set_result(size_t incidence, uint64_t rays, const DomeTally& reflection,
+                    const DomeTally* transmission, const std::vector<double>& albedo,
+                    const std::vector<double>& albedo_stderr, const std::vector<double>& transmittance,
+                    const std::vector<double>& transmittance_stderr);
 
     /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
     /// counted in dropped_energy().
@@ -67,9 +70,9 @@ public:
                      bool isotropy_assumed = false) const;
     double dropped_energy() const { return m_dropped; }
 
-private:
+  private:
     struct Pilot {
-        Vec3 v;          // direction in the incidence's frame
+        Vec3 v;  // direction in the incidence's frame
         double weight;
         uint32_t incidence;
     };

@@ -23,23 +23,23 @@
 
 namespace folio {
 
-inline constexpr double kReciprocityTailProbability = 0.0103; ///< P(|t_5| > 4)
-inline constexpr double kReciprocitySignificance = 1e-3;      ///< binomial test level
-inline constexpr double kReciprocityHardLimitSigma = 8.0;     ///< any pair beyond this fails
+inline constexpr double kReciprocityTailProbability = 0.0103;  ///< P(|t_5| > 4)
+inline constexpr double kReciprocitySignificance = 1e-3;       ///< binomial test level
+inline constexpr double kReciprocityHardLimitSigma = 8.0;      ///< any pair beyond this fails
 
 struct EnergyCheck {
     double largest_albedo = 0;
-    std::vector<std::string> failures; ///< one line per failing incidence and wavelength
+    std::vector<std::string> failures;  ///< one line per failing incidence and wavelength
     bool passed() const { return failures.empty(); }
 };
 
 struct ReciprocityCheck {
-    size_t pairs = 0;          ///< (direction pair, wavelength) with a non-zero mean
-    size_t beyond_4_sigma = 0; ///< pairs with z > 4
-    size_t beyond_8_sigma = 0; ///< pairs with z > 8
+    size_t pairs = 0;           ///< (direction pair, wavelength) with a non-zero mean
+    size_t beyond_4_sigma = 0;  ///< pairs with z > 4
+    size_t beyond_8_sigma = 0;  ///< pairs with z > 8
     double largest_z = 0;
-    double median_relative_deviation = 0; ///< median of |f(a,b) - f(b,a)| / mean
-    double p_value = 1;                   ///< binomial P(at least beyond_4_sigma | pairs, p0)
+    double median_relative_deviation = 0;  ///< median of |f(a,b) - f(b,a)| / mean
+    double p_value = 1;                    ///< binomial P(at least beyond_4_sigma | pairs, p0)
     bool passed() const { return beyond_8_sigma == 0 && p_value >= kReciprocitySignificance; }
 };
 
@@ -49,4 +49,4 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table);
 /// P(X >= k) for X ~ Binomial(n, p), summed in log space (exact, no normal approximation).
 double binomial_upper_tail(size_t k, size_t n, double p);
 
-} // namespace folio
+}  // namespace folio

@@ -12,11 +12,14 @@
 namespace folio {
 namespace {
 
-lobes::V3<double> v(const Vec3& a) { return {a.x, a.y, a.z}; }
+lobes::V3<double> v(const Vec3& a) {
+    return {a.x, a.y, a.z};
+}
 
 double mean(const std::vector<double>& a) {
     double s = 0;
-    for (double x : a) s += std::max(0.0, x);
+    for (double x : a)
+        s += std::max(0.0, x);
     return a.empty() ? 0.0 : s / static_cast<double>(a.size());
 }
 
@@ -66,10 +69,14 @@ std::string LobeParams::model_name() const {
 
 const std::vector<double>& LobeParams::amplitude(Lobe l) const {
     switch (l) {
-        case Lobe::Diffuse: return kd;
-        case Lobe::Specular: return ks;
-        case Lobe::Retro: return kr;
-        default: return kl;
+    case Lobe::Diffuse:
+        return kd;
+    case Lobe::Specular:
+        return ks;
+    case Lobe::Retro:
+        return kr;
+    default:
+        return kl;
     }
 }
 std::vector<double>& LobeParams::amplitude(Lobe l) {
@@ -81,7 +88,8 @@ FitModel::FitModel(LobeParams params) : m_p(std::move(params)) {
     for (int l = 0; l < kLobeCount; ++l) {
         std::vector<double>& a = m_p.amplitude(static_cast<Lobe>(l));
         a.resize(n, 0.0);
-        for (double& x : a) x = std::isfinite(x) ? std::max(0.0, x) : 0.0;
+        for (double& x : a)
+            x = std::isfinite(x) ? std::max(0.0, x) : 0.0;
         m_on[l] = m_p.has[l];
     }
     const auto finite_or = [](double x, double d) { return std::isfinite(x) ? x : d; };
@@ -107,18 +115,26 @@ void FitModel::update_weights() {
         m_weight[l] = m_on[l] ? mean(m_p.amplitude(static_cast<Lobe>(l))) : 0.0;
         total += m_weight[l];
     }
-    for (double& w : m_weight) w = total > 0 ? w / total : 0.0;
+    for (double& w : m_weight)
+        w = total > 0 ? w / total : 0.0;
 }
 
 double FitModel::lobe_shape(Lobe l, const Vec3& wi, const Vec3& wo) const {
     double s = 0;
     switch (l) {
-        case Lobe::Diffuse:
-            s = m_p.oren_nayar ? lobes::oren_nayar_value(m_p.sigma, v(wi), v(wo)) : ((wi.z > 0 && wo.z > 0) ? kInvPi : 0.0);
-            break;
-        case Lobe::Specular: s = lobes::ggx_value(m_p.alpha_x, m_p.alpha_y, v(wi), v(wo)); break;
-        case Lobe::Retro: s = lobes::retro_value(m_p.alpha_r, m_p.alpha_r, v(wi), v(wo)); break;
-        case Lobe::Lafortune: s = lobes::lafortune_value(m_p.cx, m_p.cy, m_p.cz, m_p.n, v(wi), v(wo)); break;
+    case Lobe::Diffuse:
+        s = m_p.oren_nayar ? lobes::oren_nayar_value(m_p.sigma, v(wi), v(wo))
+                           : ((wi.z > 0 && wo.z > 0) ? kInvPi : 0.0);
+        break;
+    case Lobe::Specular:
+        s = lobes::ggx_value(m_p.alpha_x, m_p.alpha_y, v(wi), v(wo));
+        break;
+    case Lobe::Retro:
+        s = lobes::retro_value(m_p.alpha_r, m_p.alpha_r, v(wi), v(wo));
+        break;
+    case Lobe::Lafortune:
+        s = lobes::lafortune_value(m_p.cx, m_p.cy, m_p.cz, m_p.n, v(wi), v(wo));
+        break;
     }
     FOLIO_DCHECK(!std::isnan(s));  // a NaN is a bug; overflow as cos -> 0 is a limit, kept finite
     return std::isfinite(s) ? s : 0.0;
@@ -132,23 +148,27 @@ void FitModel::f(const Vec3& wi, const Vec3& wo, double* out) const {
         const double s = lobe_shape(static_cast<Lobe>(l), wi, wo);
         if (s == 0) continue;
         const std::vector<double>& a = m_p.amplitude(static_cast<Lobe>(l));
-        for (size_t k = 0; k < n; ++k) out[k] += a[k] * s;
+        for (size_t k = 0; k < n; ++k)
+            out[k] += a[k] * s;
     }
 }
 
 double FitModel::lobe_pdf(Lobe l, const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     switch (l) {
-        case Lobe::Diffuse: return wo.z * kInvPi;
-        case Lobe::Specular: return GgxShape(m_p.alpha_x, m_p.alpha_y).pdf(wi, wo);
-        case Lobe::Retro: return GgxShape(m_p.alpha_r, m_p.alpha_r).pdf(wi, Vec3{-wo.x, -wo.y, wo.z});
-        case Lobe::Lafortune: {
-            const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
-            const double len = length(s);
-            if (!(len > 0)) return 0;
-            const double c = dot(s / len, wo);
-            return c > 0 ? (m_p.n + 1) / (2 * kPi) * std::pow(c, m_p.n) : 0.0;
-        }
+    case Lobe::Diffuse:
+        return wo.z * kInvPi;
+    case Lobe::Specular:
+        return GgxShape(m_p.alpha_x, m_p.alpha_y).pdf(wi, wo);
+    case Lobe::Retro:
+        return GgxShape(m_p.alpha_r, m_p.alpha_r).pdf(wi, Vec3{-wo.x, -wo.y, wo.z});
+    case Lobe::Lafortune: {
+        const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
+        const double len = length(s);
+        if (!(len > 0)) return 0;
+        const double c = dot(s / len, wo);
+        return c > 0 ? (m_p.n + 1) / (2 * kPi) * std::pow(c, m_p.n) : 0.0;
+    }
     }
     return 0;
 }
@@ -168,21 +188,23 @@ bool FitModel::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSam
     if (l < 0) return false;
     Vec3 wo;
     switch (static_cast<Lobe>(l)) {
-        case Lobe::Diffuse: wo = sample_cosine_hemisphere(u1, u2); break;
-        case Lobe::Specular:
-            if (!GgxShape(m_p.alpha_x, m_p.alpha_y).sample(wi, u1, u2, wo)) return false;
-            break;
-        case Lobe::Retro:
-            if (!GgxShape(m_p.alpha_r, m_p.alpha_r).sample(wi, u1, u2, wo)) return false;
-            wo = {-wo.x, -wo.y, wo.z};
-            break;
-        case Lobe::Lafortune: {
-            const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
-            if (!(length(s) > 0)) return false;
-            // cos^n around the axis: cos = u^(1 / (n + 1)).
-            wo = around(normalize(s), std::pow(u1, 1.0 / (m_p.n + 1)), 2 * kPi * u2);
-            break;
-        }
+    case Lobe::Diffuse:
+        wo = sample_cosine_hemisphere(u1, u2);
+        break;
+    case Lobe::Specular:
+        if (!GgxShape(m_p.alpha_x, m_p.alpha_y).sample(wi, u1, u2, wo)) return false;
+        break;
+    case Lobe::Retro:
+        if (!GgxShape(m_p.alpha_r, m_p.alpha_r).sample(wi, u1, u2, wo)) return false;
+        wo = {-wo.x, -wo.y, wo.z};
+        break;
+    case Lobe::Lafortune: {
+        const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
+        if (!(length(s) > 0)) return false;
+        // cos^n around the axis: cos = u^(1 / (n + 1)).
+        wo = around(normalize(s), std::pow(u1, 1.0 / (m_p.n + 1)), 2 * kPi * u2);
+        break;
+    }
     }
     if (!(wo.z > 0)) return false;
     out.wo = wo;

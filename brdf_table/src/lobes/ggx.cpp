@@ -9,7 +9,8 @@
 namespace folio {
 
 GgxShape::GgxShape(double alpha_x, double alpha_y)
-    : ax(std::isfinite(alpha_x) ? std::max(alpha_x, 1e-4) : 1.0), ay(std::isfinite(alpha_y) ? std::max(alpha_y, 1e-4) : 1.0) {}
+    : ax(std::isfinite(alpha_x) ? std::max(alpha_x, 1e-4) : 1.0),
+      ay(std::isfinite(alpha_y) ? std::max(alpha_y, 1e-4) : 1.0) {}
 
 double GgxShape::distribution(const Vec3& h) const {
     if (!(h.z > 0)) return 0;
@@ -74,7 +75,8 @@ GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
 
 void GgxLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
     const double s = shape(wi, wo);
-    for (size_t l = 0; l < m_amplitude.size(); ++l) out[l] = m_amplitude[l] * s;
+    for (size_t l = 0; l < m_amplitude.size(); ++l)
+        out[l] = m_amplitude[l] * s;
 }
 
 bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
@@ -85,11 +87,14 @@ bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample&
     return out.pdf > 0;
 }
 
-double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const { return m_shape.pdf(wi, wo); }
+double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const {
+    return m_shape.pdf(wi, wo);
+}
 
 void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
     const bool above = wi.z > 0 && wo.z > 0;
-    for (size_t l = 0; l < m_albedo.size(); ++l) out[l] = above ? m_albedo[l] * kInvPi : 0.0;
+    for (size_t l = 0; l < m_albedo.size(); ++l)
+        out[l] = above ? m_albedo[l] * kInvPi : 0.0;
 }
 
 bool LambertLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {

@@ -16,7 +16,8 @@ namespace folio::detail {
 
 }  // namespace folio::detail
 
-#define FOLIO_CHECK(cond) ((cond) ? static_cast<void>(0) : ::folio::detail::check_failed(#cond, __FILE__, __LINE__))
+#define FOLIO_CHECK(cond)                                                                                    \
+    ((cond) ? static_cast<void>(0) : ::folio::detail::check_failed(#cond, __FILE__, __LINE__))
 #ifdef NDEBUG
 #define FOLIO_DCHECK(cond) static_cast<void>(sizeof(cond))
 #else

@@ -26,8 +26,8 @@ Rgb3 xyz_to_linear_srgb(const Rgb3& xyz);
 bool wavelengths_carry_colour(const std::vector<double>& wavelengths_nm, std::string* why = nullptr);
 
 struct SpectralWeights {
-    std::vector<Rgb3> rgb;   ///< per wavelength: its contribution to linear sRGB (white-balanced)
-    std::vector<double> y;   ///< per wavelength: its weight in Y (sums to 1)
+    std::vector<Rgb3> rgb;  ///< per wavelength: its contribution to linear sRGB (white-balanced)
+    std::vector<double> y;  ///< per wavelength: its weight in Y (sums to 1)
 };
 /// The weights for these wavelengths; when they cannot carry colour, grey: every wavelength
 /// counts 1/n on every channel.
@@ -35,7 +35,9 @@ SpectralWeights spectral_weights(const std::vector<double>& wavelengths_nm);
 
 /// Luminance Y of a linear sRGB colour (ITU-R BT.709 primaries, D65): the Y row of the
 /// sRGB -> XYZ matrix, Y = 0.2126 R + 0.7152 G + 0.0722 B.
-inline double linear_srgb_luminance(double r, double g, double b) { return 0.2126 * r + 0.7152 * g + 0.0722 * b; }
+inline double linear_srgb_luminance(double r, double g, double b) {
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
 
 /// Linear sRGB of values sampled at the weights' wavelengths.
 Rgb3 spectrum_to_linear_srgb(const SpectralWeights& w, const double* values);

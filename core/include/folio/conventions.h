@@ -17,8 +17,12 @@ namespace folio {
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kInvPi = 1.0 / kPi;
 
-constexpr double radians(double deg) { return deg * (kPi / 180.0); }
-constexpr double degrees(double rad) { return rad * (180.0 / kPi); }
+constexpr double radians(double deg) {
+    return deg * (kPi / 180.0);
+}
+constexpr double degrees(double rad) {
+    return rad * (180.0 / kPi);
+}
 
 /// Unit direction from polar angle theta and azimuth phi (radians), local sheet frame.
 inline Vec3 spherical_direction(double theta_rad, double phi_rad) {
@@ -43,7 +47,9 @@ inline double phi_of(const Vec3& w) {
 }
 
 /// The mirror direction of wi about the sheet normal: (theta, phi + 180 deg).
-constexpr Vec3 mirror_direction(const Vec3& wi) { return {-wi.x, -wi.y, wi.z}; }
+constexpr Vec3 mirror_direction(const Vec3& wi) {
+    return {-wi.x, -wi.y, wi.z};
+}
 
 /// In-plane exit direction of a lab sweep for the incidence (theta_i, phi_i): signed exit angle
 /// in degrees, positive towards the mirror side, negative towards the light.

@@ -25,4 +25,4 @@ inline void write_output_text(const std::string& path, const std::string& text) 
     write_output_bytes(path, text.data(), text.size());
 }
 
-} // namespace folio
+}  // namespace folio

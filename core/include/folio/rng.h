@@ -15,7 +15,7 @@ constexpr uint64_t splitmix64(uint64_t x) {
 }
 
 class Rng {
-public:
+  public:
     explicit Rng(uint64_t seed, uint64_t stream = 0) {
         m_inc = (splitmix64(stream) << 1u) | 1u;
         m_state = 0;
@@ -45,7 +45,7 @@ public:
         return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
     }
 
-private:
+  private:
     uint64_t m_state = 0, m_inc = 1;
 };
 

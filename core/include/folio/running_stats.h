@@ -61,7 +61,7 @@ struct RunningStats {
 /// energy one trial carries; `bounded` says so.
 struct Estimate {
     double mean = 0, stderr_ = 0;
-    bool bounded = false; ///< stderr_ is the rule-of-three bound, not a sample standard error
+    bool bounded = false;  ///< stderr_ is the rule-of-three bound, not a sample standard error
 };
 
 /// 1 - 0.05^(1/m): with probability 0.95 an outcome of probability above this shows up in m trials.
@@ -92,4 +92,4 @@ inline Estimate estimate(const RunningStats& stats, int64_t total, int64_t trial
     return e;
 }
 
-} // namespace folio
+}  // namespace folio

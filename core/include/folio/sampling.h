@@ -15,7 +15,9 @@ inline Vec3 sample_cosine_hemisphere(double u1, double u2) {
     const double r = std::sqrt(u1), phi = 2 * kPi * u2;
     return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0, 1 - u1))};
 }
-inline double cosine_hemisphere_pdf(double cos_theta) { return cos_theta > 0 ? cos_theta * kInvPi : 0.0; }
+inline double cosine_hemisphere_pdf(double cos_theta) {
+    return cos_theta > 0 ? cos_theta * kInvPi : 0.0;
+}
 
 /// Chooses index i of `count` non-negative weights with probability w_i / sum w, from u. Returns
 /// -1 when the weights sum to nothing. `pmf` receives the chosen probability, `u_remapped` the
@@ -24,7 +26,8 @@ inline double cosine_hemisphere_pdf(double cos_theta) { return cos_theta > 0 ? c
 inline int sample_discrete(const double* weights, int count, double u, double* pmf = nullptr,
                            double* u_remapped = nullptr) {
     double total = 0;
-    for (int i = 0; i < count; ++i) total += weights[i];
+    for (int i = 0; i < count; ++i)
+        total += weights[i];
     if (!(total > 0)) return -1;
     const double target = u * total;
     double below = 0;
@@ -36,7 +39,8 @@ inline int sample_discrete(const double* weights, int count, double u, double* p
         }
         below += weights[i];
     }
-    while (chosen > 0 && !(weights[chosen] > 0)) below -= weights[--chosen];  // the last non-empty one
+    while (chosen > 0 && !(weights[chosen] > 0))
+        below -= weights[--chosen];  // the last non-empty one
     if (pmf) *pmf = weights[chosen] / total;
     if (u_remapped) *u_remapped = std::clamp((target - below) / weights[chosen], 0.0, 1.0);
     return chosen;

@@ -8,7 +8,8 @@ IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bot
     : m_wavelengths(wavelengths), m_top(top), m_bottom(bottom) {
     const size_t W = static_cast<size_t>(wavelengths);
     m_carried.assign(W, 0);
-    for (auto* v : {&m_r, &m_t, &m_l, &m_a}) v->assign(W, RunningStats{});
+    for (auto* v : {&m_r, &m_t, &m_l, &m_a})
+        v->assign(W, RunningStats{});
     for (auto [capture, tally] : {std::pair{&m_top, &m_dome_top}, std::pair{&m_bottom, &m_dome_bottom}}) {
         if (!capture->dome) continue;
         tally->stats.assign(static_cast<size_t>(capture->dome->leaf_count()) * W, RunningStats{});
@@ -35,7 +36,9 @@ void IncidenceTally::add(const PathOutcome& o) {
         const double absorbed = 1.0 - left;
         if (absorbed != 0) m_a[l].add(absorbed);
     }
-    const DomeCapture* capture = o.kind == ExitKind::Top ? &m_top : o.kind == ExitKind::Bottom ? &m_bottom : nullptr;
+    const DomeCapture* capture = o.kind == ExitKind::Top      ? &m_top
+                                 : o.kind == ExitKind::Bottom ? &m_bottom
+                                                              : nullptr;
     if (capture && capture->dome) {
         DomeTally& t = o.kind == ExitKind::Top ? m_dome_top : m_dome_bottom;
         const int32_t leaf = capture->dome->locate(capture->frame.to_frame(o.direction));
@@ -52,9 +55,11 @@ void IncidenceTally::add(const PathOutcome& o) {
 void IncidenceTally::merge(const IncidenceTally& other) {
     m_rays += other.m_rays;
     m_segments += other.m_segments;
-    for (size_t l = 0; l < m_carried.size() && l < other.m_carried.size(); ++l) m_carried[l] += other.m_carried[l];
+    for (size_t l = 0; l < m_carried.size() && l < other.m_carried.size(); ++l)
+        m_carried[l] += other.m_carried[l];
     const auto add = [](std::vector<RunningStats>& a, const std::vector<RunningStats>& b) {
-        for (size_t i = 0; i < a.size() && i < b.size(); ++i) a[i].merge(b[i]);
+        for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+            a[i].merge(b[i]);
     };
     add(m_r, other.m_r);
     add(m_t, other.m_t);
@@ -64,16 +69,25 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     add(m_dome_bottom.stats, other.m_dome_bottom.stats);
     for (DomeTally* t : {&m_dome_top, &m_dome_bottom}) {
         const DomeTally& o = t == &m_dome_top ? other.m_dome_top : other.m_dome_bottom;
-        for (size_t l = 0; l < t->trials.size() && l < o.trials.size(); ++l) t->trials[l] += o.trials[l];
+        for (size_t l = 0; l < t->trials.size() && l < o.trials.size(); ++l)
+            t->trials[l] += o.trials[l];
     }
 }
 
 Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {
     return estimate(v[static_cast<size_t>(l)], rays_carrying(l), rays_carrying(l));
 }
-Estimate IncidenceTally::reflectance(int l) const { return of(m_r, l); }
-Estimate IncidenceTally::transmittance(int l) const { return of(m_t, l); }
-Estimate IncidenceTally::absorptance(int l) const { return of(m_a, l); }
-Estimate IncidenceTally::lost(int l) const { return of(m_l, l); }
+Estimate IncidenceTally::reflectance(int l) const {
+    return of(m_r, l);
+}
+Estimate IncidenceTally::transmittance(int l) const {
+    return of(m_t, l);
+}
+Estimate IncidenceTally::absorptance(int l) const {
+    return of(m_a, l);
+}
+Estimate IncidenceTally::lost(int l) const {
+    return of(m_l, l);
+}
 
 }  // namespace folio

@@ -1,7 +1,7 @@
 #include <map>
 
-#include "folio/geometry/component.h"
 #include "folio/error.h"
+#include "folio/geometry/component.h"
 
 namespace folio {
 
@@ -18,21 +18,18 @@ std::unique_ptr<Component> parse_film(JsonReader&, const ComponentContext&);
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
     static const std::map<std::string, ComponentParser> table = {
-        {"layers", parse_layers},
-        {"formation", parse_formation},
-        {"halfspace", parse_halfspace},
-        {"spheres", parse_spheres},
-        {"coating", parse_coating},
-        {"fiber_web", parse_fiber_web},
-        {"ink", parse_ink},
-        {"film", parse_film},
+        {"layers", parse_layers},   {"formation", parse_formation}, {"halfspace", parse_halfspace},
+        {"spheres", parse_spheres}, {"coating", parse_coating},     {"fiber_web", parse_fiber_web},
+        {"ink", parse_ink},         {"film", parse_film},
     };
     return table;
 }
 }  // namespace
 
-void ComponentContext::require_material(JsonReader& reader, const std::string& key, const std::string& name) const {
-    if (name != "air" && !materials.count(name)) reader.fail(key, "no material named '" + name + "' in materials");
+void ComponentContext::require_material(JsonReader& reader, const std::string& key,
+                                        const std::string& name) const {
+    if (name != "air" && !materials.count(name))
+        reader.fail(key, "no material named '" + name + "' in materials");
 }
 
 std::unique_ptr<Component> parse_component(JsonReader& reader, const ComponentContext& context) {
@@ -40,7 +37,8 @@ std::unique_ptr<Component> parse_component(JsonReader& reader, const ComponentCo
     const auto it = parsers().find(type);
     if (it == parsers().end()) {
         std::string known;
-        for (const auto& [name, parser] : parsers()) known += (known.empty() ? "" : ", ") + name;
+        for (const auto& [name, parser] : parsers())
+            known += (known.empty() ? "" : ", ") + name;
         reader.fail("type", "unknown component type '" + type + "' (known: " + known + ")");
     }
     std::unique_ptr<Component> component = it->second(reader, context);

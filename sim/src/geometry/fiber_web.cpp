@@ -77,7 +77,8 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
         const double hi = std::min(F.half_length, g_along + G.half_length);
         if (lo > hi) return -1;
         const double mid = 0.5 * (lo + hi);
-        for (int j = 0; j <= 64; ++j) consider(mid, -F.a + 2 * F.a * j / 64);
+        for (int j = 0; j <= 64; ++j)
+            consider(mid, -F.a + 2 * F.a * j / 64);
         if (best < 0) return -1;
         double step = 2 * F.a / 64;
         while (step > 1e-7 * F.a) {
@@ -91,7 +92,8 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
     const int ns = std::max(4, static_cast<int>(std::ceil(2 * (s_hi - s_lo) / F.a)));
     constexpr int kNl = 16;
     for (int i = 0; i <= ns; ++i)
-        for (int j = 0; j <= kNl; ++j) consider(s_lo + (s_hi - s_lo) * i / ns, -F.a + 2 * F.a * j / kNl);
+        for (int j = 0; j <= kNl; ++j)
+            consider(s_lo + (s_hi - s_lo) * i / ns, -F.a + 2 * F.a * j / kNl);
     if (best < 0) return -1;
     // Refine by compass search: move to a better neighbour at the current step, halve the step
     // when none is better, until it is a millionth of the cross-section.
@@ -101,7 +103,8 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
         for (int i = -1; i <= 1; ++i)
             for (int j = -1; j <= 1; ++j)
                 if (i != 0 || j != 0)
-                    consider(std::clamp(s0 + i * hs, -F.half_length, F.half_length), std::clamp(l0 + j * hl, -F.a, F.a));
+                    consider(std::clamp(s0 + i * hs, -F.half_length, F.half_length),
+                             std::clamp(l0 + j * hl, -F.a, F.a));
         if (!(best > before)) {
             hs *= 0.5;
             hl *= 0.5;
@@ -116,7 +119,6 @@ double fiber_contact_height(const EllipticCylinder& F, const EllipticCylinder& G
     // Over both footprints, so a small common region near either fibre's end is not missed.
     return std::max(contact_height_over(F, G), contact_height_over(G, F));
 }
-
 
 std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile_x, double tile_y,
                                               double z_base, uint64_t seed, const std::string& where) {
@@ -150,8 +152,10 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
         for (int k = 0; k <= steps; ++k) {
             const double t = -f.half_length + 2 * f.half_length * k / steps;
             const double px = f.centre.x + t * u.x, py = f.centre.y + t * u.y;
-            const int64_t x0 = static_cast<int64_t>(std::floor((px - f.a) / cx)), x1 = static_cast<int64_t>(std::floor((px + f.a) / cx));
-            const int64_t y0 = static_cast<int64_t>(std::floor((py - f.a) / cy)), y1 = static_cast<int64_t>(std::floor((py + f.a) / cy));
+            const int64_t x0 = static_cast<int64_t>(std::floor((px - f.a) / cx)),
+                          x1 = static_cast<int64_t>(std::floor((px + f.a) / cx));
+            const int64_t y0 = static_cast<int64_t>(std::floor((py - f.a) / cy)),
+                          y1 = static_cast<int64_t>(std::floor((py + f.a) / cy));
             int n = 0;
             int64_t now[4] = {-1, -1, -1, -1};
             for (int64_t j = y0; j <= y1; ++j)
@@ -205,7 +209,8 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
             F.centre.z = z;
             footprint_cells(F, [&](int64_t c) {
                 std::vector<uint32_t>& list = cells[static_cast<size_t>(c)];
-                if (list.empty() || list.back() != placed.size()) list.push_back(static_cast<uint32_t>(placed.size()));
+                if (list.empty() || list.back() != placed.size())
+                    list.push_back(static_cast<uint32_t>(placed.size()));
             });
             stamp.push_back(-1);
             placed.push_back(F);
@@ -230,8 +235,9 @@ class FiberWeb final : public Component {
     }
     std::string anisotropy() const override {
         if (m_s.orientation == Orientation::Random) return {};
-        return m_s.orientation == Orientation::Aligned ? "its fibres are aligned"
-                                                       : "its fibres are oriented (orientation mean_deg/spread_deg)";
+        return m_s.orientation == Orientation::Aligned
+                   ? "its fibres are aligned"
+                   : "its fibres are oriented (orientation mean_deg/spread_deg)";
     }
 
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
@@ -268,7 +274,8 @@ class FiberWeb final : public Component {
         m_fibres = placed.size();
         m_height = z_top - z_base;
         double mean_cos2 = 0;  // the orientation order <cos 2 angle>: 1 aligned, 0 random
-        for (const EllipticCylinder& c : placed) mean_cos2 += std::cos(2 * c.angle_rad);
+        for (const EllipticCylinder& c : placed)
+            mean_cos2 += std::cos(2 * c.angle_rad);
         m_order = placed.empty() ? 0.0 : mean_cos2 / static_cast<double>(placed.size());
         const int32_t wall_medium = scene.medium(m_s.material),
                       lumen_medium = scene.medium(m_s.lumen_material);
@@ -287,7 +294,7 @@ class FiberWeb final : public Component {
     size_t m_fibres = 0;
 };
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<Component> parse_fiber_web(JsonReader& r, const ComponentContext& context) {
     WebSpec s;
@@ -325,4 +332,4 @@ std::unique_ptr<Component> parse_fiber_web(JsonReader& r, const ComponentContext
     return std::make_unique<FiberWeb>(s, r.where() + " (fiber_web)");
 }
 
-} // namespace folio
+}  // namespace folio

@@ -17,7 +17,8 @@ struct Local {
 Local to_local(const EllipticCylinder& c, const Vec3& o, const Vec3& d) {
     const double cu = std::cos(c.angle_rad), su = std::sin(c.angle_rad);
     const Vec3 p = o - c.centre;
-    return {{cu * p.x + su * p.y, -su * p.x + cu * p.y, p.z}, {cu * d.x + su * d.y, -su * d.x + cu * d.y, d.z}};
+    return {{cu * p.x + su * p.y, -su * p.x + cu * p.y, p.z},
+            {cu * d.x + su * d.y, -su * d.x + cu * d.y, d.z}};
 }
 
 Vec3 to_world(const EllipticCylinder& c, const Vec3& n) {
@@ -61,18 +62,22 @@ int crossings(const EllipticCylinder& c, const Local& r, double t[4], Vec3 n[4])
 
 }  // namespace
 
-Vec3 EllipticCylinder::axis() const { return {std::cos(angle_rad), std::sin(angle_rad), 0}; }
+Vec3 EllipticCylinder::axis() const {
+    return {std::cos(angle_rad), std::sin(angle_rad), 0};
+}
 
 std::pair<double, double> EllipticCylinder::footprint_half_extent() const {
     const Vec3 u = axis();
-    return {std::fabs(u.x) * half_length + std::fabs(u.y) * a, std::fabs(u.y) * half_length + std::fabs(u.x) * a};
+    return {std::fabs(u.x) * half_length + std::fabs(u.y) * a,
+            std::fabs(u.y) * half_length + std::fabs(u.x) * a};
 }
 
 namespace {
 
 // Of all crossings of the ray, the one with the smallest finite score.
 template <class Score>
-bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Score score, double& t_out, Vec3& normal) {
+bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Score score, double& t_out,
+                   Vec3& normal) {
     const Local r = to_local(c, o, d);
     double t[4];
     Vec3 n[4];
@@ -97,11 +102,14 @@ bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Scor
 bool EllipticCylinder::intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, double& t_out,
                                  Vec3& normal) const {
     const double inf = std::numeric_limits<double>::infinity();
-    return pick_crossing(*this, o, d, [&](double t) { return t > t_min && t < t_max ? t : inf; }, t_out, normal);
+    return pick_crossing(
+        *this, o, d, [&](double t) { return t > t_min && t < t_max ? t : inf; }, t_out, normal);
 }
 
-bool EllipticCylinder::nearest_hit(const Vec3& o, const Vec3& d, double t_guess, double& t_out, Vec3& normal) const {
-    return pick_crossing(*this, o, d, [&](double t) { return std::fabs(t - t_guess); }, t_out, normal);
+bool EllipticCylinder::nearest_hit(const Vec3& o, const Vec3& d, double t_guess, double& t_out,
+                                   Vec3& normal) const {
+    return pick_crossing(
+        *this, o, d, [&](double t) { return std::fabs(t - t_guess); }, t_out, normal);
 }
 
 bool EllipticCylinder::contains(const Vec3& p) const {
@@ -147,8 +155,10 @@ void fibre_intersect(const RTCIntersectFunctionNArguments* args) {
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
-        const Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i), RTCRayN_org_z(ray, args->N, i)};
-        const Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i), RTCRayN_dir_z(ray, args->N, i)};
+        const Vec3 o{RTCRayN_org_x(ray, args->N, i), RTCRayN_org_y(ray, args->N, i),
+                     RTCRayN_org_z(ray, args->N, i)};
+        const Vec3 d{RTCRayN_dir_x(ray, args->N, i), RTCRayN_dir_y(ray, args->N, i),
+                     RTCRayN_dir_z(ray, args->N, i)};
         double t;
         Vec3 n;
         if (!c.intersect(o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n)) continue;
@@ -165,7 +175,7 @@ void fibre_intersect(const RTCIntersectFunctionNArguments* args) {
 }
 
 class FibreSurfaces final : public SurfaceSet {
-public:
+  public:
     explicit FibreSurfaces(std::shared_ptr<FibreData> data) : m_data(std::move(data)) {}
     SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const override {
         const EllipticCylinder& c = m_data->cylinders[prim_id];
@@ -180,7 +190,7 @@ public:
         return h;
     }
 
-private:
+  private:
     std::shared_ptr<FibreData> m_data;
 };
 

@@ -10,7 +10,7 @@ namespace folio {
 namespace {
 
 class Film final : public Component {
-public:
+  public:
     Film(std::string material, double thickness_nm, bool coherent)
         : m_material(std::move(material)), m_thickness_nm(thickness_nm), m_coherent(coherent) {}
     const char* type() const override { return "film"; }
@@ -20,7 +20,7 @@ public:
     }
     Json realised() const override { return {{"thickness_nm", m_thickness_nm}, {"coherent", m_coherent}}; }
 
-private:
+  private:
     std::string m_material;
     double m_thickness_nm;
     bool m_coherent;

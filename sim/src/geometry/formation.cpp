@@ -18,7 +18,7 @@ namespace {
 enum class Distribution { Poisson, Gaussian };
 
 class Formation final : public Component {
-public:
+  public:
     Formation(double mean, Distribution distribution, double sigma, double cell_um, std::string material,
               double thickness_um, double gap_um, std::string where)
         : m_mean(mean), m_distribution(distribution), m_sigma(sigma), m_cell(cell_um),
@@ -59,14 +59,20 @@ public:
                 for (int64_t k = 0; k < n; ++k) {
                     const double zb = m_stack.bottom(z_base, k), zt = zb + t;
                     if (!(merged && k > 0))  // bottom face, normal down into air
-                        scene.add_quad({Vec3{x0, y0, zb}, Vec3{x0, y1, zb}, Vec3{x1, y1, zb}, Vec3{x1, y0, zb}}, air, wall);
+                        scene.add_quad(
+                            {Vec3{x0, y0, zb}, Vec3{x0, y1, zb}, Vec3{x1, y1, zb}, Vec3{x1, y0, zb}}, air,
+                            wall);
                     if (!(merged && k + 1 < n))  // top face, normal up into air
-                        scene.add_quad({Vec3{x0, y0, zt}, Vec3{x1, y0, zt}, Vec3{x1, y1, zt}, Vec3{x0, y1, zt}}, air, wall);
+                        scene.add_quad(
+                            {Vec3{x0, y0, zt}, Vec3{x1, y0, zt}, Vec3{x1, y1, zt}, Vec3{x0, y1, zt}}, air,
+                            wall);
                 }
                 // Side faces where the +x or +y neighbour (periodic) differs; on the tile's edge the
                 // face is placed on both sides of the tile, as the tile wraps.
-                side_faces(scene, n, count(i + 1, j), z_base, x1, y0, x1, y1, i + 1 == nx ? -static_cast<double>(nx) * c : 0.0, 0.0);
-                side_faces(scene, n, count(i, j + 1), z_base, x1, y1, x0, y1, 0.0, j + 1 == ny ? -static_cast<double>(ny) * c : 0.0);
+                side_faces(scene, n, count(i + 1, j), z_base, x1, y0, x1, y1,
+                           i + 1 == nx ? -static_cast<double>(nx) * c : 0.0, 0.0);
+                side_faces(scene, n, count(i, j + 1), z_base, x1, y1, x0, y1, 0.0,
+                           j + 1 == ny ? -static_cast<double>(ny) * c : 0.0);
             }
         }
         return z_base + m_stack.height(max_count);
@@ -81,15 +87,15 @@ public:
             sum += static_cast<double>(n);
         }
         std::vector<double> fractions;
-        for (int64_t h : histogram) fractions.push_back(static_cast<double>(h) / static_cast<double>(m_counts.size()));
+        for (int64_t h : histogram)
+            fractions.push_back(static_cast<double>(h) / static_cast<double>(m_counts.size()));
         return {{"cells", m_counts.size()},
                 {"mean_layers", sum / static_cast<double>(m_counts.size())},
                 {"histogram", histogram},
                 {"fractions", fractions}};
     }
 
-
-private:
+  private:
     int64_t cells_along(double tile, const char* axis) const {
         const double n = tile / m_cell;
         const double rounded = std::round(n);
@@ -117,7 +123,10 @@ private:
         }
         for (int64_t& n : m_counts) {
             if (m_distribution == Distribution::Poisson) {
-                if (m_mean <= 0) { n = 0; continue; }
+                if (m_mean <= 0) {
+                    n = 0;
+                    continue;
+                }
                 const double u = rng.uniform() * cdf.back();
                 n = static_cast<int64_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
             } else {
@@ -137,12 +146,14 @@ private:
             const double zb = m_stack.bottom(z_base, k), zt = zb + m_stack.thickness_um;
             // Corners counter-clockwise seen from the neighbour's side: the normal points from
             // this cell towards the neighbour (+x or +y).
-            const std::array<Vec3, 4> quad = {Vec3{xa, ya, zb}, Vec3{xb, yb, zb}, Vec3{xb, yb, zt}, Vec3{xa, ya, zt}};
+            const std::array<Vec3, 4> quad = {Vec3{xa, ya, zb}, Vec3{xb, yb, zb}, Vec3{xb, yb, zt},
+                                              Vec3{xa, ya, zt}};
             const int32_t front = (m > n) ? wall : air;  // the neighbour's side
             const int32_t back = (m > n) ? air : wall;
             for (int copy = 0; copy < ((sx != 0 || sy != 0) ? 2 : 1); ++copy) {
                 const Vec3 shift = copy == 0 ? Vec3{} : Vec3{sx, sy, 0};
-                scene.add_quad({quad[0] + shift, quad[1] + shift, quad[2] + shift, quad[3] + shift}, front, back);
+                scene.add_quad({quad[0] + shift, quad[1] + shift, quad[2] + shift, quad[3] + shift}, front,
+                               back);
             }
         }
     }

@@ -7,7 +7,7 @@ namespace folio {
 namespace {
 
 class Halfspace final : public Component {
-public:
+  public:
     explicit Halfspace(std::string material) : m_material(std::move(material)) {}
     const char* type() const override { return "halfspace"; }
     bool must_be_lowest() const override { return true; }
@@ -16,7 +16,7 @@ public:
         return z_base;
     }
 
-private:
+  private:
     std::string m_material;
 };
 

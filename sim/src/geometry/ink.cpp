@@ -15,8 +15,8 @@ namespace folio {
 
 namespace {
 
-constexpr int kPatches = 16; // patch grid per side
-constexpr int kMesh = 8;     // mesh quads per patch side
+constexpr int kPatches = 16;  // patch grid per side
+constexpr int kMesh = 8;      // mesh quads per patch side
 
 class Ink final : public Component {
   public:
@@ -27,8 +27,9 @@ class Ink final : public Component {
     std::string anisotropy() const override {
         // The relief is a sum of 12 plane waves of random directions: one realisation has a
         // few preferred slope directions, not an isotropic slope distribution.
-        return m_rough > 0 ? "its relief (roughness_um > 0) is a sum of a few plane waves with preferred directions"
-                           : std::string();
+        return m_rough > 0
+                   ? "its relief (roughness_um > 0) is a sum of a few plane waves with preferred directions"
+                   : std::string();
     }
 
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
@@ -84,7 +85,7 @@ class Ink final : public Component {
             for (int i = 0; i < kPatches; ++i) {
                 if (!inked(i, j)) continue;
                 const double x0 = i * pw, y0 = j * ph;
-                if (inked_count < total) // the patch's bottom, normal down into what lies below (air)
+                if (inked_count < total)  // the patch's bottom, normal down into what lies below (air)
                     scene.add_quad({Vec3{x0, y0, z_base}, Vec3{x0, y0 + ph, z_base},
                                     Vec3{x0 + pw, y0 + ph, z_base}, Vec3{x0 + pw, y0, z_base}},
                                    air, ink);
@@ -139,7 +140,7 @@ class Ink final : public Component {
     double m_fraction = 0;
 };
 
-} // namespace
+}  // namespace
 
 std::unique_ptr<Component> parse_ink(JsonReader& r, const ComponentContext& context) {
     const double t = r.positive("thickness_um");
@@ -151,4 +152,4 @@ std::unique_ptr<Component> parse_ink(JsonReader& r, const ComponentContext& cont
     return std::make_unique<Ink>(t, material, coverage, rough, r.where() + " (ink)");
 }
 
-} // namespace folio
+}  // namespace folio

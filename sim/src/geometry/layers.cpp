@@ -9,7 +9,7 @@ namespace folio {
 namespace {
 
 class Layers final : public Component {
-public:
+  public:
     Layers(int64_t count, std::string material, double thickness_um, double gap_um, std::string where)
         : m_count(count), m_material(std::move(material)), m_where(std::move(where)) {
         m_stack.thickness_um = thickness_um;
@@ -28,7 +28,7 @@ public:
 
     Json realised() const override { return {{"layers", m_count}}; }
 
-private:
+  private:
     int64_t m_count;
     std::string m_material, m_where;
     LayerStackSpec m_stack;

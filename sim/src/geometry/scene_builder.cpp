@@ -14,7 +14,7 @@ namespace {
 
 /// Planar triangles with their exact plane in double precision and the media on each side.
 class PlanarTriangles final : public SurfaceSet {
-public:
+  public:
     struct Prim {
         Vec3 normal;
         double offset;  // plane: dot(normal, x) == offset
@@ -40,7 +40,9 @@ public:
 
 // Embree reports errors through a C callback; keep the message and throw after the call.
 thread_local std::string t_embree_message;
-void embree_error(void*, RTCError, const char* message) { t_embree_message = message ? message : "(no message)"; }
+void embree_error(void*, RTCError, const char* message) {
+    t_embree_message = message ? message : "(no message)";
+}
 
 void check_embree(RTCDevice device, const std::string& where) {
     if (rtcGetDeviceError(device) != RTC_ERROR_NONE) throw Error(where + ": Embree: " + t_embree_message);
@@ -48,8 +50,9 @@ void check_embree(RTCDevice device, const std::string& where) {
 
 }  // namespace
 
-SceneBuilder::SceneBuilder(const std::map<std::string, Material>& materials, const std::vector<double>& wavelengths_nm,
-                           double tile_x_um, double tile_y_um, Backing backing, std::string where)
+SceneBuilder::SceneBuilder(const std::map<std::string, Material>& materials,
+                           const std::vector<double>& wavelengths_nm, double tile_x_um, double tile_y_um,
+                           Backing backing, std::string where)
     : m_materials(materials), m_wavelengths(wavelengths_nm), m_tile_x(tile_x_um), m_tile_y(tile_y_um),
       m_backing(backing), m_where(std::move(where)) {
     m_media.push_back(evaluate_material(air_material(), m_wavelengths, m_where + ": air"));
@@ -86,10 +89,12 @@ void SceneBuilder::add_full_plane(double z_um, int32_t below, int32_t above, con
     }
 }
 
-void SceneBuilder::add_film(double z_um, int32_t medium, double thickness_nm, bool coherent, const std::string& who) {
+void SceneBuilder::add_film(double z_um, int32_t medium, double thickness_nm, bool coherent,
+                            const std::string& who) {
     if (z_um != 0 && !m_full_planes.count(z_um)) {
         std::ostringstream os;
-        os << m_where << ": " << who << ": a film needs a flat surface below it (layers, a halfspace or nothing), "
+        os << m_where << ": " << who
+           << ": a film needs a flat surface below it (layers, a halfspace or nothing), "
            << "not the top of the component at z = " << z_um << " um";
         throw Error(os.str());
     }
@@ -114,9 +119,13 @@ void SceneBuilder::add_triangle(const std::array<Vec3, 3>& c, int32_t front, int
     m_faces.push_back({{c[0], c[1], c[2], c[2]}, front, back, true});
 }
 
-void SceneBuilder::set_floor_medium(int32_t medium) { m_floor_medium = medium; }
+void SceneBuilder::set_floor_medium(int32_t medium) {
+    m_floor_medium = medium;
+}
 
-void SceneBuilder::add_geometry(GeometrySource source) { m_sources.push_back(std::move(source)); }
+void SceneBuilder::add_geometry(GeometrySource source) {
+    m_sources.push_back(std::move(source));
+}
 
 std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
     std::unique_ptr<SampleScene> scene(new SampleScene());
@@ -165,9 +174,12 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
             indices.insert(indices.end(), {t[0], t[1], t[2]});
             triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back, f.film});
         }
-        if (std::fabs(n.z) > 1 - 1e-9) scene->m_orientations.horizontal = true;
-        else if (std::fabs(n.z) < 1e-9) scene->m_orientations.vertical = true;
-        else scene->m_orientations.oblique = true;
+        if (std::fabs(n.z) > 1 - 1e-9)
+            scene->m_orientations.horizontal = true;
+        else if (std::fabs(n.z) < 1e-9)
+            scene->m_orientations.vertical = true;
+        else
+            scene->m_orientations.oblique = true;
     }
     scene->m_primitives = triangles->prims.size();
 
@@ -181,11 +193,11 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
     rtcSetSceneBuildQuality(rtc_scene, RTC_BUILD_QUALITY_HIGH);
     if (!indices.empty()) {
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                                3 * sizeof(float), vertices.size() / 3));
+        float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices.size() / 3));
         std::copy(vertices.begin(), vertices.end(), vb);
-        uint32_t* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                      3 * sizeof(uint32_t), indices.size() / 3));
+        uint32_t* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), indices.size() / 3));
         std::copy(indices.begin(), indices.end(), ib);
         rtcCommitGeometry(geom);
         const unsigned id = rtcAttachGeometry(rtc_scene, geom);

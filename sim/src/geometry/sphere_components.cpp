@@ -18,7 +18,7 @@ namespace {
 /// The binder's top: a plane over the tile, except where a pigment sphere pierces it (there
 /// the light is inside the pigment on both sides, so the plane is no interface).
 class BinderTop final : public SurfaceSet {
-public:
+  public:
     BinderTop(double z, int32_t binder, int32_t pigment, SphereSlice slice)
         : m_z(z), m_binder(binder), m_pigment(pigment), m_slice(std::move(slice)) {}
     SurfaceHit resolve(uint32_t, const Vec3& o, const Vec3& d, double t_float) const override {
@@ -33,7 +33,7 @@ public:
         return h;
     }
 
-private:
+  private:
     double m_z;
     int32_t m_binder, m_pigment;
     SphereSlice m_slice;
@@ -47,14 +47,17 @@ GeometrySource binder_top_geometry(double z, double tile_x, double tile_y, int32
     src.make = [=](void* device) -> void* {
         RTCGeometry g = rtcNewGeometry(static_cast<RTCDevice>(device), RTC_GEOMETRY_TYPE_TRIANGLE);
         const double mx = 0.05 * tile_x, my = 0.05 * tile_y;
-        const float v[12] = {static_cast<float>(-mx), static_cast<float>(-my), static_cast<float>(z),
-                             static_cast<float>(tile_x + mx), static_cast<float>(-my), static_cast<float>(z),
-                             static_cast<float>(tile_x + mx), static_cast<float>(tile_y + my), static_cast<float>(z),
-                             static_cast<float>(-mx), static_cast<float>(tile_y + my), static_cast<float>(z)};
+        const float v[12] = {
+            static_cast<float>(-mx),         static_cast<float>(-my),         static_cast<float>(z),
+            static_cast<float>(tile_x + mx), static_cast<float>(-my),         static_cast<float>(z),
+            static_cast<float>(tile_x + mx), static_cast<float>(tile_y + my), static_cast<float>(z),
+            static_cast<float>(-mx),         static_cast<float>(tile_y + my), static_cast<float>(z)};
         const uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
-        float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 4));
+        float* vb = static_cast<float*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 4));
         std::copy(v, v + 12, vb);
-        uint32_t* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2));
+        uint32_t* ib = static_cast<uint32_t*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2));
         std::copy(idx, idx + 6, ib);
         rtcCommitGeometry(g);
         return g;
@@ -71,7 +74,8 @@ PigmentSpec parse_pigment(JsonReader& r) {
     PigmentSpec p;
     p.radius_um = r.positive("radius_um");
     p.volume_fraction = r.positive("volume_fraction");
-    if (p.volume_fraction >= 0.74) r.fail("volume_fraction", "must be below 0.74 (no packing of equal spheres is denser)");
+    if (p.volume_fraction >= 0.74)
+        r.fail("volume_fraction", "must be below 0.74 (no packing of equal spheres is denser)");
     p.thickness_um = r.positive("thickness_um");
     if (p.thickness_um < 2 * p.radius_um) r.fail("thickness_um", "must be at least the sphere diameter");
     return p;
@@ -82,7 +86,8 @@ PigmentSpec parse_pigment(JsonReader& r) {
 constexpr double kBytesPerSphere = 200;
 
 double sphere_count(const PigmentSpec& p, double tile_x, double tile_y) {
-    return p.volume_fraction * tile_x * tile_y * p.thickness_um / (4.0 / 3.0 * kPi * std::pow(p.radius_um, 3));
+    return p.volume_fraction * tile_x * tile_y * p.thickness_um /
+           (4.0 / 3.0 * kPi * std::pow(p.radius_um, 3));
 }
 
 Component::MemoryEstimate sphere_memory(const PigmentSpec& p, double tile_x, double tile_y) {
@@ -93,13 +98,15 @@ Component::MemoryEstimate sphere_memory(const PigmentSpec& p, double tile_x, dou
     return {n * kBytesPerSphere, os.str()};
 }
 
-PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_base, uint64_t seed, const std::string& where) {
+PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_base, uint64_t seed,
+                   const std::string& where) {
     const double tile_min = std::min(scene.tile_x_um(), scene.tile_y_um());
     if (tile_min < 2 * p.radius_um) throw Error(where + ": radius_um is larger than half the tile");
     const double count = sphere_count(p, scene.tile_x_um(), scene.tile_y_um());
     if (count > 2e7) {
         std::ostringstream os;
-        os << where << ": " << static_cast<int64_t>(count) << " spheres are more than 2e7; use a smaller tile or larger spheres";
+        os << where << ": " << static_cast<int64_t>(count)
+           << " spheres are more than 2e7; use a smaller tile or larger spheres";
         throw Error(os.str());
     }
     PackingResult packed = pack_spheres(scene.tile_x_um(), scene.tile_y_um(), z_base, z_base + p.thickness_um,
@@ -107,33 +114,38 @@ PackingResult pack(const PigmentSpec& p, const SceneBuilder& scene, double z_bas
     if (!packed.reached) {
         std::ostringstream os;
         os.precision(3);
-        os << where << ": volume_fraction " << p.volume_fraction << " is above what random insertion reaches ("
-           << packed.achieved_fraction << " here); lower it";
+        os << where << ": volume_fraction " << p.volume_fraction
+           << " is above what random insertion reaches (" << packed.achieved_fraction << " here); lower it";
         throw Error(os.str());
     }
     return packed;
 }
 
 class Spheres final : public Component {
-public:
+  public:
     Spheres(PigmentSpec p, std::string material, std::string where)
         : m_p(p), m_material(std::move(material)), m_where(std::move(where)) {}
     const char* type() const override { return "spheres"; }
-    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override { return sphere_memory(m_p, tile_x, tile_y); }
+    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override {
+        return sphere_memory(m_p, tile_x, tile_y);
+    }
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
         m_count = packed.spheres.size();
         m_fraction = packed.achieved_fraction;
         SphereMedia media;
         media.inside = scene.medium(m_material);
-        scene.add_geometry(sphere_geometry(with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um()), media));
+        scene.add_geometry(sphere_geometry(
+            with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um()), media));
         return z_base + m_p.thickness_um;
     }
     Json realised() const override {
-        return {{"spheres", m_count}, {"volume_fraction", m_fraction}, {"target_volume_fraction", m_p.volume_fraction}};
+        return {{"spheres", m_count},
+                {"volume_fraction", m_fraction},
+                {"target_volume_fraction", m_p.volume_fraction}};
     }
 
-private:
+  private:
     PigmentSpec m_p;
     std::string m_material, m_where;
     size_t m_count = 0;
@@ -141,36 +153,44 @@ private:
 };
 
 class Coating final : public Component {
-public:
+  public:
     Coating(PigmentSpec p, std::string pigment, std::string binder, double fill, std::string where)
-        : m_p(p), m_pigment(std::move(pigment)), m_binder(std::move(binder)), m_fill(fill), m_where(std::move(where)) {}
+        : m_p(p), m_pigment(std::move(pigment)), m_binder(std::move(binder)), m_fill(fill),
+          m_where(std::move(where)) {}
     const char* type() const override { return "coating"; }
-    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override { return sphere_memory(m_p, tile_x, tile_y); }
+    MemoryEstimate memory_estimate(double tile_x, double tile_y) const override {
+        return sphere_memory(m_p, tile_x, tile_y);
+    }
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const PackingResult packed = pack(m_p, scene, z_base, seed, m_where);
         m_count = packed.spheres.size();
         m_fraction = packed.achieved_fraction;
         const int32_t pigment = scene.medium(m_pigment), binder = scene.medium(m_binder);
-        const std::vector<Sphere> all = with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um());
+        const std::vector<Sphere> all =
+            with_periodic_copies(packed.spheres, scene.tile_x_um(), scene.tile_y_um());
         SphereMedia media;
         media.inside = pigment;
         media.below = binder;
         media.above = SceneBuilder::kAir;
-        media.z_split = m_fill > 0 ? z_base + m_fill * m_p.thickness_um : -std::numeric_limits<double>::infinity();
+        media.z_split =
+            m_fill > 0 ? z_base + m_fill * m_p.thickness_um : -std::numeric_limits<double>::infinity();
         if (m_fill > 0) {
             scene.add_full_plane(z_base, SceneBuilder::kAir, binder, m_where);  // the binder's bottom
-            scene.add_geometry(binder_top_geometry(media.z_split, scene.tile_x_um(), scene.tile_y_um(), binder, pigment,
-                                                   SphereSlice(all, media.z_split, scene.tile_x_um(), scene.tile_y_um())));
+            scene.add_geometry(
+                binder_top_geometry(media.z_split, scene.tile_x_um(), scene.tile_y_um(), binder, pigment,
+                                    SphereSlice(all, media.z_split, scene.tile_x_um(), scene.tile_y_um())));
         }
         scene.add_geometry(sphere_geometry(all, media));
         return z_base + m_p.thickness_um;
     }
     Json realised() const override {
-        return {{"spheres", m_count}, {"volume_fraction", m_fraction}, {"target_volume_fraction", m_p.volume_fraction},
+        return {{"spheres", m_count},
+                {"volume_fraction", m_fraction},
+                {"target_volume_fraction", m_p.volume_fraction},
                 {"binder_fill", m_fill}};
     }
 
-private:
+  private:
     PigmentSpec m_p;
     std::string m_pigment, m_binder;
     double m_fill;

@@ -13,8 +13,9 @@ namespace folio {
 namespace {
 
 class SphereSurfaces final : public SurfaceSet {
-public:
-    SphereSurfaces(std::vector<Sphere> spheres, SphereMedia media) : m_spheres(std::move(spheres)), m_media(media) {}
+  public:
+    SphereSurfaces(std::vector<Sphere> spheres, SphereMedia media)
+        : m_spheres(std::move(spheres)), m_media(media) {}
 
     SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const override {
         const Sphere& s = m_spheres[prim_id];
@@ -39,15 +40,15 @@ public:
         return h;
     }
 
-private:
+  private:
     std::vector<Sphere> m_spheres;
     SphereMedia m_media;
 };
 
 }  // namespace
 
-PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, double r, double target_fraction,
-                           uint64_t seed) {
+PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, double r,
+                           double target_fraction, uint64_t seed) {
     PackingResult out;
     const double volume = tile_x * tile_y * (z1 - z0);
     const double v1 = 4.0 / 3.0 * kPi * r * r * r;
@@ -65,7 +66,8 @@ PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, d
     Rng rng(seed, 0x5EED5);
     int64_t failures = 0;
     while (static_cast<int64_t>(out.spheres.size()) < target) {
-        const Vec3 c{rng.uniform() * tile_x, rng.uniform() * tile_y, z0 + r + rng.uniform() * (z1 - z0 - 2 * r)};
+        const Vec3 c{rng.uniform() * tile_x, rng.uniform() * tile_y,
+                     z0 + r + rng.uniform() * (z1 - z0 - 2 * r)};
         const int64_t ix = cell_of(c.x, cx, nx), iy = cell_of(c.y, cy, ny), iz = cell_of(c.z - z0, cz, nz);
         bool overlaps = false;
         int64_t seen[27];
@@ -84,7 +86,10 @@ PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, d
                         Vec3 e = out.spheres[j].centre - c;
                         e.x -= tile_x * std::round(e.x / tile_x);  // nearest periodic image
                         e.y -= tile_y * std::round(e.y / tile_y);
-                        if (dot(e, e) < d2) { overlaps = true; break; }
+                        if (dot(e, e) < d2) {
+                            overlaps = true;
+                            break;
+                        }
                     }
                 }
             }
@@ -94,7 +99,8 @@ PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, d
             continue;
         }
         failures = 0;
-        cells[static_cast<size_t>((iz * ny + iy) * nx + ix)].push_back(static_cast<uint32_t>(out.spheres.size()));
+        cells[static_cast<size_t>((iz * ny + iy) * nx + ix)].push_back(
+            static_cast<uint32_t>(out.spheres.size()));
         out.spheres.push_back({c, r});
     }
     out.achieved_fraction = static_cast<double>(out.spheres.size()) * v1 / volume;
@@ -109,8 +115,12 @@ std::vector<Sphere> with_periodic_copies(const std::vector<Sphere>& spheres, dou
         for (int i = -1; i <= 1; ++i)
             for (int j = -1; j <= 1; ++j) {
                 const Vec3 c = s.centre + Vec3{i * tile_x, j * tile_y, 0};
-                if (i == 0 && j == 0) { out.push_back(s); continue; }
-                if (c.x - s.radius < tile_x && c.x + s.radius > 0 && c.y - s.radius < tile_y && c.y + s.radius > 0)
+                if (i == 0 && j == 0) {
+                    out.push_back(s);
+                    continue;
+                }
+                if (c.x - s.radius < tile_x && c.x + s.radius > 0 && c.y - s.radius < tile_y &&
+                    c.y + s.radius > 0)
                     out.push_back({c, s.radius});
             }
     }
@@ -124,8 +134,8 @@ GeometrySource sphere_geometry(std::vector<Sphere> spheres, SphereMedia media) {
     auto shared = std::make_shared<std::vector<Sphere>>(spheres);
     src.make = [shared](void* device) -> void* {
         RTCGeometry g = rtcNewGeometry(static_cast<RTCDevice>(device), RTC_GEOMETRY_TYPE_SPHERE_POINT);
-        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                               4 * sizeof(float), shared->size()));
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), shared->size()));
         for (size_t i = 0; i < shared->size(); ++i) {
             const Sphere& s = (*shared)[i];
             v[4 * i + 0] = static_cast<float>(s.centre.x);
@@ -155,8 +165,10 @@ SphereSlice::SphereSlice(const std::vector<Sphere>& spheres, double z, double ti
     m_cells.resize(static_cast<size_t>(m_nx * m_ny));
     const double cx = tile_x / static_cast<double>(m_nx), cy = tile_y / static_cast<double>(m_ny);
     for (uint32_t i = 0; i < m_spheres.size(); ++i) {
-        const int64_t ix = ((static_cast<int64_t>(std::floor(m_spheres[i].centre.x / cx)) % m_nx) + m_nx) % m_nx;
-        const int64_t iy = ((static_cast<int64_t>(std::floor(m_spheres[i].centre.y / cy)) % m_ny) + m_ny) % m_ny;
+        const int64_t ix =
+            ((static_cast<int64_t>(std::floor(m_spheres[i].centre.x / cx)) % m_nx) + m_nx) % m_nx;
+        const int64_t iy =
+            ((static_cast<int64_t>(std::floor(m_spheres[i].centre.y / cy)) % m_ny) + m_ny) % m_ny;
         m_cells[static_cast<size_t>(iy * m_nx + ix)].push_back(i);
     }
 }
@@ -164,7 +176,8 @@ SphereSlice::SphereSlice(const std::vector<Sphere>& spheres, double z, double ti
 bool SphereSlice::contains(const Vec3& p) const {
     if (m_spheres.empty()) return false;
     const double cx = m_tile_x / static_cast<double>(m_nx), cy = m_tile_y / static_cast<double>(m_ny);
-    const int64_t ix = static_cast<int64_t>(std::floor(p.x / cx)), iy = static_cast<int64_t>(std::floor(p.y / cy));
+    const int64_t ix = static_cast<int64_t>(std::floor(p.x / cx)),
+                  iy = static_cast<int64_t>(std::floor(p.y / cy));
     for (int64_t dy = -1; dy <= 1; ++dy)
         for (int64_t dx = -1; dx <= 1; ++dx) {
             const int64_t kx = ((ix + dx) % m_nx + m_nx) % m_nx, ky = ((iy + dy) % m_ny + m_ny) % m_ny;

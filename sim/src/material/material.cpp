@@ -7,7 +7,8 @@
 
 namespace folio {
 
-Medium evaluate_material(const Material& m, const std::vector<double>& wavelengths_nm, const std::string& where) {
+Medium evaluate_material(const Material& m, const std::vector<double>& wavelengths_nm,
+                         const std::string& where) {
     Medium medium;
     medium.name = m.name;
     for (double nm : wavelengths_nm) {

@@ -29,7 +29,12 @@ Json parse_json_text(const std::string& text, const std::string& source_name) {
         size_t line = 1, column = 1;
         const size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
         for (size_t i = 0; i < end; ++i) {
-            if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
         }
         std::string what = e.what();
         const size_t colon = what.rfind(": ");
@@ -56,8 +61,8 @@ Json parse_json_file(const std::string& path) {
 JsonReader::JsonReader(const Json& object, std::string file, std::string path)
     : m_json(&object), m_file(std::move(file)), m_path(std::move(path)) {
     if (!object.is_object())
-        throw Error(m_file + ": " + (m_path.empty() ? "the document" : m_path) + ": expected an object, got " +
-                    type_name(object));
+        throw Error(m_file + ": " + (m_path.empty() ? "the document" : m_path) +
+                    ": expected an object, got " + type_name(object));
 }
 
 std::string JsonReader::where(const std::string& key) const {
@@ -66,9 +71,13 @@ std::string JsonReader::where(const std::string& key) const {
     return m_file + ": " + (p.empty() ? "(top level)" : p);
 }
 
-void JsonReader::fail(const std::string& key, const std::string& what) const { throw Error(where(key) + ": " + what); }
+void JsonReader::fail(const std::string& key, const std::string& what) const {
+    throw Error(where(key) + ": " + what);
+}
 
-bool JsonReader::has(const std::string& key) const { return m_json->contains(key); }
+bool JsonReader::has(const std::string& key) const {
+    return m_json->contains(key);
+}
 
 const Json& JsonReader::raw(const std::string& key) {
     if (!has(key)) fail(key, "missing required key");
@@ -84,7 +93,9 @@ double JsonReader::number(const std::string& key) {
     return v;
 }
 
-double JsonReader::number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
+double JsonReader::number(const std::string& key, double fallback) {
+    return has(key) ? number(key) : fallback;
+}
 
 double JsonReader::positive(const std::string& key, bool allow_zero) {
     const double v = number(key);
@@ -141,7 +152,8 @@ std::vector<double> JsonReader::numbers(const std::string& key, size_t min_count
     std::vector<double> out;
     for (size_t i = 0; i < j.size(); ++i) {
         if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
-            fail(key + "[" + std::to_string(i) + "]", std::string("expected a number, got ") + type_name(j[i]));
+            fail(key + "[" + std::to_string(i) + "]",
+                 std::string("expected a number, got ") + type_name(j[i]));
         out.push_back(j[i].get<double>());
     }
     return out;
@@ -159,7 +171,8 @@ std::vector<JsonReader> JsonReader::objects(const std::string& key) {
     std::vector<JsonReader> out;
     for (size_t i = 0; i < j.size(); ++i) {
         const std::string p = (m_path.empty() ? key : m_path + "." + key) + "[" + std::to_string(i) + "]";
-        if (!j[i].is_object()) throw Error(m_file + ": " + p + ": expected an object, got " + type_name(j[i]));
+        if (!j[i].is_object())
+            throw Error(m_file + ": " + p + ": expected an object, got " + type_name(j[i]));
         out.emplace_back(j[i], m_file, p);
     }
     return out;

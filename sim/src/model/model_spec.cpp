@@ -12,30 +12,37 @@ namespace folio {
 std::vector<Incidence> ModelSpec::incidences() const {
     std::vector<Incidence> out;
     for (double phi : phi_deg)
-        for (double theta : theta_deg) out.push_back({theta, phi});
+        for (double theta : theta_deg)
+            out.push_back({theta, phi});
     return out;
 }
 
 const char* to_string(Backing b) {
     switch (b) {
-        case Backing::Black: return "black";
-        case Backing::White: return "white";
-        default: return "none";
+    case Backing::Black:
+        return "black";
+    case Backing::White:
+        return "white";
+    default:
+        return "none";
     }
 }
 
 namespace {
 
 // A spectral quantity: a number, or {"nm": [...], "<value_key>": [...]}.
-Spectrum parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key, bool positive_only) {
+Spectrum parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key,
+                        bool positive_only) {
     const Json& j = r.raw(key);
     if (j.is_number()) {
         const double v = r.number(key);
         if (positive_only ? !(v > 0) : v < 0)
-            r.fail(key, std::string("expected a number ") + (positive_only ? "> 0" : ">= 0") + ", got " + j.dump());
+            r.fail(key, std::string("expected a number ") + (positive_only ? "> 0" : ">= 0") + ", got " +
+                            j.dump());
         return Spectrum(v);
     }
-    if (!j.is_object()) r.fail(key, "expected a number or a spectral table {\"nm\": [...], \"" + value_key + "\": [...]}");
+    if (!j.is_object())
+        r.fail(key, "expected a number or a spectral table {\"nm\": [...], \"" + value_key + "\": [...]}");
     JsonReader table = r.object(key);
     std::vector<double> nm = table.numbers("nm", 1);
     std::vector<double> values = table.numbers(value_key, 1);
@@ -66,7 +73,8 @@ double physical_memory_bytes() {
 
 /// The geometry's estimated memory against what the machine has: refused before anything is
 /// allocated, with the estimate and its largest part named.
-void refuse_what_cannot_fit(const ModelSpec& m, std::vector<JsonReader>& components, const JsonReader& sample) {
+void refuse_what_cannot_fit(const ModelSpec& m, std::vector<JsonReader>& components,
+                            const JsonReader& sample) {
     constexpr double kUsableShare = 0.75;  // of physical memory, for the geometry
     double total = 0, largest = 0;
     size_t largest_index = 0;
@@ -105,8 +113,10 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
     if (m.wavelengths_nm.size() > kMaxWavelengths)
         light.fail("wavelengths_nm", "at most " + std::to_string(kMaxWavelengths) + " wavelengths");
     for (double nm : m.wavelengths_nm)
-        if (!(nm >= 100 && nm <= 100000)) light.fail("wavelengths_nm", "wavelengths must lie in [100, 100000] nm");
-    m.polarization = parse_polarization(light.string("polarization", "unpolarized"), light.where("polarization"));
+        if (!(nm >= 100 && nm <= 100000))
+            light.fail("wavelengths_nm", "wavelengths must lie in [100, 100000] nm");
+    m.polarization =
+        parse_polarization(light.string("polarization", "unpolarized"), light.where("polarization"));
     light.finish();
 
     JsonReader incidence = top.object("incidence");
@@ -137,22 +147,29 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
 
     JsonReader sample = top.object("sample");
     const std::vector<double> tile = sample.numbers("tile_um", 2);
-    if (tile.size() != 2 || !(tile[0] > 0) || !(tile[1] > 0)) sample.fail("tile_um", "expected two sizes > 0 (um)");
+    if (tile.size() != 2 || !(tile[0] > 0) || !(tile[1] > 0))
+        sample.fail("tile_um", "expected two sizes > 0 (um)");
     m.tile_x_um = tile[0];
     m.tile_y_um = tile[1];
     const std::string backing = sample.string("backing", "none");
-    if (backing == "none") m.backing = Backing::None;
-    else if (backing == "black") m.backing = Backing::Black;
-    else if (backing == "white") m.backing = Backing::White;
-    else sample.fail("backing", "expected \"none\", \"black\" or \"white\", got \"" + backing + "\"");
+    if (backing == "none")
+        m.backing = Backing::None;
+    else if (backing == "black")
+        m.backing = Backing::Black;
+    else if (backing == "white")
+        m.backing = Backing::White;
+    else
+        sample.fail("backing", "expected \"none\", \"black\" or \"white\", got \"" + backing + "\"");
     const ComponentContext context{m.materials};
     std::vector<JsonReader> components = sample.objects("components");
     for (size_t i = 0; i < components.size(); ++i) {
         std::shared_ptr<Component> c = parse_component(components[i], context);
         if (c->must_be_lowest()) {
-            if (i != 0) components[i].fail("type", std::string(c->type()) + " must be the first (lowest) component");
+            if (i != 0)
+                components[i].fail("type", std::string(c->type()) + " must be the first (lowest) component");
             if (m.backing != Backing::None)
-                components[i].fail("type", std::string(c->type()) + " replaces the backing: use backing \"none\"");
+                components[i].fail("type",
+                                   std::string(c->type()) + " replaces the backing: use backing \"none\"");
         }
         m.components.push_back(std::move(c));
     }
@@ -167,7 +184,8 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         if (capture.has("film_mode")) {
             m.capture.film_mode = capture.string("film_mode");
             if (m.capture.film_mode != "analytic" && m.capture.film_mode != "branch")
-                capture.fail("film_mode", "expected \"analytic\" or \"branch\", got \"" + m.capture.film_mode + "\"");
+                capture.fail("film_mode",
+                             "expected \"analytic\" or \"branch\", got \"" + m.capture.film_mode + "\"");
         }
         m.capture.film_tolerance = capture.positive("film_tolerance", m.capture.film_tolerance);
         m.capture.assume_isotropic = capture.boolean("assume_isotropic", false);
@@ -180,15 +198,18 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         for (size_t i = 0; i < m.components.size(); ++i) {
             const std::string why = m.components[i]->anisotropy();
             if (why.empty()) continue;
-            components[i].fail("type", std::string(m.components[i]->type()) + " is anisotropic (" + why +
-                                           ") but incidence.phi_deg has one azimuth, which writes an isotropic table; "
-                                           "sample phi_deg over [0, 360) (e.g. [0, 45, 90, 135, 180, 225, 270, 315]) "
-                                           "or set \"capture\": {\"assume_isotropic\": true}");
+            components[i].fail(
+                "type", std::string(m.components[i]->type()) + " is anisotropic (" + why +
+                            ") but incidence.phi_deg has one azimuth, which writes an isotropic table; "
+                            "sample phi_deg over [0, 360) (e.g. [0, 45, 90, 135, 180, 225, 270, 315]) "
+                            "or set \"capture\": {\"assume_isotropic\": true}");
         }
     }
     return m;
 }
 
-ModelSpec load_model(const std::string& path) { return parse_model(parse_json_file(path), path); }
+ModelSpec load_model(const std::string& path) {
+    return parse_model(parse_json_file(path), path);
+}
 
 }  // namespace folio

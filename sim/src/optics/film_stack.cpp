@@ -28,7 +28,9 @@ Complex phase(const Wave& w, double d_nm, double lambda_nm) {
     return {std::fmod(d.real(), kTwoPi), d.imag()};
 }
 
-struct Coherent { Complex r, t; };
+struct Coherent {
+    Complex r, t;
+};
 
 // Rouard's recursion over media m[0] (incidence) .. m[q+1] (exit), layers 1..q.
 Coherent rouard(const std::vector<Wave>& m, const std::vector<double>& d, double lambda_nm, bool s) {
@@ -49,12 +51,13 @@ Coherent rouard(const std::vector<Wave>& m, const std::vector<double>& d, double
 }
 
 // Every partial wave, pruned below `tol` in amplitude.
-Coherent branch(const std::vector<Wave>& m, const std::vector<double>& d, double lambda_nm, bool s, double tol,
-                uint64_t& waves) {
+Coherent branch(const std::vector<Wave>& m, const std::vector<double>& d, double lambda_nm, bool s,
+                double tol, uint64_t& waves) {
     const size_t last = m.size() - 1;
     const auto eta = [&](size_t i) { return s ? m[i].eta_s : m[i].eta_p; };
     std::vector<Complex> prop(m.size(), 1.0);
-    for (size_t j = 1; j < last; ++j) prop[j] = std::exp(Complex(0, 1) * phase(m[j], d[j - 1], lambda_nm));
+    for (size_t j = 1; j < last; ++j)
+        prop[j] = std::exp(Complex(0, 1) * phase(m[j], d[j - 1], lambda_nm));
     Coherent out{0.0, 0.0};
     // A wave of amplitude a in medium j travelling down (towards last) or up, about to meet the
     // interface below (down) or above (up) it.
@@ -66,19 +69,27 @@ Coherent branch(const std::vector<Wave>& m, const std::vector<double>& d, double
         const Complex t = 2.0 * eta(j) / (eta(j) + eta(k));
         // transmitted part
         const Complex at = a * t;
-        if (k == last) out.t += at;
-        else if (k == 0) out.r += at;
-        else follow(k, down, at * prop[k], depth + 1);
+        if (k == last)
+            out.t += at;
+        else if (k == 0)
+            out.r += at;
+        else
+            follow(k, down, at * prop[k], depth + 1);
         // reflected part stays in j, turns round, crosses j again
         const Complex ar = a * r;
-        if (j == 0) { out.r += ar; return; }  // reflected at the first interface, back into the incidence medium
+        if (j == 0) {
+            out.r += ar;
+            return;
+        }  // reflected at the first interface, back into the incidence medium
         follow(j, !down, ar * prop[j], depth + 1);
     };
     follow(0, true, 1.0, 0);
     return out;
 }
 
-struct Intensities { double Rd, Td, Ru, Tu; };  // from above (down) and from below (up)
+struct Intensities {
+    double Rd, Td, Ru, Tu;
+};  // from above (down) and from below (up)
 
 }  // namespace
 
@@ -86,8 +97,8 @@ bool film_is_coherent(const FilmLayerIndex& layer, double lambda_nm) {
     return layer.coherent && 2.0 * layer.n.real() * layer.thickness_nm <= lambda_nm * lambda_nm / 10.0;
 }
 
-FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_in, Complex n_out, double cos_i,
-                           double lambda_nm, FilmMode mode, double tol) {
+FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_in, Complex n_out,
+                           double cos_i, double lambda_nm, FilmMode mode, double tol) {
     FilmResponse out;
     // Fresnel's amplitudes between the outer media give the conventions (and the TIR flag).
     const FresnelAmplitudes bare = fresnel_amplitudes(cos_i, n_in, n_out);
@@ -122,15 +133,17 @@ FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_
         out.amp.tp = cp.t;
     } else {
         // Coherent groups between incoherent films, combined by intensities from the bottom.
-        const auto group = [&](size_t from, size_t to, bool s) {  // media from..to (inclusive), layers between
+        const auto group = [&](size_t from, size_t to,
+                               bool s) {  // media from..to (inclusive), layers between
             std::vector<Wave> g(m.begin() + static_cast<long>(from), m.begin() + static_cast<long>(to) + 1);
-            std::vector<double> gd(d.begin() + static_cast<long>(from), d.begin() + static_cast<long>(to) - 1);
+            std::vector<double> gd(d.begin() + static_cast<long>(from),
+                                   d.begin() + static_cast<long>(to) - 1);
             std::vector<Wave> rev(g.rbegin(), g.rend());
             std::vector<double> rd(gd.rbegin(), gd.rend());
             const Coherent a = rouard(g, gd, lambda_nm, s), b = rouard(rev, rd, lambda_nm, s);
             const auto eta = [&](const Wave& w) { return (s ? w.eta_s : w.eta_p).real(); };
-            return Intensities{std::norm(a.r), eta(g.back()) / eta(g.front()) * std::norm(a.t), std::norm(b.r),
-                               eta(g.front()) / eta(g.back()) * std::norm(b.t)};
+            return Intensities{std::norm(a.r), eta(g.back()) / eta(g.front()) * std::norm(a.t),
+                               std::norm(b.r), eta(g.front()) / eta(g.back()) * std::norm(b.t)};
         };
         for (bool s : {true, false}) {
             // split points: incoherent layers (media indices 1..q)
@@ -144,13 +157,16 @@ FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_
             for (size_t c = cuts.size() + 1; c-- > 0;) {
                 const size_t lo = c == 0 ? 0 : cuts[c - 1];
                 const Intensities g = group(lo, hi, s);
-                if (first) { acc = g; first = false; }
-                else {
+                if (first) {
+                    acc = g;
+                    first = false;
+                } else {
                     // through the incoherent layer `hi` (between group g above and acc below)
                     const double a = std::exp(-2.0 * phase(m[hi], d[hi - 1], lambda_nm).imag());
                     const double den = 1.0 - g.Ru * a * a * acc.Rd;
                     const Intensities n{g.Rd + g.Td * a * a * acc.Rd * g.Tu / den, g.Td * a * acc.Td / den,
-                                        acc.Ru + acc.Tu * a * a * g.Ru * acc.Td / (1.0 - acc.Rd * a * a * g.Ru),
+                                        acc.Ru +
+                                            acc.Tu * a * a * g.Ru * acc.Td / (1.0 - acc.Rd * a * a * g.Ru),
                                         acc.Tu * a * g.Tu / (1.0 - acc.Rd * a * a * g.Ru)};
                     acc = n;
                 }

@@ -62,7 +62,9 @@ FresnelIntensities fresnel_intensities(const FresnelAmplitudes& a) {
     return f;
 }
 
-double normal_incidence_reflectance(Complex n1, Complex n2) { return std::norm((n1 - n2) / (n1 + n2)); }
+double normal_incidence_reflectance(Complex n1, Complex n2) {
+    return std::norm((n1 - n2) / (n1 + n2));
+}
 
 double snell_cos_t(double cos_i, double eta1, double eta2) {
     const double sin2_i = std::max(0.0, 1.0 - cos_i * cos_i);
@@ -71,7 +73,9 @@ double snell_cos_t(double cos_i, double eta1, double eta2) {
     return std::sqrt(1.0 - sin2_t);
 }
 
-double brewster_angle(double n1, double n2) { return std::atan2(n2, n1); }
+double brewster_angle(double n1, double n2) {
+    return std::atan2(n2, n1);
+}
 
 double critical_angle(double n1, double n2) {
     if (n2 >= n1) return 0.5 * 3.14159265358979323846;

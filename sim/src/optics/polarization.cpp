@@ -13,9 +13,12 @@ Polarization parse_polarization(const std::string& text, const std::string& wher
 
 const char* to_string(Polarization p) {
     switch (p) {
-        case Polarization::S: return "s";
-        case Polarization::P: return "p";
-        default: return "unpolarized";
+    case Polarization::S:
+        return "s";
+    case Polarization::P:
+        return "p";
+    default:
+        return "unpolarized";
     }
 }
 

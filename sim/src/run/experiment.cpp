@@ -15,7 +15,8 @@ double InPlaneCurve::at(double exit) const {
     return brdf.empty() ? 0.0 : brdf[best];
 }
 
-std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_deg, double min_exit, double max_exit) {
+std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_deg, double min_exit,
+                                          double max_exit) {
     std::vector<InPlaneCurve> out;
     std::vector<double> f(static_cast<size_t>(table.wavelength_count())), s(f.size());
     for (size_t k = 0; k < table.data().incidences.size(); ++k) {
@@ -40,12 +41,15 @@ std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_de
 std::string curves_csv(const std::vector<InPlaneCurve>& curves) {
     std::ostringstream os;
     os << "exit_deg";
-    for (const InPlaneCurve& c : curves) os << ",t" << c.theta_deg << "_p" << c.phi_deg << ",t" << c.theta_deg << "_p" << c.phi_deg << "_stderr";
+    for (const InPlaneCurve& c : curves)
+        os << ",t" << c.theta_deg << "_p" << c.phi_deg << ",t" << c.theta_deg << "_p" << c.phi_deg
+           << "_stderr";
     os << "\n";
     if (curves.empty()) return os.str();
     for (size_t i = 0; i < curves[0].exit_deg.size(); ++i) {
         os << curves[0].exit_deg[i];
-        for (const InPlaneCurve& c : curves) os << "," << c.brdf[i] << "," << c.brdf_stderr[i];
+        for (const InPlaneCurve& c : curves)
+            os << "," << c.brdf[i] << "," << c.brdf_stderr[i];
         os << "\n";
     }
     return os.str();

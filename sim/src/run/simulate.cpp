@@ -17,12 +17,15 @@ namespace {
 constexpr int64_t kChunkRays = 4096;
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 /// Leave out what the scene does not need: a scalar weight is exact where s and p
 /// light never mix -- every interface parallel to the sheet, or normal incidence on a scene
 /// whose other faces are parallel to the light -- and there is no depolarising white backing.
-PolarizationMode choose_mode(const ModelSpec& model, const SampleScene& scene, const Incidence& inc, bool force) {
+PolarizationMode choose_mode(const ModelSpec& model, const SampleScene& scene, const Incidence& inc,
+                             bool force) {
     if (force) return PolarizationMode::Stokes;
     const SurfaceOrientations& o = scene.orientations();
     const bool normal = inc.theta_deg == 0;
@@ -30,9 +33,12 @@ PolarizationMode choose_mode(const ModelSpec& model, const SampleScene& scene, c
     if (o.vertical && !normal) return PolarizationMode::Stokes;
     if (normal) return PolarizationMode::ScalarNormal;
     switch (model.polarization) {
-        case Polarization::S: return PolarizationMode::ScalarS;
-        case Polarization::P: return PolarizationMode::ScalarP;
-        default: return PolarizationMode::ScalarSP;
+    case Polarization::S:
+        return PolarizationMode::ScalarS;
+    case Polarization::P:
+        return PolarizationMode::ScalarP;
+    default:
+        return PolarizationMode::ScalarSP;
     }
 }
 
@@ -47,7 +53,8 @@ bool is_dispersive(const SampleScene& scene) {
 /// merge(chunk, result) strictly in chunk order, so sums do not depend on the thread count;
 /// progress(merged) at most every 200 ms and after the last chunk.
 template <class Result, class Work, class Merge>
-void run_ordered(int threads, int64_t count, Work work, Merge merge, const std::function<void(int64_t)>& progress) {
+void run_ordered(int threads, int64_t count, Work work, Merge merge,
+                 const std::function<void(int64_t)>& progress) {
     std::mutex mutex;
     std::map<int64_t, Result> pending;
     int64_t merged = 0;
@@ -86,8 +93,8 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
     report.threads = options.threads > 0 ? options.threads : hardware_threads();
 
     // Build the sample, bottom up.
-    SceneBuilder builder(model.materials, model.wavelengths_nm, model.tile_x_um, model.tile_y_um, model.backing,
-                         model.file);
+    SceneBuilder builder(model.materials, model.wavelengths_nm, model.tile_x_um, model.tile_y_um,
+                         model.backing, model.file);
     double z = 0;
     for (size_t i = 0; i < model.components.size(); ++i) {
         z = model.components[i]->build(builder, z, splitmix64(report.seed ^ (0xC0FFEEull + i)));
@@ -117,7 +124,8 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         s.mode = choose_mode(model, *scene, inc, options.force_stokes);
         s.wavelengths = nl;
         s.dispersive = report.dispersive;
-        s.film_mode = model.capture.film_mode == "branch" ? optics::FilmMode::Branch : optics::FilmMode::Analytic;
+        s.film_mode =
+            model.capture.film_mode == "branch" ? optics::FilmMode::Branch : optics::FilmMode::Analytic;
         s.film_tolerance = model.capture.film_tolerance;
         s.limits = options.limits;
         setups.push_back(s);
@@ -125,14 +133,16 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
 
     // Table capture: a pilot pass decides where the shared dome subdivides.
     std::optional<TableBuilder> table;
-    const int64_t pilot_rays = std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
+    const int64_t pilot_rays =
+        std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
     const int64_t pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
     const int64_t main_chunks = (rays + kChunkRays - 1) / kChunkRays;
     const int64_t all_rays = (options.capture_table ? pilot_rays + rays : rays) * incidence_count;
     if (options.capture_table) {
         const Clock::time_point tp = Clock::now();
         std::vector<std::pair<double, double>> incs;
-        for (const Incidence& inc : incidences) incs.emplace_back(inc.theta_deg, inc.phi_deg);
+        for (const Incidence& inc : incidences)
+            incs.emplace_back(inc.theta_deg, inc.phi_deg);
         CaptureSettings settings;
         settings.max_depth = model.capture.max_depth;
         settings.target_rel_error = model.capture.target_rel_error;
@@ -144,24 +154,28 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                 const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
                 const int64_t first = (chunk % pilot_chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
-                Rng rng(report.seed, splitmix64((1ull << 62) ^ (static_cast<uint64_t>(inc) << 32) ^ static_cast<uint64_t>(chunk % pilot_chunks)));
+                Rng rng(report.seed, splitmix64((1ull << 62) ^ (static_cast<uint64_t>(inc) << 32) ^
+                                                static_cast<uint64_t>(chunk % pilot_chunks)));
                 std::vector<PilotExit> exits;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
                     trace_path(*scene, setups[inc], first + k, rng, o);
                     if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
                     double w = 0;
-                    for (int i = 0; i < o.wavelength_count; ++i) w += o.weight[i];
+                    for (int i = 0; i < o.wavelength_count; ++i)
+                        w += o.weight[i];
                     exits.push_back({o.direction, w / o.wavelength_count, o.kind == ExitKind::Bottom});
                 }
                 return exits;
             },
             [&](int64_t chunk, std::vector<PilotExit>& exits) {
                 const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
-                for (const PilotExit& e : exits) table->add_pilot(inc, e.transmitted, e.direction, e.weight);
+                for (const PilotExit& e : exits)
+                    table->add_pilot(inc, e.transmitted, e.direction, e.weight);
             },
             [&](int64_t merged) {
-                if (options.progress) options.progress(std::min(merged * kChunkRays, pilot_rays * incidence_count), all_rays);
+                if (options.progress)
+                    options.progress(std::min(merged * kChunkRays, pilot_rays * incidence_count), all_rays);
             });
         report.pilot_rays_per_incidence = pilot_rays;
         report.pilot_seconds = seconds_since(tp);
@@ -194,7 +208,8 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
             const int64_t first = in_inc * kChunkRays;
             const int64_t count = std::min(kChunkRays, rays - first);
             IncidenceTally tally = make_tally(inc);
-            Rng rng(report.seed, splitmix64(static_cast<uint64_t>(inc) * 0x100000001B3ull + static_cast<uint64_t>(in_inc)));
+            Rng rng(report.seed, splitmix64(static_cast<uint64_t>(inc) * 0x100000001B3ull +
+                                            static_cast<uint64_t>(in_inc)));
             PathOutcome outcome;
             for (int64_t k = 0; k < count; ++k) {
                 trace_path(*scene, setups[inc], first + k, rng, outcome);
@@ -206,7 +221,9 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
             report.incidences[static_cast<size_t>(chunk / main_chunks)].tally.merge(tally);
         },
         [&](int64_t merged) {
-            if (options.progress) options.progress(done_before + std::min(merged * kChunkRays, rays * incidence_count), all_rays);
+            if (options.progress)
+                options.progress(done_before + std::min(merged * kChunkRays, rays * incidence_count),
+                                 all_rays);
         });
 
     for (size_t i = 0; i < report.incidences.size(); ++i) {
@@ -232,8 +249,11 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         }
     }
     if (table) {
-        const int pol = model.polarization == Polarization::S ? 1 : model.polarization == Polarization::P ? 2 : 0;
-        report.table = table->finish(model.name, report.seed, pol, model.isotropic(), model.isotropy_assumed());
+        const int pol = model.polarization == Polarization::S   ? 1
+                        : model.polarization == Polarization::P ? 2
+                                                                : 0;
+        report.table =
+            table->finish(model.name, report.seed, pol, model.isotropic(), model.isotropy_assumed());
         report.dropped_energy = table->dropped_energy();
     }
     report.seconds = seconds_since(t0);
@@ -254,9 +274,10 @@ Json Report::to_json() const {
     j["primitives"] = primitives;
     j["sample_height_um"] = z_top_um;
     j["components"] = components;
-    j["transport"] = {{"dispersive", dispersive},
-                      {"note", dispersive ? "refractive indices vary with wavelength: each ray carries one wavelength"
-                                          : "all wavelengths share each path"}};
+    j["transport"] = {
+        {"dispersive", dispersive},
+        {"note", dispersive ? "refractive indices vary with wavelength: each ray carries one wavelength"
+                            : "all wavelengths share each path"}};
     if (table) {
         j["table"] = {{"pilot_rays_per_incidence", pilot_rays_per_incidence},
                       {"pilot_seconds", pilot_seconds},
@@ -278,12 +299,14 @@ Json Report::to_json() const {
         e["polarization_mode"] = to_string(r.mode);
         const auto means = [](const std::vector<Estimate>& v) {
             std::vector<double> out;
-            for (const Estimate& x : v) out.push_back(x.mean);
+            for (const Estimate& x : v)
+                out.push_back(x.mean);
             return out;
         };
         const auto errors = [](const std::vector<Estimate>& v) {
             std::vector<double> out;
-            for (const Estimate& x : v) out.push_back(x.stderr_);
+            for (const Estimate& x : v)
+                out.push_back(x.stderr_);
             return out;
         };
         e["reflectance"] = means(r.reflectance);
@@ -296,8 +319,9 @@ Json Report::to_json() const {
         // Where no variation was seen the *_stderr value is the rule-of-three bound
         // (running_stats.h), named here so a reader can tell it from a sample standard error.
         Json bounded = Json::array();
-        for (const auto& [name, v] : {std::pair{"reflectance", &r.reflectance}, std::pair{"transmittance", &r.transmittance},
-                                      std::pair{"absorptance", &r.absorptance}})
+        for (const auto& [name, v] :
+             {std::pair{"reflectance", &r.reflectance}, std::pair{"transmittance", &r.transmittance},
+              std::pair{"absorptance", &r.absorptance}})
             for (const Estimate& x : *v)
                 if (x.bounded) {
                     bounded.push_back(name);

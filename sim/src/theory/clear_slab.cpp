@@ -32,6 +32,8 @@ double ClearSlabOnWhite::diffuse_brdf(double theta_i, double theta_o, Polarizati
            (kPi * (1 - m_r_bar));
 }
 
-double ClearSlabOnWhite::specular(double theta_i, Polarization pol) const { return fresnel_r(m_n, theta_i, pol); }
+double ClearSlabOnWhite::specular(double theta_i, Polarization pol) const {
+    return fresnel_r(m_n, theta_i, pol);
+}
 
 }  // namespace folio::theory

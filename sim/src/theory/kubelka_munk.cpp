@@ -22,7 +22,9 @@ double km_reflectance(const KubelkaMunk& km, double thickness, double rg) {
     return (1 - rg * (a - b * coth)) / (a - rg + b * coth);
 }
 
-double km_r0(const KubelkaMunk& km, double thickness) { return km_reflectance(km, thickness, 0.0); }
+double km_r0(const KubelkaMunk& km, double thickness) {
+    return km_reflectance(km, thickness, 0.0);
+}
 
 double km_transmittance(const KubelkaMunk& km, double thickness) {
     const double sx = km.s * thickness;
@@ -35,7 +37,9 @@ double km_transmittance(const KubelkaMunk& km, double thickness) {
     return 2 * b * e / ((a + b) - (a - b) * e * e);
 }
 
-double km_opacity(double r0, double r_infinity) { return r0 / r_infinity; }
+double km_opacity(double r0, double r_infinity) {
+    return r0 / r_infinity;
+}
 
 KubelkaMunk km_invert(double r0, double r_infinity, double thickness) {
     if (!(r0 > 0 && r0 < r_infinity && r_infinity < 1 && thickness > 0)) {

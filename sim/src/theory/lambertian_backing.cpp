@@ -16,7 +16,8 @@ struct Channel {
 
 // The stack of walls 2..N at air angle theta (cosine cos_air) for one polarisation, and the
 // interface reflectance r at that angle.
-void upper_system(const SheetSpec& sheet, double cos_air, Polarization pol, double& r, double& Rs, double& Ts) {
+void upper_system(const SheetSpec& sheet, double cos_air, Polarization pol, double& r, double& Rs,
+                  double& Ts) {
     const optics::FresnelIntensities f = optics::fresnel_intensities(cos_air, 1.0, sheet.ior);
     r = pol == Polarization::P ? f.Rp : f.Rs;
     SheetSpec above = sheet;

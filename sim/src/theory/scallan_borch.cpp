@@ -21,7 +21,9 @@ LayerRT single_layer(double r, double f, double one_minus_f) {
     return l;
 }
 
-LayerRT single_layer(double r, double f) { return single_layer(r, f, 1.0 - f); }
+LayerRT single_layer(double r, double f) {
+    return single_layer(r, f, 1.0 - f);
+}
 
 double layer_count_from_basis_weight(double basis_weight_gsm, double specific_volume_cm3_per_g,
                                      double thickness_um) {
@@ -33,7 +35,8 @@ LayerRT stack_recursive(const LayerRT& layer, int64_t n) {
     LayerRT s;  // zero layers: R = 0, T = 1
     for (int64_t i = 0; i < n; ++i) {
         const double denom = 1.0 - layer.reflectance * s.reflectance;
-        const double r = layer.reflectance + s.reflectance * layer.transmittance * layer.transmittance / denom;
+        const double r =
+            layer.reflectance + s.reflectance * layer.transmittance * layer.transmittance / denom;
         const double t = s.transmittance * layer.transmittance / denom;
         s.reflectance = r;
         s.transmittance = t;
@@ -75,7 +78,10 @@ LayerRT stack_closed_form(const LayerRT& layer, int64_t n) {
         s.reflectance = 0;
         s.transmittance = std::pow(T1, nd);
         s.absorptance = -std::expm1(nd * std::log1p(-(1 - T1)));
-        if (!(T1 > 0)) { s.transmittance = 0; s.absorptance = 1; }
+        if (!(T1 > 0)) {
+            s.transmittance = 0;
+            s.absorptance = 1;
+        }
         return s;
     }
     if (A1 <= 0) {  // lossless: R_n = n R1 / (1 + (n-1) R1)
@@ -126,12 +132,15 @@ std::vector<double> poisson_pmf(double mean, int k_max) {
         return p;
     }
     const double log_mean = std::log(mean);
-    for (int k = 0; k <= k_max; ++k) p[k] = std::exp(k * log_mean - mean - std::lgamma(k + 1.0));
+    for (int k = 0; k <= k_max; ++k)
+        p[k] = std::exp(k * log_mean - mean - std::lgamma(k + 1.0));
     return p;
 }
 
 namespace {
-int poisson_k_max(double mean) { return static_cast<int>(std::ceil(mean + 12 * std::sqrt(mean) + 30)); }
+int poisson_k_max(double mean) {
+    return static_cast<int>(std::ceil(mean + 12 * std::sqrt(mean) + 30));
+}
 }  // namespace
 
 double poisson_formation_reflectance(const LayerRT& layer, double n_mean) {

@@ -19,7 +19,7 @@ double sphere_cross_section(const Vec3& wi, const Vec3& wo, const Vec3& s_axis, 
                             Polarization pol) {
     const Vec3 sum = wi + wo;
     const double len = length(sum);
-    if (!(len > 1e-12)) return 0.0; // forward direction: grazing on the rim, no projected area
+    if (!(len > 1e-12)) return 0.0;  // forward direction: grazing on the rim, no projected area
     const Vec3 h = sum / len;
     const FresnelRsRp f = fresnel_real_index(dot(wi, h), n);
     const Vec3 normal_of_plane = cross(wi, wo);
@@ -61,4 +61,4 @@ double sphere_layer_reflectance(const Vec3& wi, const Vec3& s_axis, double radiu
     return spheres_per_um2 * sum * dc * dp / wi.z;
 }
 
-} // namespace folio::theory
+}  // namespace folio::theory

@@ -43,7 +43,8 @@ LayerRT stack_of_plates_averaged_fresnel(const SheetSpec& sheet) {
 
 LayerRT poisson_sheet(const SheetSpec& sheet, double n_mean, Polarization pol) {
     if (pol == Polarization::Unpolarized)
-        return mean(poisson_sheet(sheet, n_mean, Polarization::S), poisson_sheet(sheet, n_mean, Polarization::P));
+        return mean(poisson_sheet(sheet, n_mean, Polarization::S),
+                    poisson_sheet(sheet, n_mean, Polarization::P));
     const LayerRT layer = sheet_layer(sheet, pol);
     LayerRT out;
     out.reflectance = poisson_formation_reflectance(layer, n_mean);

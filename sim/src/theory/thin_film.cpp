@@ -18,15 +18,19 @@ Complex n_cos(Complex n, double n0, double cos_theta0) {
     return nc;
 }
 
-Complex admittance(Complex n, Complex nc, bool s) { return s ? nc : n * n / nc; }
+Complex admittance(Complex n, Complex nc, bool s) {
+    return s ? nc : n * n / nc;
+}
 
 // Fresnel amplitude from medium a to b, written with the tilted admittances.
-Complex interface_r(Complex ea, Complex eb) { return (ea - eb) / (ea + eb); }
+Complex interface_r(Complex ea, Complex eb) {
+    return (ea - eb) / (ea + eb);
+}
 
 }  // namespace
 
-FilmRT characteristic_matrix(double n0, const std::vector<FilmLayerSpec>& layers, Complex n_sub, double cos_theta0,
-                             double lambda_nm, bool s) {
+FilmRT characteristic_matrix(double n0, const std::vector<FilmLayerSpec>& layers, Complex n_sub,
+                             double cos_theta0, double lambda_nm, bool s) {
     const Complex eta0 = admittance(n0, n_cos(n0, n0, cos_theta0), s);
     const Complex nc_sub = n_cos(n_sub, n0, cos_theta0);
     const Complex eta_sub = admittance(n_sub, nc_sub, s);
@@ -52,7 +56,8 @@ FilmRT characteristic_matrix(double n0, const std::vector<FilmLayerSpec>& layers
     return out;
 }
 
-FilmRT airy_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm, bool s) {
+FilmRT airy_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm,
+                        bool s) {
     const Complex e0 = admittance(n0, n_cos(n0, n0, cos_theta0), s);
     const Complex nc1 = n_cos(n1, n0, cos_theta0), nc2 = n_cos(n2, n0, cos_theta0);
     const Complex e1 = admittance(n1, nc1, s), e2 = admittance(n2, nc2, s);
@@ -70,7 +75,8 @@ FilmRT airy_single_film(double n0, Complex n1, double d_nm, Complex n2, double c
     return out;
 }
 
-FilmRT incoherent_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm, bool s) {
+FilmRT incoherent_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0,
+                              double lambda_nm, bool s) {
     const Complex e0 = admittance(n0, n_cos(n0, n0, cos_theta0), s);
     const Complex nc1 = n_cos(n1, n0, cos_theta0), nc2 = n_cos(n2, n0, cos_theta0);
     const Complex e1 = admittance(n1, nc1, s), e2 = admittance(n2, nc2, s);

@@ -12,11 +12,16 @@ namespace folio {
 
 const char* to_string(PolarizationMode m) {
     switch (m) {
-        case PolarizationMode::Stokes: return "stokes";
-        case PolarizationMode::ScalarS: return "scalar-s";
-        case PolarizationMode::ScalarP: return "scalar-p";
-        case PolarizationMode::ScalarSP: return "scalar-s-and-p";
-        default: return "scalar-normal";
+    case PolarizationMode::Stokes:
+        return "stokes";
+    case PolarizationMode::ScalarS:
+        return "scalar-s";
+    case PolarizationMode::ScalarP:
+        return "scalar-p";
+    case PolarizationMode::ScalarSP:
+        return "scalar-s-and-p";
+    default:
+        return "scalar-normal";
     }
 }
 
@@ -25,8 +30,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The per-wavelength energy a path carries: intensities, or Stokes vectors when kStokes.
-template <bool kStokes>
-struct Carrier {
+template <bool kStokes> struct Carrier {
     int first = 0, count = 1;
     std::array<double, kMaxWavelengths> w{};
     std::array<optics::Stokes, kStokes ? kMaxWavelengths : 1> s{};
@@ -35,26 +39,31 @@ struct Carrier {
     double intensity(int i) const { return kStokes ? s[i][0] : w[i]; }
     double max_intensity() const {
         double m = 0;
-        for (int i = 0; i < count; ++i) m = std::max(m, intensity(i));
+        for (int i = 0; i < count; ++i)
+            m = std::max(m, intensity(i));
         return m;
     }
     double total() const {
         double t = 0;
-        for (int i = 0; i < count; ++i) t += intensity(i);
+        for (int i = 0; i < count; ++i)
+            t += intensity(i);
         return t;
     }
     void scale(int i, double f) {
         if constexpr (kStokes) {
-            for (double& c : s[i]) c *= f;
+            for (double& c : s[i])
+                c *= f;
         } else {
             w[i] *= f;
         }
     }
     void scale_all(double f) {
-        for (int i = 0; i < count; ++i) scale(i, f);
+        for (int i = 0; i < count; ++i)
+            scale(i, f);
     }
     void copy_to(PathOutcome& out) const {
-        for (int i = 0; i < count; ++i) out.weight[i] = intensity(i);
+        for (int i = 0; i < count; ++i)
+            out.weight[i] = intensity(i);
     }
 };
 
@@ -66,10 +75,10 @@ Vec3 perpendicular_axis(const Vec3& d, const Vec3& hint) {
     return Basis(d).s;
 }
 
-template <bool kStokes>
-class Tracer {
-public:
-    Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng) : m_scene(scene), m_setup(setup), m_rng(rng) {}
+template <bool kStokes> class Tracer {
+  public:
+    Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng)
+        : m_scene(scene), m_setup(setup), m_rng(rng) {}
 
     void run(int64_t ray_index, PathOutcome& out) {
         Carrier<kStokes> c;
@@ -154,12 +163,13 @@ public:
         }
     }
 
-private:
+  private:
     void attenuate(Carrier<kStokes>& c, int32_t medium, double t) const {
         const Medium& m = m_scene.medium(medium);
         if (!m.absorbing || t <= 0) return;
         // Bouguer-Beer: I = I0 exp(-alpha d).
-        for (int i = 0; i < c.count; ++i) c.scale(i, std::exp(-m.absorption_per_um[c.first + i] * t));
+        for (int i = 0; i < c.count; ++i)
+            c.scale(i, std::exp(-m.absorption_per_um[c.first + i] * t));
     }
 
     static void wrap(Vec3& p, const Vec3& d, double tx, double ty, double t_wall, double W, double H) {
@@ -193,21 +203,24 @@ private:
 
     /// The thin-film stack `film` as met going from m1 to m2 (nf faces the incoming ray):
     /// stored bottom up, met top down when the ray travels down.
-    optics::FilmResponse film_at(int32_t film, int l, double cos_i, const Medium& a, const Medium& b, const Vec3& nf) const {
+    optics::FilmResponse film_at(int32_t film, int l, double cos_i, const Medium& a, const Medium& b,
+                                 const Vec3& nf) const {
         const FilmStackSpec& spec = m_scene.films()[static_cast<size_t>(film)];
         const size_t n = spec.media.size();
         std::vector<optics::FilmLayerIndex> layers(n);
         const bool downwards = nf.z > 0;  // the ray comes from above
         for (size_t k = 0; k < n; ++k) {
             const size_t j = downwards ? n - 1 - k : k;
-            layers[k] = {m_scene.medium(spec.media[j]).eta[static_cast<size_t>(l)], spec.thickness_nm[j], spec.coherent[j]};
+            layers[k] = {m_scene.medium(spec.media[j]).eta[static_cast<size_t>(l)], spec.thickness_nm[j],
+                         spec.coherent[j]};
         }
-        return optics::film_response(layers, a.eta[static_cast<size_t>(l)], b.eta[static_cast<size_t>(l)], cos_i,
-                                     m_scene.wavelengths_nm()[static_cast<size_t>(l)], m_setup.film_mode, m_setup.film_tolerance);
+        return optics::film_response(layers, a.eta[static_cast<size_t>(l)], b.eta[static_cast<size_t>(l)],
+                                     cos_i, m_scene.wavelengths_nm()[static_cast<size_t>(l)],
+                                     m_setup.film_mode, m_setup.film_tolerance);
     }
 
-    bool fresnel(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& nf, int32_t m1, int32_t m2,
-                 double offset, int32_t film = -1) {
+    bool fresnel(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& nf, int32_t m1,
+                 int32_t m2, double offset, int32_t film = -1) {
         const Medium& a = m_scene.medium(m1);
         const Medium& b = m_scene.medium(m2);
         if (film < 0 && Medium::index_matched(a, b)) {  // no interface for the light
@@ -262,9 +275,10 @@ private:
                 } else {
                     f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
                 }
-                R[i] = m_channel == PolarizationMode::ScalarS   ? f.Rs
-                       : m_channel == PolarizationMode::ScalarP ? f.Rp
-                                                                : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
+                R[i] = m_channel == PolarizationMode::ScalarS ? f.Rs
+                       : m_channel == PolarizationMode::ScalarP
+                           ? f.Rp
+                           : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
                 T[i] = m_channel == PolarizationMode::ScalarS   ? f.Ts
                        : m_channel == PolarizationMode::ScalarP ? f.Tp
                                                                 : 0.5 * (f.Ts + f.Tp);
@@ -282,7 +296,8 @@ private:
         for (int i = 0; i < c.count; ++i) {
             if constexpr (kStokes) {
                 const optics::Stokes s = (reflect ? mr[i] : mt[i]).apply(c.s[i]);
-                for (int k = 0; k < 4; ++k) c.s[i][k] = s[k] / prob;
+                for (int k = 0; k < 4; ++k)
+                    c.s[i][k] = s[k] / prob;
             } else {
                 c.w[i] *= (reflect ? R[i] : T[i]) / prob;
             }
@@ -310,31 +325,32 @@ private:
     bool floor(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, double offset, PathOutcome& out) {
         p.z = 0;
         switch (m_scene.backing()) {
-            case Backing::Black:
-                out.kind = ExitKind::Absorbed;
+        case Backing::Black:
+            out.kind = ExitKind::Absorbed;
+            return false;
+        case Backing::White: {
+            // Ideal Lambertian reflector of albedo 1: cosine-distributed, depolarised.
+            const double u1 = m_rng.uniform(), u2 = m_rng.uniform();
+            d = sample_cosine_hemisphere(u1, u2);
+            p.z = offset;
+            if constexpr (kStokes) {
+                for (int i = 0; i < c.count; ++i)
+                    c.s[i] = {c.s[i][0], 0, 0, 0};
+                c.e_ref = perpendicular_axis(d, c.e_ref);
+            }
+            return true;
+        }
+        default: {
+            const Vec3 up{0, 0, 1};
+            if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset, m_scene.floor_film())) {
+                out.kind = ExitKind::Bottom;
+                out.direction = d;
+                c.copy_to(out);
                 return false;
-            case Backing::White: {
-                // Ideal Lambertian reflector of albedo 1: cosine-distributed, depolarised.
-                const double u1 = m_rng.uniform(), u2 = m_rng.uniform();
-                d = sample_cosine_hemisphere(u1, u2);
-                p.z = offset;
-                if constexpr (kStokes) {
-                    for (int i = 0; i < c.count; ++i) c.s[i] = {c.s[i][0], 0, 0, 0};
-                    c.e_ref = perpendicular_axis(d, c.e_ref);
-                }
-                return true;
             }
-            default: {
-                const Vec3 up{0, 0, 1};
-                if (fresnel(c, p, d, medium, up, medium, m_scene.floor_medium(), offset, m_scene.floor_film())) {
-                    out.kind = ExitKind::Bottom;
-                    out.direction = d;
-                    c.copy_to(out);
-                    return false;
-                }
-                p.z = std::max(p.z, offset);
-                return true;
-            }
+            p.z = std::max(p.z, offset);
+            return true;
+        }
         }
     }
 
@@ -346,7 +362,8 @@ private:
 
 }  // namespace
 
-void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng, PathOutcome& out) {
+void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng,
+                PathOutcome& out) {
     if (setup.mode == PolarizationMode::Stokes) {
         Tracer<true> tracer(scene, setup, rng);
         tracer.run(ray_index, out);

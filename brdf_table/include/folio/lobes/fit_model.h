@@ -17,12 +17,12 @@ inline constexpr int kLobeCount = 4;
 
 struct LobeParams {
     std::vector<double> wavelengths_nm;
-    bool oren_nayar = false;          ///< diffuse lobe: Oren-Nayar instead of Lambert
-    double sigma = 0;                 ///< Oren-Nayar roughness (radians)
+    bool oren_nayar = false;  ///< diffuse lobe: Oren-Nayar instead of Lambert
+    double sigma = 0;         ///< Oren-Nayar roughness (radians)
     bool has[kLobeCount] = {true, true, false, false};
-    std::vector<double> kd, ks, kr, kl;  ///< amplitudes per wavelength
-    double alpha_x = 0.2, alpha_y = 0.2; ///< GGX roughness along MD, CD
-    double alpha_r = 0.3;                ///< retro lobe roughness
+    std::vector<double> kd, ks, kr, kl;       ///< amplitudes per wavelength
+    double alpha_x = 0.2, alpha_y = 0.2;      ///< GGX roughness along MD, CD
+    double alpha_r = 0.3;                     ///< retro lobe roughness
     double cx = -1, cy = -1, cz = 1, n = 10;  ///< Lafortune lobe
 
     /// The lobes a model name stands for: "lambert+ggx", "lambert+ggx+retro",
@@ -34,7 +34,7 @@ struct LobeParams {
 };
 
 class FitModel final : public BxDF {
-public:
+  public:
     explicit FitModel(LobeParams params);
     int wavelength_count() const override { return static_cast<int>(m_p.wavelengths_nm.size()); }
     void f(const Vec3& wi, const Vec3& wo, double* out) const override;
@@ -48,7 +48,7 @@ public:
     bool enabled(Lobe l) const { return m_on[static_cast<int>(l)]; }
     const LobeParams& params() const { return m_p; }
 
-private:
+  private:
     void update_weights();
     double lobe_pdf(Lobe l, const Vec3& wi, const Vec3& wo) const;
     LobeParams m_p;

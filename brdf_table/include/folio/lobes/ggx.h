@@ -30,7 +30,7 @@ struct GgxShape {
 };
 
 class GgxLobe final : public BxDF {
-public:
+  public:
     /// alpha_x, alpha_y > 0 (clamped to >= 1e-4); amplitude per wavelength.
     GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude);
 
@@ -44,21 +44,21 @@ public:
     double distribution(const Vec3& h) const { return m_shape.distribution(h); }
     double lambda(const Vec3& w) const { return m_shape.lambda(w); }
 
-private:
+  private:
     GgxShape m_shape;
     std::vector<double> m_amplitude;
 };
 
 /// Lambertian reflection f = albedo / pi, cosine-weighted sampling (pdf = cos / pi).
 class LambertLobe final : public BxDF {
-public:
+  public:
     explicit LambertLobe(std::vector<double> albedo) : m_albedo(std::move(albedo)) {}
     int wavelength_count() const override { return static_cast<int>(m_albedo.size()); }
     void f(const Vec3& wi, const Vec3& wo, double* out) const override;
     bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
     double pdf(const Vec3& wi, const Vec3& wo) const override;
 
-private:
+  private:
     std::vector<double> m_albedo;
 };
 

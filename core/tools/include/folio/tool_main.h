@@ -9,8 +9,7 @@
 
 namespace folio {
 
-template <class Run>
-int tool_main(const char* tool, CLI::App& app, int argc, char** argv, Run&& run) {
+template <class Run> int tool_main(const char* tool, CLI::App& app, int argc, char** argv, Run&& run) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {  // --help, --help-all, --version

@@ -11,12 +11,12 @@ namespace folio::render {
 struct SurfaceHit {
     double t = 0;
     int mesh = -1, prim = -1;
-    Vec3 p, ng, ns, dpdu;   ///< ng from the winding, ns interpolated (= ng without normals)
-    double u = 0, v = 0;    ///< texture coordinates (0 without TEXCOORD_0)
+    Vec3 p, ng, ns, dpdu;  ///< ng from the winding, ns interpolated (= ng without normals)
+    double u = 0, v = 0;   ///< texture coordinates (0 without TEXCOORD_0)
 };
 
 class Accel {
-public:
+  public:
     explicit Accel(const SceneDesc& scene);
     ~Accel();
     Accel(const Accel&) = delete;
@@ -36,7 +36,7 @@ public:
     /// the renderer against it).
     bool closest_hit(const Vec3& o, const Vec3& d, double tmax, RTCRayHit& hit) const;
 
-private:
+  private:
     const SceneDesc& m_scene;
     RTCDevice m_device = nullptr;
     RTCScene m_rtc = nullptr;

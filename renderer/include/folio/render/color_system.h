@@ -19,7 +19,7 @@
 namespace folio::render {
 
 class ColorSystem {
-public:
+  public:
     /// Linear sRGB, three channels.
     static ColorSystem rgb();
     /// One channel per wavelength (nm, ascending). Throws folio::Error when the wavelengths
@@ -48,13 +48,13 @@ public:
     /// CIE 1931 2-degree colour-matching functions at lambda (nm): {xbar, ybar, zbar}.
     static Rgb cie_xyz(double lambda_nm);
 
-private:
+  private:
     bool m_spectral = false;
     std::vector<double> m_wavelengths_nm;
-    std::vector<Rgb> m_to_rgb;      // per channel: its contribution to linear sRGB (white-balanced)
-    std::vector<Rgb> m_basis;       // per channel: the three basis functions at its wavelength
+    std::vector<Rgb> m_to_rgb;  // per channel: its contribution to linear sRGB (white-balanced)
+    std::vector<Rgb> m_basis;   // per channel: the three basis functions at its wavelength
     double m_inverse_basis[3][3] = {};
-    std::vector<double> m_y;        // per channel: its weight in Y
+    std::vector<double> m_y;  // per channel: its weight in Y
 };
 
 }  // namespace folio::render

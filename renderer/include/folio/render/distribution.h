@@ -7,7 +7,7 @@
 namespace folio::render {
 
 class Distribution1D {
-public:
+  public:
     Distribution1D() = default;
     /// Non-negative weights (negative or non-finite ones count as 0); all zero gives uniform.
     explicit Distribution1D(const std::vector<double>& weights);
@@ -15,19 +15,19 @@ public:
     double sample(double u, double& pdf, int& index) const;
     /// The discrete choice alone: bin with probability weight / total.
     int sample_discrete(double u, double& probability) const;
-    double pdf(double x) const;              ///< continuous density on [0, 1)
-    double probability(int index) const;     ///< discrete probability of a bin
+    double pdf(double x) const;           ///< continuous density on [0, 1)
+    double probability(int index) const;  ///< discrete probability of a bin
     double total() const { return m_total; }
     int size() const { return static_cast<int>(m_weights.size()); }
 
-private:
+  private:
     double probability_of(int index) const;
     std::vector<double> m_weights, m_cdf;
     double m_total = 0;
 };
 
 class Distribution2D {
-public:
+  public:
     Distribution2D() = default;
     /// weights row-major, `width` per row, `height` rows.
     Distribution2D(const std::vector<double>& weights, int width, int height);
@@ -35,7 +35,7 @@ public:
     void sample(double u1, double u2, double& x, double& y, double& pdf) const;
     double pdf(double x, double y) const;
 
-private:
+  private:
     std::vector<Distribution1D> m_rows;
     Distribution1D m_marginal;
 };

@@ -13,7 +13,7 @@
 namespace folio::render {
 
 class Environment {
-public:
+  public:
     /// Null when the scene has no environment (nothing is built for it).
     static std::unique_ptr<Environment> create(const EnvironmentDesc& desc, const ColorSystem& colour);
 
@@ -24,7 +24,7 @@ public:
     /// Mean luminance over the sphere (for choosing between lights).
     double mean_luminance() const { return m_mean_luminance; }
 
-private:
+  private:
     Environment() = default;
     const ColorSystem* m_colour = nullptr;
     bool m_constant = true;

@@ -28,6 +28,7 @@ struct PathStats {
 };
 
 /// Radiance arriving at o from direction -d (d the unit ray direction).
-Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, Vec3 o, Vec3 d, Rng& rng, PathStats& stats);
+Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, Vec3 o, Vec3 d, Rng& rng,
+                    PathStats& stats);
 
 }  // namespace folio::render

@@ -12,16 +12,18 @@
 namespace folio::render {
 
 struct LightSample {
-    Vec3 wi;               ///< unit direction from the shaded point towards the light
-    double distance = 0;   ///< to the light's point (infinite for directional and environment)
-    Channels radiance;     ///< arriving radiance (punctual: intensity / d^2, irradiance)
-    double pdf = 0;        ///< solid-angle density including the light's selection; delta lights: the selection probability
-    bool delta = false;    ///< a punctual light: no BSDF sample can hit it
+    Vec3 wi;              ///< unit direction from the shaded point towards the light
+    double distance = 0;  ///< to the light's point (infinite for directional and environment)
+    Channels radiance;    ///< arriving radiance (punctual: intensity / d^2, irradiance)
+    double pdf =
+        0;  ///< solid-angle density including the light's selection; delta lights: the selection probability
+    bool delta = false;  ///< a punctual light: no BSDF sample can hit it
 };
 
 class LightSet {
-public:
-    LightSet(const SceneDesc& scene, const ColorSystem& colour, const Accel& accel, const Environment* environment);
+  public:
+    LightSet(const SceneDesc& scene, const ColorSystem& colour, const Accel& accel,
+             const Environment* environment);
 
     bool empty() const { return m_entries.empty(); }
     bool sample(const Vec3& p, double u_light, double u1, double u2, LightSample& out) const;
@@ -35,9 +37,12 @@ public:
     double pdf_environment(const Vec3& dir) const;
     const Environment* environment() const { return m_environment; }
 
-private:
+  private:
     enum class Kind { Punctual, Area, Environment };
-    struct Entry { Kind kind; int index; };
+    struct Entry {
+        Kind kind;
+        int index;
+    };
     struct AreaLight {
         int mesh;
         int entry;

@@ -12,12 +12,12 @@
 namespace folio::render {
 
 struct ShadingPoint {
-    double u = 0, v = 0;            ///< texture coordinates
-    mutable double coverage = -1;   ///< a table material's ink coverage here, once looked up
+    double u = 0, v = 0;           ///< texture coordinates
+    mutable double coverage = -1;  ///< a table material's ink coverage here, once looked up
 };
 
 class Material {
-public:
+  public:
     virtual ~Material() = default;
     virtual Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const = 0;
     /// Draws wi for the viewer direction wo with solid-angle density pdf(sp, wi, wo), and f there.
@@ -37,18 +37,18 @@ public:
 /// masking and Schlick's Fresnel, F0 = mix(0.04 specular, base, metallic), alpha = roughness^2
 /// (glTF 2.0 spec, Appendix B). Sampling picks the lobes in proportion to their albedo estimates.
 class MetallicRoughnessMaterial final : public Material {
-public:
+  public:
     MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour);
     Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
-    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf,
-                Channels& f) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
+                double& pdf, Channels& f) const override;
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
     Channels f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const override;
 
-private:
+  private:
     struct Params {
-        Channels diffuse;   ///< (1 - metallic)(1 - F0_dielectric) base: the diffuse albedo
-        Channels f0;        ///< Fresnel at normal incidence
+        Channels diffuse;  ///< (1 - metallic)(1 - F0_dielectric) base: the diffuse albedo
+        Channels f0;       ///< Fresnel at normal incidence
         double alpha;
         double specular_probability;
     };
@@ -73,18 +73,18 @@ private:
 /// which draws from the tables' own importance sampling -- or, for comparison, from the
 /// cosine -- mixed with weights 1 - c, c.
 class SheetMaterial final : public Material {
-public:
+  public:
     SheetMaterial(std::shared_ptr<const BxDF> paper, std::shared_ptr<const BxDF> inked,
                   std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling);
     Channels f(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
-    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi, double& pdf,
-                Channels& f) const override;
+    bool sample(const ShadingPoint& sp, const Vec3& wo, double uc, double u1, double u2, Vec3& wi,
+                double& pdf, Channels& f) const override;
     double pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo) const override;
     Channels f_pdf(const ShadingPoint& sp, const Vec3& wi, const Vec3& wo, double& pdf_out) const override;
     bool anisotropic() const override { return true; }
     double coverage(const ShadingPoint& sp) const;
 
-private:
+  private:
     std::shared_ptr<const BxDF> m_paper, m_inked;
     std::shared_ptr<const Texture> m_coverage;
     const ColorSystem& m_colour;

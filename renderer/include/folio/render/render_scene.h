@@ -34,9 +34,9 @@ struct RenderSceneOptions {
 };
 
 class RenderScene {
-public:
+  public:
     RenderScene(SceneDesc desc, const RenderSceneOptions& options);
-    RenderScene(const RenderScene&) = delete;             // materials refer to its members
+    RenderScene(const RenderScene&) = delete;  // materials refer to its members
     RenderScene& operator=(const RenderScene&) = delete;
 
     const SceneDesc& desc() const { return m_desc; }
@@ -51,7 +51,7 @@ public:
     const std::string& colour_note() const { return m_colour_note; }
     const std::vector<std::string>& loaded_tables() const { return m_loaded_tables; }
 
-private:
+  private:
     SceneDesc m_desc;
     ColorSystem m_colour;
     std::string m_colour_note;

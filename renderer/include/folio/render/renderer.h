@@ -17,9 +17,9 @@ namespace folio::render {
 struct RenderOptions {
     int width = 960, height = 640;
     int spp = 64;
-    double time_limit_s = 0;           ///< 0: none; otherwise stop after the pass that crosses it
+    double time_limit_s = 0;  ///< 0: none; otherwise stop after the pass that crosses it
     uint64_t seed = 1;
-    int threads = 0;                   ///< 0: all cores
+    int threads = 0;  ///< 0: all cores
     /// Called after passes with the samples per pixel done, asked for, the seconds so far and
     /// whether it was the last pass (at most twice a second, and always after the last); the
     /// library itself prints nothing.
@@ -31,24 +31,25 @@ struct RenderOptions {
 struct ProgressPoint {
     double seconds = 0;
     int spp = 0;
-    double rmse = -1;                  ///< -1 without a reference
+    double rmse = -1;  ///< -1 without a reference
 };
 
 struct RenderResult {
-    Image image;                       ///< linear sRGB radiance, alpha 1
-    Image standard_error;              ///< per pixel and channel: standard error of the pixel's mean (0 at 1 spp)
+    Image image;           ///< linear sRGB radiance, alpha 1
+    Image standard_error;  ///< per pixel and channel: standard error of the pixel's mean (0 at 1 spp)
     int spp = 0;
     double seconds = 0;
-    double samples_per_second = 0;     ///< pixel samples per second
+    double samples_per_second = 0;  ///< pixel samples per second
     uint64_t rays = 0;
     double rays_per_second = 0;
     int threads = 1;
     bool stopped_by_time_limit = false;
-    uint64_t invalid_samples = 0;      ///< non-finite or negative samples, dropped (should be 0)
-    Rgb mean{0, 0, 0};                 ///< image mean
-    Rgb mean_stderr{0, 0, 0};          ///< its Monte Carlo standard error, when mean_stderr_known
-    bool mean_stderr_known = false;    ///< false at 1 spp: one sample per pixel has no spread to estimate
-    double pixel_stderr_rms = 0;       ///< root mean square over pixels and channels of the pixels' standard errors
+    uint64_t invalid_samples = 0;    ///< non-finite or negative samples, dropped (should be 0)
+    Rgb mean{0, 0, 0};               ///< image mean
+    Rgb mean_stderr{0, 0, 0};        ///< its Monte Carlo standard error, when mean_stderr_known
+    bool mean_stderr_known = false;  ///< false at 1 spp: one sample per pixel has no spread to estimate
+    double pixel_stderr_rms =
+        0;  ///< root mean square over pixels and channels of the pixels' standard errors
     double rmse_vs_reference = -1;
     std::vector<ProgressPoint> progress;
 };

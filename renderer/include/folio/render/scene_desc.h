@@ -18,7 +18,7 @@ namespace folio::render {
 struct MaterialDesc {
     std::string name;
     Rgb base_color{1, 1, 1};
-    int base_color_texture = -1;          ///< index into SceneDesc::textures
+    int base_color_texture = -1;  ///< index into SceneDesc::textures
     double metallic = 1, roughness = 1;
     int metallic_roughness_texture = -1;  ///< roughness in G, metallic in B (glTF)
     Rgb emissive{0, 0, 0};                ///< emissiveFactor x emissive strength (radiance)
@@ -32,18 +32,18 @@ struct MaterialDesc {
 struct MeshDesc {
     std::string name;
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;                  ///< empty: flat shading from the triangles
-    std::vector<std::array<double, 2>> uvs;     ///< empty: no texture coordinates
+    std::vector<Vec3> normals;               ///< empty: flat shading from the triangles
+    std::vector<std::array<double, 2>> uvs;  ///< empty: no texture coordinates
     std::vector<std::array<uint32_t, 3>> triangles;
-    int material = -1;                          ///< -1: the default grey material
+    int material = -1;  ///< -1: the default grey material
 };
 
 struct CameraDesc {
     bool present = false;
     bool perspective = true;
     double yfov_rad = 0.8;
-    double aspect = 0;                ///< 0: from the image size
-    double xmag = 1, ymag = 1;        ///< orthographic half-extents
+    double aspect = 0;          ///< 0: from the image size
+    double xmag = 1, ymag = 1;  ///< orthographic half-extents
     Vec3 position{0, 0, 0}, forward{0, 0, -1}, up{0, 1, 0};
 };
 
@@ -52,7 +52,7 @@ struct CameraDesc {
 struct PunctualLightDesc {
     enum class Kind { Point, Spot, Directional } kind = Kind::Point;
     Vec3 position{0, 0, 0};
-    Vec3 direction{0, 0, -1};         ///< the way the light travels
+    Vec3 direction{0, 0, -1};  ///< the way the light travels
     Rgb color{1, 1, 1};
     double intensity = 1;
     double inner_cone_rad = 0, outer_cone_rad = 0.7853981633974483;
@@ -68,15 +68,15 @@ struct EnvironmentDesc {
 };
 
 struct SceneDesc {
-    std::string source;               ///< the file it came from, for messages
+    std::string source;  ///< the file it came from, for messages
     std::vector<MeshDesc> meshes;
     std::vector<MaterialDesc> materials;
     std::vector<Texture> textures;
     CameraDesc camera;
     std::vector<PunctualLightDesc> lights;
     EnvironmentDesc environment;
-    int subdivided_meshes = 0;        ///< how many meshes went through OpenSubdiv
-    int degenerate_triangles = 0;     ///< zero-area triangles dropped at load
+    int subdivided_meshes = 0;     ///< how many meshes went through OpenSubdiv
+    int degenerate_triangles = 0;  ///< zero-area triangles dropped at load
 
     /// Index of the material called `name`, or -1.
     int find_material(const std::string& name) const;

@@ -7,7 +7,7 @@
 namespace folio::render {
 
 class Texture {
-public:
+  public:
     Texture() = default;
     /// rgba: width * height * 4 floats from the top row; `srgb` decodes the RGB channels.
     Texture(int width, int height, std::vector<float> rgba, bool srgb);
@@ -16,7 +16,7 @@ public:
     int width() const { return m_width; }
     int height() const { return m_height; }
 
-private:
+  private:
     int m_width = 0, m_height = 0;
     std::vector<float> m_rgba;
 };

@@ -21,7 +21,7 @@ struct DomeCapture {
 };
 
 class IncidenceTally {
-public:
+  public:
     IncidenceTally() = default;
     IncidenceTally(int wavelengths, DomeCapture top = {}, DomeCapture bottom = {});
 
@@ -43,7 +43,7 @@ public:
     const DomeTally& dome_bottom() const { return m_dome_bottom; }
     int wavelengths() const { return m_wavelengths; }
 
-private:
+  private:
     Estimate of(const std::vector<RunningStats>& v, int wavelength) const;
 
     int m_wavelengths = 0;

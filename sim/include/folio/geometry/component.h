@@ -15,7 +15,7 @@
 namespace folio {
 
 class Component {
-public:
+  public:
     virtual ~Component() = default;
     virtual const char* type() const = 0;
     /// Adds the component's surfaces with its bottom at z_base_um; returns its top (um).

@@ -55,8 +55,8 @@ double fiber_contact_height(const EllipticCylinder& F, const EllipticCylinder& G
 
 /// Places the web's fibre walls layer by layer on z_base (fiber_web.cpp explains the drop);
 /// `where` names the component in errors.
-std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& spec, double tile_x, double tile_y, double z_base,
-                                              uint64_t seed, const std::string& where);
+std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& spec, double tile_x, double tile_y,
+                                              double z_base, uint64_t seed, const std::string& where);
 
 /// The Embree geometry of fibres: per fibre its wall (wall medium inside, `outside` outside)
 /// and, if it has one, its lumen (lumen medium inside, wall outside).

@@ -18,16 +18,16 @@ enum class Backing { None, Black, White };
 
 /// A ray-surface hit resolved in double precision.
 struct SurfaceHit {
-    double t = 0;         ///< distance along the unit direction (um)
-    Vec3 normal;          ///< unit geometric normal, pointing into the `front` medium
-    int32_t front = 0;    ///< medium on the side the normal points to
-    int32_t back = 0;     ///< medium on the other side
-    int32_t film = -1;    ///< index of the thin-film stack on this surface (SampleScene::films), -1: none
+    double t = 0;       ///< distance along the unit direction (um)
+    Vec3 normal;        ///< unit geometric normal, pointing into the `front` medium
+    int32_t front = 0;  ///< medium on the side the normal points to
+    int32_t back = 0;   ///< medium on the other side
+    int32_t film = -1;  ///< index of the thin-film stack on this surface (SampleScene::films), -1: none
 };
 
 /// Thin films on a horizontal interface, listed from the bottom up (film_stack.h).
 struct FilmStackSpec {
-    std::vector<int32_t> media;          ///< each film's medium
+    std::vector<int32_t> media;  ///< each film's medium
     std::vector<double> thickness_nm;
     std::vector<bool> coherent;
 };
@@ -35,7 +35,7 @@ struct FilmStackSpec {
 /// A set of surfaces registered as one Embree geometry. Resolves Embree's single-precision hit
 /// into an exact double-precision one (primitives re-intersect analytically).
 class SurfaceSet {
-public:
+  public:
     virtual ~SurfaceSet() = default;
     /// Refines the hit of primitive prim_id at Embree distance t_float on the ray (o, d).
     virtual SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const = 0;
@@ -52,7 +52,7 @@ struct SurfaceOrientations {
 };
 
 class SampleScene {
-public:
+  public:
     SampleScene(const SampleScene&) = delete;
     SampleScene& operator=(const SampleScene&) = delete;
     ~SampleScene();
@@ -78,12 +78,12 @@ public:
     /// The Embree scene (RTCScene) itself, for measurements against bare traversal.
     void* embree_scene() const { return m_scene; }
 
-private:
+  private:
     friend class SceneBuilder;
     SampleScene() = default;
 
-    void* m_device = nullptr;  // RTCDevice
-    void* m_scene = nullptr;   // RTCScene
+    void* m_device = nullptr;                         // RTCDevice
+    void* m_scene = nullptr;                          // RTCScene
     std::vector<std::unique_ptr<SurfaceSet>> m_sets;  // indexed by Embree geometry id
     std::vector<Medium> m_media;
     double m_tile_x = 0, m_tile_y = 0, m_z_top = 0, m_offset = 0;

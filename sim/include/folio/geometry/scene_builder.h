@@ -23,7 +23,7 @@ struct GeometrySource {
 };
 
 class SceneBuilder {
-public:
+  public:
     /// materials: the model's table ("air" is built in); where: the model file, for errors.
     SceneBuilder(const std::map<std::string, Material>& materials, const std::vector<double>& wavelengths_nm,
                  double tile_x_um, double tile_y_um, Backing backing, std::string where);
@@ -65,7 +65,7 @@ public:
 
     std::unique_ptr<SampleScene> commit(double z_top_um);
 
-private:
+  private:
     struct Face {
         std::array<Vec3, 4> corners;
         int32_t front, back;
@@ -80,7 +80,7 @@ private:
     std::vector<Medium> m_media;
     std::map<std::string, int32_t> m_medium_index;
     std::map<double, std::pair<int32_t, int32_t>> m_full_planes;  // z -> (below, above)
-    std::map<double, FilmStackSpec> m_films;                       // z -> films, bottom up
+    std::map<double, FilmStackSpec> m_films;                      // z -> films, bottom up
     std::vector<Face> m_faces;
     std::vector<GeometrySource> m_sources;
     int32_t m_floor_medium = kAir;

@@ -32,8 +32,8 @@ struct PackingResult {
 /// [0, tile_x) x [0, tile_y) x [z0, z1], periodic in x and y, without overlap (touching allowed),
 /// until target_fraction or until insertion jams (no success in 20 000 consecutive attempts,
 /// near the RSA limit of ~0.38). A uniform grid of cells >= 2r makes each test O(1).
-PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, double r, double target_fraction,
-                           uint64_t seed);
+PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, double r,
+                           double target_fraction, uint64_t seed);
 
 /// The spheres plus their periodic copies across the tile's sides (those within r of a side).
 std::vector<Sphere> with_periodic_copies(const std::vector<Sphere>& spheres, double tile_x, double tile_y);
@@ -44,11 +44,11 @@ GeometrySource sphere_geometry(std::vector<Sphere> spheres, SphereMedia media);
 /// Which sphere holds a point, by a 2-D grid over spheres that cross the height z (for planes
 /// with holes: the binder's top where pigment sticks out of it).
 class SphereSlice {
-public:
+  public:
     SphereSlice(const std::vector<Sphere>& spheres, double z, double tile_x, double tile_y);
     bool contains(const Vec3& p) const;
 
-private:
+  private:
     std::vector<Sphere> m_spheres;
     std::vector<std::vector<uint32_t>> m_cells;
     double m_cell = 1, m_tile_x, m_tile_y;

@@ -20,9 +20,9 @@ struct Material {
 /// A material evaluated at the model's wavelengths: the optical state a ray needs.
 struct Medium {
     std::string name;
-    std::vector<std::complex<double>> eta;   ///< n + i k per wavelength
-    std::vector<double> absorption_per_um;   ///< Bouguer-Beer coefficient per wavelength
-    bool absorbing = false;                   ///< any coefficient > 0
+    std::vector<std::complex<double>> eta;  ///< n + i k per wavelength
+    std::vector<double> absorption_per_um;  ///< Bouguer-Beer coefficient per wavelength
+    bool absorbing = false;                 ///< any coefficient > 0
     /// Same complex index at every wavelength: an interface between a and b has no Fresnel.
     static bool index_matched(const Medium& a, const Medium& b) { return a.eta == b.eta; }
 };
@@ -30,7 +30,8 @@ struct Medium {
 /// Evaluates a material at the wavelengths. k contributes the absorption coefficient
 /// 4 pi k / lambda (lambda in um) as well as the complex Fresnel coefficients.
 /// `where` names the material in errors (e.g. "model.json: materials.cellulose").
-Medium evaluate_material(const Material& m, const std::vector<double>& wavelengths_nm, const std::string& where);
+Medium evaluate_material(const Material& m, const std::vector<double>& wavelengths_nm,
+                         const std::string& where);
 
 /// The built-in "air": ior 1, no absorption.
 Material air_material();

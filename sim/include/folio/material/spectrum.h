@@ -7,7 +7,7 @@
 namespace folio {
 
 class Spectrum {
-public:
+  public:
     Spectrum() = default;
     explicit Spectrum(double constant) : m_values{constant} {}
     /// A table; nm strictly increasing, one value per wavelength. `where` names it in errors.
@@ -18,7 +18,7 @@ public:
     double at(double wavelength_nm, const std::string& where) const;
     double min_value() const;
 
-private:
+  private:
     std::vector<double> m_nm, m_values;
 };
 

@@ -17,7 +17,7 @@ Json parse_json_file(const std::string& path);
 Json parse_json_text(const std::string& text, const std::string& source_name);
 
 class JsonReader {
-public:
+  public:
     /// `object` must outlive the reader. `path` is its key path ("sample.components[2]").
     JsonReader(const Json& object, std::string file, std::string path);
 
@@ -48,7 +48,7 @@ public:
     const std::string& path() const { return m_path; }
     const Json& json() const { return *m_json; }
 
-private:
+  private:
     const Json* m_json;
     std::string m_file, m_path;
     std::set<std::string> m_used;

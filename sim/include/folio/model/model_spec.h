@@ -23,8 +23,9 @@ struct CaptureSpec {
     bool transmission = false;
     int max_depth = 5;
     double target_rel_error = 0.05;
-    std::string film_mode = "analytic";  ///< thin-film stacks: "analytic" (Rouard) or "branch" (partial waves)
-    double film_tolerance = 1e-6;        ///< branch mode: the smallest partial-wave amplitude followed
+    std::string film_mode =
+        "analytic";                ///< thin-film stacks: "analytic" (Rouard) or "branch" (partial waves)
+    double film_tolerance = 1e-6;  ///< branch mode: the smallest partial-wave amplitude followed
     /// The user asserts that the sheet is isotropic about its normal although a component says
     /// otherwise: a one-azimuth model then writes an isotropic table that records the assumption.
     bool assume_isotropic = false;

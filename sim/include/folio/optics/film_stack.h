@@ -27,15 +27,15 @@ namespace folio::optics {
 enum class FilmMode { Analytic, Branch };
 
 struct FilmLayerIndex {
-    Complex n;                  ///< at the wavelength
+    Complex n;  ///< at the wavelength
     double thickness_nm = 0;
     bool coherent = true;
 };
 
 struct FilmResponse {
-    FresnelAmplitudes amp;      ///< rs, rp, ts, tp (conventions of fresnel_amplitudes)
-    FresnelIntensities f;       ///< Rs, Rp, Ts, Tp with Rs + Ts <= 1 (films may absorb)
-    uint64_t partial_waves = 0; ///< branch mode: waves followed
+    FresnelAmplitudes amp;       ///< rs, rp, ts, tp (conventions of fresnel_amplitudes)
+    FresnelIntensities f;        ///< Rs, Rp, Ts, Tp with Rs + Ts <= 1 (films may absorb)
+    uint64_t partial_waves = 0;  ///< branch mode: waves followed
 };
 
 /// Coherence length rule: a film is coherent when 2 n t <= lambda^2 / 10 nm.
@@ -43,7 +43,7 @@ bool film_is_coherent(const FilmLayerIndex& layer, double lambda_nm);
 
 /// The stack `layers` as met by the ray: layers[0] first, from medium n_in into n_out, cos_i
 /// the cosine of incidence in n_in (real index part used for the ray's direction).
-FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_in, Complex n_out, double cos_i,
-                           double lambda_nm, FilmMode mode, double branch_tolerance = 1e-6);
+FilmResponse film_response(const std::vector<FilmLayerIndex>& layers, Complex n_in, Complex n_out,
+                           double cos_i, double lambda_nm, FilmMode mode, double branch_tolerance = 1e-6);
 
 }  // namespace folio::optics

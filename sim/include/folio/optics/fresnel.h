@@ -16,7 +16,7 @@ using Complex = std::complex<double>;
 
 struct FresnelAmplitudes {
     Complex rs, rp, ts, tp;
-    Complex cos_t;                      ///< complex cosine of the transmission angle
+    Complex cos_t;                           ///< complex cosine of the transmission angle
     bool total_internal_reflection = false;  ///< no propagating transmitted wave
 };
 

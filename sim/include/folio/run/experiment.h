@@ -20,8 +20,8 @@ struct InPlaneCurve {
 /// Sweeps every sampled incidence of the table, each in its own frame (f_at_incidence), from
 /// min_exit to max_exit degrees (the lab's
 /// sweep is -90 ... +80).
-std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_deg = 1.0, double min_exit = -90,
-                                          double max_exit = 80);
+std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_deg = 1.0,
+                                          double min_exit = -90, double max_exit = 80);
 
 /// CSV: exit_deg, then per curve brdf and stderr columns named t<theta>_p<phi>.
 std::string curves_csv(const std::vector<InPlaneCurve>& curves);

@@ -17,12 +17,12 @@
 namespace folio {
 
 struct SimOptions {
-    int64_t rays = 0;        ///< rays per incidence; 0 keeps the model's rays_per_incidence
-    int64_t seed = -1;       ///< -1 keeps the model's seed
-    int threads = 0;         ///< 0: all hardware threads
-    bool force_stokes = false;      ///< never leave the Stokes vector out (tests of what is left out)
+    int64_t rays = 0;                    ///< rays per incidence; 0 keeps the model's rays_per_incidence
+    int64_t seed = -1;                   ///< -1 keeps the model's seed
+    int threads = 0;                     ///< 0: all hardware threads
+    bool force_stokes = false;           ///< never leave the Stokes vector out (tests of what is left out)
     bool force_all_wavelengths = false;  ///< trace wavelengths together even if dispersive (tests only)
-    bool capture_table = false;  ///< pilot pass, adaptive dome and the tagged table (Report::table)
+    bool capture_table = false;          ///< pilot pass, adaptive dome and the tagged table (Report::table)
     TransportLimits limits;
     /// Called now and then with (rays done, rays in all); from the calling thread.
     std::function<void(int64_t, int64_t)> progress;

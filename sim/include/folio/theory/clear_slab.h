@@ -23,14 +23,14 @@ double hemispherical_fresnel_reflectance(double n);
 
 /// The slab of index n on white; R_bar is computed once.
 class ClearSlabOnWhite {
-public:
+  public:
     explicit ClearSlabOnWhite(double n);
     /// Diffuse BRDF (1/sr) for incidence theta_i and exit theta_o (radians).
     double diffuse_brdf(double theta_i, double theta_o, Polarization pol) const;
     /// The mirror reflectance R(theta_i) of the top surface for the incident polarisation.
     double specular(double theta_i, Polarization pol) const;
 
-private:
+  private:
     double m_n, m_r_bar;
 };
 

@@ -48,4 +48,4 @@ double sphere_layer_reflectance(const Vec3& wi, const Vec3& s_axis, double radiu
                                 double spheres_per_um2, Polarization pol, double theta0, double theta1,
                                 double phi0, double phi1);
 
-} // namespace folio::theory
+}  // namespace folio::theory

@@ -19,26 +19,28 @@ namespace folio::theory {
 using Complex = std::complex<double>;
 
 struct FilmLayerSpec {
-    Complex n;                 ///< complex index n + i k
+    Complex n;  ///< complex index n + i k
     double thickness_nm = 0;
 };
 
 struct FilmRT {
-    Complex r, t;              ///< amplitude coefficients (coherent results only)
-    double R = 0, T = 0;       ///< reflectance and transmittance (A = 1 - R - T)
+    Complex r, t;         ///< amplitude coefficients (coherent results only)
+    double R = 0, T = 0;  ///< reflectance and transmittance (A = 1 - R - T)
 };
 
 /// Characteristic-matrix response of the stack (top to bottom) between an incidence medium of
 /// real index n0 and a substrate n_sub, at incidence angle theta0 (cos_theta0) from n0.
 /// s: true for s polarisation, false for p.
-FilmRT characteristic_matrix(double n0, const std::vector<FilmLayerSpec>& layers, Complex n_sub, double cos_theta0,
-                             double lambda_nm, bool s);
+FilmRT characteristic_matrix(double n0, const std::vector<FilmLayerSpec>& layers, Complex n_sub,
+                             double cos_theta0, double lambda_nm, bool s);
 
 /// Airy's formula for one film n1 of thickness d between n0 and n2.
-FilmRT airy_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm, bool s);
+FilmRT airy_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm,
+                        bool s);
 
 /// One film treated incoherently (intensities of its two interfaces and the attenuation
 /// across it summed over all internal reflections).
-FilmRT incoherent_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0, double lambda_nm, bool s);
+FilmRT incoherent_single_film(double n0, Complex n1, double d_nm, Complex n2, double cos_theta0,
+                              double lambda_nm, bool s);
 
 }  // namespace folio::theory

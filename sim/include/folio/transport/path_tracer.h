@@ -8,8 +8,8 @@
 
 #include "folio/geometry/sample_scene.h"
 #include "folio/model/model_spec.h"
-#include "folio/optics/mueller.h"
 #include "folio/optics/film_stack.h"
+#include "folio/optics/mueller.h"
 #include "folio/rng.h"
 
 namespace folio {
@@ -32,14 +32,14 @@ struct TransportLimits {
 
 /// Everything a path needs that does not change from ray to ray of one incidence.
 struct PathSetup {
-    Vec3 wi;                    ///< towards the light (unit, local frame)
-    Vec3 s_axis;                ///< s polarisation axis of the incident light
+    Vec3 wi;      ///< towards the light (unit, local frame)
+    Vec3 s_axis;  ///< s polarisation axis of the incident light
     optics::Stokes incident_stokes = optics::kUnpolarized;
     PolarizationMode mode = PolarizationMode::Stokes;
-    int wavelengths = 1;        ///< number of wavelengths in the model
-    bool dispersive = false;    ///< refractive indices vary with wavelength: one wavelength per ray
+    int wavelengths = 1;      ///< number of wavelengths in the model
+    bool dispersive = false;  ///< refractive indices vary with wavelength: one wavelength per ray
     optics::FilmMode film_mode = optics::FilmMode::Analytic;  ///< how thin-film stacks are evaluated
-    double film_tolerance = 1e-6;                              ///< branch mode: smallest partial wave followed
+    double film_tolerance = 1e-6;                             ///< branch mode: smallest partial wave followed
     TransportLimits limits;
     /// Stokes mode: turn the Stokes vector into each interface's plane of incidence (always, for
     /// physics). False only in the validation test that shows what ignoring the turn costs.
@@ -50,15 +50,16 @@ enum class ExitKind { Top, Bottom, Absorbed, Lost };
 
 struct PathOutcome {
     ExitKind kind = ExitKind::Absorbed;
-    Vec3 direction;                        ///< exit direction (Top, Bottom)
+    Vec3 direction;                                  ///< exit direction (Top, Bottom)
     int first_wavelength = 0, wavelength_count = 0;  ///< the wavelengths the ray carried
     /// Energy per carried wavelength that left (Top, Bottom) or was lost, of the 1 each carried
     /// wavelength brought in; 0 when the ray was absorbed.
     std::array<double, kMaxWavelengths> weight{};
-    int64_t segments = 0;                  ///< ray-scene queries
+    int64_t segments = 0;  ///< ray-scene queries
 };
 
 /// Traces ray number ray_index (selects s or p in ScalarSP, the wavelength when dispersive).
-void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng, PathOutcome& out);
+void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng,
+                PathOutcome& out);
 
 }  // namespace folio

@@ -10,11 +10,11 @@
 namespace folio::fit {
 
 struct FitSample {
-    int incidence = 0;               ///< index into the table's incidences
-    Vec3 wi, wo;                     ///< sheet frame, both away from the surface
-    double solid_angle_sr = 0;       ///< of the facet
-    std::vector<double> value;       ///< table BRDF per wavelength (1/sr)
-    std::vector<double> stderr_;     ///< its standard error per wavelength
+    int incidence = 0;            ///< index into the table's incidences
+    Vec3 wi, wo;                  ///< sheet frame, both away from the surface
+    double solid_angle_sr = 0;    ///< of the facet
+    std::vector<double> value;    ///< table BRDF per wavelength (1/sr)
+    std::vector<double> stderr_;  ///< its standard error per wavelength
 };
 
 /// Facets whose centre lies above 88 deg from the normal are left out (the horizon cuts them).

@@ -20,7 +20,7 @@ namespace folio::fit {
 struct FitOptions {
     std::string model = "lambert+ggx+retro";  ///< a LobeParams model name, or "auto"
     std::vector<double> initial_roughness{0.05, 0.15, 0.4};
-    bool robust = false;        ///< Cauchy loss on the residuals
+    bool robust = false;  ///< Cauchy loss on the residuals
     double robust_scale = 0.1;
     int max_iterations = 200;
     int threads = 2;
@@ -39,7 +39,7 @@ struct FitResult {
     std::vector<FitErrors> per_incidence;  ///< in the table's incidence order
     std::vector<FitStart> starts;
     double seconds = 0;
-    size_t samples = 0;                    ///< facet values fitted (facets x wavelengths)
+    size_t samples = 0;  ///< facet values fitted (facets x wavelengths)
 };
 
 FitResult fit_table(const BrdfTable& table, const FitOptions& options);
