@@ -2,9 +2,20 @@
 # Monte Carlo against theory (label validation); slow ones are labelled slow.
 include(GoogleTest)
 
+# folio_gtest(NAME LABEL LIBRARIES... SOURCES src...): a GoogleTest program of Folio's, its tests
+# discovered under LABEL, with the tests/ folder on its include path and FOLIO_SOURCE_DIR.
+function(folio_gtest name label)
+  cmake_parse_arguments(ARG "" "" "LIBRARIES;SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest_main folio_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
 # The table's own tests need nothing but the table and GoogleTest (no Embree, no simulator): what
 # a renderer plugin takes is tested on its own.
-add_executable(folio_table_tests
+folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/geodesic_dome_test.cpp
   brdf_table/spherical_polygon_test.cpp
   brdf_table/gbrdf_format_test.cpp
@@ -14,12 +25,8 @@ add_executable(folio_table_tests
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
   brdf_table/output_file_test.cpp)
-target_link_libraries(folio_table_tests PRIVATE folio_table GTest::gtest_main folio_warnings)
-target_include_directories(folio_table_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(folio_table_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(folio_table_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(folio_unit_tests
+folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/fresnel_test.cpp
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
@@ -32,53 +39,37 @@ add_executable(folio_unit_tests
   sim/ink_test.cpp
   sim/film_test.cpp
   sim/model_regression_test.cpp)
-target_link_libraries(folio_unit_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
-target_include_directories(folio_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(folio_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(folio_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(folio_validation_tests
+folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_layers_test.cpp
   sim/validation_dispersive_test.cpp
   sim/validation_stokes_test.cpp
   sim/validation_kubelka_munk_test.cpp
   sim/validation_table_test.cpp
   sim/validation_paper_test.cpp)
-target_link_libraries(folio_validation_tests PRIVATE folio_sim GTest::gtest_main folio_warnings)
-target_include_directories(folio_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(folio_validation_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(folio_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 
 if(FOLIO_WITH_FIT)
-  add_executable(folio_fit_tests fit/fit_test.cpp)
-  target_link_libraries(folio_fit_tests PRIVATE folio_fit Ceres::ceres GTest::gtest_main folio_warnings)
-  target_include_directories(folio_fit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(folio_fit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(folio_fit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  folio_gtest(folio_fit_tests unit LIBRARIES folio_fit Ceres::ceres SOURCES
+    fit/fit_test.cpp)
   add_test(NAME cli.folio_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit/cli_fit_test.sh $<TARGET_FILE:folio-fit> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.folio_fit PROPERTIES LABELS unit)
 endif()
 
 if(FOLIO_WITH_VIEWER)
-  add_executable(folio_view_tests viewer/view_pixel_test.cpp)
-  target_link_libraries(folio_view_tests PRIVATE folio_view_preview folio_fit_io PkgConfig::FOLIO_STB GTest::gtest_main folio_warnings)
-  target_compile_definitions(folio_view_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOLIO_VIEW="$<TARGET_FILE:folio-view>")
+  folio_gtest(folio_view_tests validation LIBRARIES folio_view_preview folio_fit_io PkgConfig::FOLIO_STB SOURCES
+    viewer/view_pixel_test.cpp)
+  target_compile_definitions(folio_view_tests PRIVATE FOLIO_VIEW="$<TARGET_FILE:folio-view>")
   add_dependencies(folio_view_tests folio-view)
-  gtest_discover_tests(folio_view_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 endif()
 
 if(FOLIO_WITH_RENDERER)
-  add_executable(folio_render_unit_tests renderer/color_image_test.cpp renderer/gltf_test.cpp
-                 renderer/gltf_regression_test.cpp)
-  target_link_libraries(folio_render_unit_tests PRIVATE folio_render nlohmann_json::nlohmann_json GTest::gtest_main folio_warnings)
-  target_compile_definitions(folio_render_unit_tests PRIVATE FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(folio_render_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(folio_render_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  folio_gtest(folio_render_unit_tests unit LIBRARIES folio_render nlohmann_json::nlohmann_json SOURCES
+    renderer/color_image_test.cpp
+    renderer/gltf_test.cpp
+    renderer/gltf_regression_test.cpp)
 
-  add_executable(folio_render_validation_tests renderer/render_validation_test.cpp)
-  target_link_libraries(folio_render_validation_tests PRIVATE folio_render nlohmann_json::nlohmann_json GTest::gtest_main folio_warnings)
-  target_include_directories(folio_render_validation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(folio_render_validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
+  folio_gtest(folio_render_validation_tests validation LIBRARIES folio_render nlohmann_json::nlohmann_json SOURCES
+    renderer/render_validation_test.cpp)
 
   add_test(NAME cli.folio_render
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/renderer/cli_render_test.sh $<TARGET_FILE:folio-render> ${PROJECT_SOURCE_DIR})

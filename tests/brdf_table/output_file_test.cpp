@@ -8,20 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "folio/error.h"
+#include "support/errors.h"
 
 namespace folio {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+using test::error_of;
 
 std::string read(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);

@@ -8,18 +8,12 @@
 #include "folio/render/render_scene.h"
 #include "render_support.h"
 #include "support/analytic_table.h"
+#include "support/errors.h"
 
 namespace folio::render {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
+using test::error_of;
 
 TEST(Gltf, LoadsMeshesMaterialsCameraAndLights) {
     test::GltfBuilder b;
@@ -81,15 +75,25 @@ TEST(Gltf, AnAccessorPastItsBufferIsAClearError) {
     EXPECT_NE(msg.find("short-buffer.gltf"), std::string::npos) << msg;
 }
 
-TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
+// A scene of one quad with one material, written to a temporary file; returns its path.
+std::string one_material_scene(const std::string& file, const std::string& material) {
     test::GltfBuilder b;
-    const int m = b.material("desk", {0.5, 0.4, 0.3}, 0.0, 0.6);
-    b.mesh("desk", test::quad_xz(1, 1), m);
-    const std::string path = test::temp_path("bind.gltf");
+    const int m = b.material(material, {0.8, 0.8, 0.8}, 0.0, 0.6);
+    b.mesh(material, test::quad_xz(1, 1), m);
+    const std::string path = test::temp_path(file);
     b.write(path);
+    return path;
+}
+
+// What building the scene with MATERIAL=TABLE bound says ("(no error)" when it loads).
+std::string bind_error(const std::string& scene, const std::string& binding) {
     RenderSceneOptions o;
-    o.bindings.push_back(parse_binding("paper=paper.gbrdf"));
-    const std::string msg = error_of([&] { RenderScene s(load_gltf(path), o); });
+    o.bindings.push_back(parse_binding(binding));
+    return error_of([&] { RenderScene s(load_gltf(scene), o); });
+}
+
+TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
+    const std::string msg = bind_error(one_material_scene("bind.gltf", "desk"), "paper=paper.gbrdf");
     EXPECT_NE(msg.find("--bind paper: no material of that name (the scene has \"desk\")"), std::string::npos)
         << msg;
     EXPECT_THROW(parse_binding("paper"), Error);
@@ -98,33 +102,25 @@ TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
 }
 
 // An s- or p-polarised table is not reciprocal: binding it is refused, naming its polarisation
-// and the fix.
+// and the fix; the same table unpolarised loads.
 TEST(Gltf, APolarisedTableIsRefused) {
-    test::GltfBuilder b;
-    const int m = b.material("paper", {0.8, 0.8, 0.8}, 0.0, 0.9);
-    b.mesh("page", test::quad_xz(1, 1), m);
-    const std::string path = test::temp_path("polarised.gltf");
-    b.write(path);
-    for (int pol : {1, 2}) {
+    const std::string scene = one_material_scene("polarised.gltf", "paper");
+    for (int pol : {0, 1, 2}) {
         TableData t = test::capture_analytic({}, {0, 45}, {0}, 4000, 3);
         t.polarization = pol;
         const std::string table = test::temp_path("polarised-" + std::to_string(pol) + ".gbrdf");
         write_gbrdf(t, table);
-        RenderSceneOptions o;
-        o.bindings.push_back(parse_binding("paper=" + table));
-        const std::string msg = error_of([&] { RenderScene s(load_gltf(path), o); });
+        const std::string msg = bind_error(scene, "paper=" + table);
+        if (pol == 0) {
+            EXPECT_EQ(msg, "(no error)");
+            continue;
+        }
         EXPECT_NE(
             msg.find(table + ": the table was simulated with " + (pol == 1 ? "s" : "p") + "-polarised light"),
             std::string::npos)
             << msg;
         EXPECT_NE(msg.find("\"polarization\": \"unpolarized\""), std::string::npos) << msg;
     }
-    TableData t = test::capture_analytic({}, {0, 45}, {0}, 4000, 3);
-    const std::string table = test::temp_path("unpolarised.gbrdf");
-    write_gbrdf(t, table);
-    RenderSceneOptions o;
-    o.bindings.push_back(parse_binding("paper=" + table));
-    EXPECT_NO_THROW(RenderScene s(load_gltf(path), o));
 }
 
 TEST(Gltf, DegenerateTrianglesAreDropped) {
