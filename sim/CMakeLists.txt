@@ -24,7 +24,7 @@ add_library(folio_sim STATIC
   src/geometry/spheres.cpp
   src/geometry/sphere_components.cpp
   src/geometry/fibres.cpp
-  src/geometry/fiber_web.cpp
+  src/geometry/fibre_web.cpp
   src/geometry/ink.cpp
   src/geometry/film.cpp
   src/transport/path_tracer.cpp

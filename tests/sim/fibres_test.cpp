@@ -56,7 +56,7 @@ TEST(EllipticCylinder, IntersectionIsOnTheSurface) {
     EXPECT_GT(hits, 200);
 }
 
-TEST(FiberWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
+TEST(FibreWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
     // Against a brute-force grid over F's footprint, for crossing, oblique and nearly parallel pairs.
     std::mt19937_64 gen(8);
     std::uniform_real_distribution<double> u(0, 1);
@@ -82,7 +82,7 @@ TEST(FiberWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
                 const double a = F.half_thickness_at(x, y), b = G.half_thickness_at(x, y);
                 if (a >= 0 && b >= 0) brute = std::max(brute, a + b);
             }
-        const double c = fiber_contact_height(F, G);
+        const double c = fibre_contact_height(F, G);
         if (brute < 0) {
             EXPECT_LT(c, 0.05) << k;  // no common footprint (or a sliver the brute grid missed)
             continue;
@@ -92,10 +92,10 @@ TEST(FiberWeb, ContactHeightIsTheMaximumOverTheCommonFootprint) {
     }
 }
 
-TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
+TEST(FibreWeb, FibresDropWithoutInterpenetrating) {
     for (const Json& orientation :
          {Json("random"), Json{{"mean_deg", 0}, {"spread_deg", 15}}, Json("aligned")}) {
-        FiberWebSpec s;
+        FibreWebSpec s;
         s.per_layer = 40;
         s.layers = 4;
         s.length_um = 150;
@@ -103,11 +103,11 @@ TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
         s.lumen_d = 8;
         s.flatten = 0.4;
         s.orientation = orientation.is_string()
-                            ? (orientation == "random" ? FiberOrientation::Random : FiberOrientation::Aligned)
-                            : FiberOrientation::Spread;
+                            ? (orientation == "random" ? FibreOrientation::Random : FibreOrientation::Aligned)
+                            : FibreOrientation::Spread;
         s.spread_deg = 15;
         const double W = 300, H = 260;
-        const std::vector<EllipticCylinder> placed = place_fiber_web(s, W, H, 0, 9, "test");
+        const std::vector<EllipticCylinder> placed = place_fibre_web(s, W, H, 0, 9, "test");
         ASSERT_EQ(placed.size(), 160u);
         std::mt19937_64 gen(4);
         std::uniform_real_distribution<double> u(0, 1);
@@ -141,7 +141,7 @@ TEST(FiberWeb, FibresDropWithoutInterpenetrating) {
     }
 }
 
-TEST(FiberWeb, StiffCasesBuildAndConserveEnergy) {
+TEST(FibreWeb, StiffCasesBuildAndConserveEnergy) {
     // No lumen, strongly flattened fibres, random (so crossing the tile's edges), a web taller
     // than the tile is wide, and grazing incidence.
     const std::vector<Json> models = {
@@ -168,7 +168,7 @@ TEST(FiberWeb, StiffCasesBuildAndConserveEnergy) {
     EXPECT_GT(r.components[0]["height_um"].get<double>(), 125.0);
 }
 
-TEST(FiberWeb, TileShorterThanAFibreIsAClearError) {
+TEST(FibreWeb, TileShorterThanAFibreIsAClearError) {
     const Json j = web_model(web("random", 4, 1, 200, 0.5), 150, 150);
     try {
         test::run(j, 10);

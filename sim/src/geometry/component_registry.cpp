@@ -11,7 +11,7 @@ std::unique_ptr<Component> parse_formation(JsonReader&, const ComponentContext&)
 std::unique_ptr<Component> parse_halfspace(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_spheres(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
-std::unique_ptr<Component> parse_fiber_web(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_fibre_web(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_ink(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_film(JsonReader&, const ComponentContext&);
 
@@ -19,7 +19,7 @@ namespace {
 const std::map<std::string, ComponentParser>& parsers() {
     static const std::map<std::string, ComponentParser> table = {
         {"layers", parse_layers},   {"formation", parse_formation}, {"halfspace", parse_halfspace},
-        {"spheres", parse_spheres}, {"coating", parse_coating},     {"fiber_web", parse_fiber_web},
+        {"spheres", parse_spheres}, {"coating", parse_coating},     {"fiber_web", parse_fibre_web},
         {"ink", parse_ink},         {"film", parse_film},
     };
     return table;

@@ -39,23 +39,23 @@ struct Fibre {
     EllipticCylinder lumen;  ///< a == 0: no lumen
 };
 
-enum class FiberOrientation { Aligned, Spread, Random };
+enum class FibreOrientation { Aligned, Spread, Random };
 
-struct FiberWebSpec {
+struct FibreWebSpec {
     int64_t per_layer = 100, layers = 1;
     double length_um = 2000, outer_d = 20, lumen_d = 10, flatten = 1;
-    FiberOrientation orientation = FiberOrientation::Aligned;
+    FibreOrientation orientation = FibreOrientation::Aligned;
     double mean_deg = 0, spread_deg = 0;  ///< Spread: Gaussian azimuths, standard deviation spread_deg
     std::string material, lumen_material = "air";
 };
 
 /// How far above G's axis F's axis must rest so that F clears G: max over the horizontal
 /// points under both of the sum of their half-thicknesses; -1 when their footprints miss.
-double fiber_contact_height(const EllipticCylinder& F, const EllipticCylinder& G);
+double fibre_contact_height(const EllipticCylinder& F, const EllipticCylinder& G);
 
-/// Places the web's fibre walls layer by layer on z_base (fiber_web.cpp explains the drop);
+/// Places the web's fibre walls layer by layer on z_base (fibre_web.cpp explains the drop);
 /// `where` names the component in errors.
-std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& spec, double tile_x, double tile_y,
+std::vector<EllipticCylinder> place_fibre_web(const FibreWebSpec& spec, double tile_x, double tile_y,
                                               double z_base, uint64_t seed, const std::string& where);
 
 /// The Embree geometry of fibres: per fibre its wall (wall medium inside, `outside` outside)

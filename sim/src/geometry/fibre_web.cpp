@@ -22,8 +22,8 @@ namespace folio {
 
 namespace {
 
-using Orientation = FiberOrientation;
-using WebSpec = FiberWebSpec;
+using Orientation = FibreOrientation;
+using WebSpec = FibreWebSpec;
 
 // max over q of f_F(q) + f_G(q), or -1 when the footprints do not overlap. The sum is concave
 // on the common footprint but -1 outside it, so a grid over F's footprint (and the crossing of
@@ -115,12 +115,12 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
 
 }  // namespace
 
-double fiber_contact_height(const EllipticCylinder& F, const EllipticCylinder& G) {
+double fibre_contact_height(const EllipticCylinder& F, const EllipticCylinder& G) {
     // Over both footprints, so a small common region near either fibre's end is not missed.
     return std::max(contact_height_over(F, G), contact_height_over(G, F));
 }
 
-std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile_x, double tile_y,
+std::vector<EllipticCylinder> place_fibre_web(const FibreWebSpec& s, double tile_x, double tile_y,
                                               double z_base, uint64_t seed, const std::string& where) {
     const double W = tile_x, H = tile_y;
     const double a = 0.5 * s.outer_d, b = a * s.flatten, h = 0.5 * s.length_um;
@@ -202,7 +202,7 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
                     EllipticCylinder G = placed[g];
                     G.centre.x -= W * std::round((G.centre.x - F.centre.x) / W);
                     G.centre.y -= H * std::round((G.centre.y - F.centre.y) / H);
-                    const double contact = fiber_contact_height(F, G);
+                    const double contact = fibre_contact_height(F, G);
                     if (contact >= 0) z = std::max(z, G.centre.z + contact * (1 + 1e-9) + 1e-9 * b);
                 }
             });
@@ -223,9 +223,9 @@ std::vector<EllipticCylinder> place_fiber_web(const FiberWebSpec& s, double tile
 
 namespace {
 
-class FiberWeb final : public Component {
+class FibreWeb final : public Component {
   public:
-    FiberWeb(WebSpec s, std::string where) : m_s(std::move(s)), m_where(std::move(where)) {}
+    FibreWeb(WebSpec s, std::string where) : m_s(std::move(s)), m_where(std::move(where)) {}
     const char* type() const override { return "fiber_web"; }
     MemoryEstimate memory_estimate(double, double) const override {
         // Each fibre with up to 9 periodic copies of its wall and lumen (kBytesPerFibre in all).
@@ -243,7 +243,7 @@ class FiberWeb final : public Component {
     double build(SceneBuilder& scene, double z_base, uint64_t seed) override {
         const double W = scene.tile_x_um(), H = scene.tile_y_um();
         const double a = 0.5 * m_s.outer_d, h = 0.5 * m_s.length_um;
-        const std::vector<EllipticCylinder> placed = place_fiber_web(m_s, W, H, z_base, seed, m_where);
+        const std::vector<EllipticCylinder> placed = place_fibre_web(m_s, W, H, z_base, seed, m_where);
         double z_top = z_base;
         for (const EllipticCylinder& c : placed)
             z_top = std::max(z_top, c.centre.z + c.b);
@@ -296,7 +296,7 @@ class FiberWeb final : public Component {
 
 }  // namespace
 
-std::unique_ptr<Component> parse_fiber_web(JsonReader& r, const ComponentContext& context) {
+std::unique_ptr<Component> parse_fibre_web(JsonReader& r, const ComponentContext& context) {
     WebSpec s;
     s.per_layer = r.integer("fibers_per_layer", 1, 1000000);
     s.layers = r.integer("layers", 1, 10000);
@@ -329,7 +329,7 @@ std::unique_ptr<Component> parse_fiber_web(JsonReader& r, const ComponentContext
     context.require_material(r, "material", s.material);
     s.lumen_material = r.string("lumen_material", "air");
     context.require_material(r, "lumen_material", s.lumen_material);
-    return std::make_unique<FiberWeb>(s, r.where() + " (fiber_web)");
+    return std::make_unique<FibreWeb>(s, r.where() + " (fiber_web)");
 }
 
 }  // namespace folio
