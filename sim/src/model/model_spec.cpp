@@ -181,11 +181,12 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         m.capture.transmission = capture.boolean("transmission", false);
         m.capture.max_depth = static_cast<int>(capture.integer("max_depth", 0, 10, m.capture.max_depth));
         m.capture.target_rel_error = capture.positive("target_rel_error", m.capture.target_rel_error);
-        if (capture.has("film_mode")) {
-            m.capture.film_mode = capture.string("film_mode");
-            if (m.capture.film_mode != "analytic" && m.capture.film_mode != "branch")
-                capture.fail("film_mode",
-                             "expected \"analytic\" or \"branch\", got \"" + m.capture.film_mode + "\"");
+        if (capture.has("film_mode")) {  // parsed into its enum once, here
+            const std::string mode = capture.string("film_mode");
+            if (mode == "branch")
+                m.capture.film_mode = optics::FilmMode::Branch;
+            else if (mode != "analytic")
+                capture.fail("film_mode", "expected \"analytic\" or \"branch\", got \"" + mode + "\"");
         }
         m.capture.film_tolerance = capture.positive("film_tolerance", m.capture.film_tolerance);
         m.capture.assume_isotropic = capture.boolean("assume_isotropic", false);

@@ -124,8 +124,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         s.mode = choose_mode(model, *scene, inc, options.force_stokes);
         s.wavelengths = nl;
         s.dispersive = report.dispersive;
-        s.film_mode =
-            model.capture.film_mode == "branch" ? optics::FilmMode::Branch : optics::FilmMode::Analytic;
+        s.film_mode = model.capture.film_mode;
         s.film_tolerance = model.capture.film_tolerance;
         s.limits = options.limits;
         setups.push_back(s);

@@ -10,6 +10,7 @@
 #include "folio/geometry/component.h"
 #include "folio/geometry/sample_scene.h"
 #include "folio/material/material.h"
+#include "folio/optics/film_stack.h"
 #include "folio/optics/polarization.h"
 
 namespace folio {
@@ -23,8 +24,8 @@ struct CaptureSpec {
     bool transmission = false;
     int max_depth = 5;
     double target_rel_error = 0.05;
-    std::string film_mode =
-        "analytic";                ///< thin-film stacks: "analytic" (Rouard) or "branch" (partial waves)
+    /// Thin-film stacks: "analytic" (Rouard's recursion) or "branch" (every partial wave).
+    optics::FilmMode film_mode = optics::FilmMode::Analytic;
     double film_tolerance = 1e-6;  ///< branch mode: the smallest partial-wave amplitude followed
     /// The user asserts that the sheet is isotropic about its normal although a component says
     /// otherwise: a one-azimuth model then writes an isotropic table that records the assumption.
