@@ -4,7 +4,8 @@
 add_library(folio_core STATIC
   src/cie.cpp
   src/output_file.cpp
-  src/parallel.cpp)
+  src/parallel.cpp
+  src/polarization.cpp)
 target_include_directories(folio_core PUBLIC include)
 target_link_libraries(folio_core PRIVATE folio_warnings PUBLIC Threads::Threads folio_sanitize)
 

@@ -2,7 +2,6 @@
 add_library(folio_sim STATIC
   src/optics/fresnel.cpp
   src/optics/mueller.cpp
-  src/optics/polarization.cpp
   src/material/spectrum.cpp
   src/material/material.cpp
   src/theory/scallan_borch.cpp

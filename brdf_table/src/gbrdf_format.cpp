@@ -58,6 +58,11 @@ class Reader {
     const std::string& m_name;
 };
 
+// The header's polarisation code (flags bits 8-9): 0 unpolarised, 1 s, 2 p.
+uint32_t polarization_code(Polarization p) {
+    return p == Polarization::S ? 1u : p == Polarization::P ? 2u : 0u;
+}
+
 bool finite_non_negative(double v) {
     return std::isfinite(v) && v >= 0;
 }
@@ -183,7 +188,7 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
     w.put<uint32_t>(kGbrdfVersion);
     w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) |
-                    (t.isotropy_assumed ? 4u : 0u) | (static_cast<uint32_t>(t.polarization & 3) << 8));
+                    (t.isotropy_assumed ? 4u : 0u) | (polarization_code(t.polarization) << 8));
     w.put<uint32_t>(static_cast<uint32_t>(W));
     w.put<uint32_t>(static_cast<uint32_t>(t.incidences.size()));
     for (const TaggedDome* d : {&t.reflection, &t.transmission}) {
@@ -274,8 +279,11 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     t.isotropic = flags & 1u;
     t.isotropy_assumed = flags & 4u;
     t.has_transmission = transmission;
-    t.polarization = static_cast<int>((flags >> 8) & 3u);
-    if (t.polarization == 3) r.fail("unknown polarisation code 3");
+    const uint32_t polarization = (flags >> 8) & 3u;
+    if (polarization == 3) r.fail("unknown polarisation code 3");
+    t.polarization = polarization == 1   ? Polarization::S
+                     : polarization == 2 ? Polarization::P
+                                         : Polarization::Unpolarized;
     t.max_depth = static_cast<int>(max_depth);
     t.seed = seed;
     t.name.assign(reinterpret_cast<const char*>(r.here()), name_bytes);

@@ -193,8 +193,8 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
     return d;
 }
 
-TableData TableBuilder::finish(const std::string& name, uint64_t seed, int polarization, bool isotropic,
-                               bool isotropy_assumed) const {
+TableData TableBuilder::finish(const std::string& name, uint64_t seed, Polarization polarization,
+                               bool isotropic, bool isotropy_assumed) const {
     TableData t;
     t.name = name;
     t.seed = seed;

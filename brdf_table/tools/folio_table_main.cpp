@@ -53,7 +53,7 @@ int info(const std::string& path, bool json) {
     j["isotropic"] = d.isotropic;
     j["isotropy_assumed"] = d.isotropy_assumed;
     j["transmission"] = d.has_transmission;
-    j["polarization"] = d.polarization == 1 ? "s" : d.polarization == 2 ? "p" : "unpolarized";
+    j["polarization"] = folio::to_string(d.polarization);
     j["facets"] = d.reflection.dome.leaf_count();
     j["entries"] = d.reflection.entries();
     j["max_depth"] = d.max_depth;

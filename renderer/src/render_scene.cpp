@@ -51,10 +51,10 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
             // A table of s or p light is not a BRDF of the sheet: it is not reciprocal (light
             // arriving from wo would not be s or p with respect to wi's plane), and a renderer's
             // light is unpolarised.
-            const int pol = b->data().polarization;
-            if (pol != 0)
-                throw Error(path + ": the table was simulated with " + (pol == 1 ? "s" : "p") +
-                            "-polarised light (light.polarization \"" + (pol == 1 ? "s" : "p") +
+            const Polarization pol = b->data().polarization;
+            if (pol != Polarization::Unpolarized)
+                throw Error(path + ": the table was simulated with " + to_string(pol) +
+                            "-polarised light (light.polarization \"" + to_string(pol) +
                             "\"), which is not reciprocal and cannot be rendered; simulate the model with "
                             "\"polarization\": \"unpolarized\" for rendering");
             wavelengths_of[b.get()] = b->data().wavelengths_nm;

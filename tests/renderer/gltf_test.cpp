@@ -105,19 +105,18 @@ TEST(Gltf, AnUnknownBoundMaterialNamesTheOnesThereAre) {
 // and the fix; the same table unpolarised loads.
 TEST(Gltf, APolarisedTableIsRefused) {
     const std::string scene = one_material_scene("polarised.gltf", "paper");
-    for (int pol : {0, 1, 2}) {
+    for (Polarization pol : {Polarization::Unpolarized, Polarization::S, Polarization::P}) {
         TableData t = test::capture_analytic({}, {0, 45}, {0}, 4000, 3);
         t.polarization = pol;
-        const std::string table = test::temp_path("polarised-" + std::to_string(pol) + ".gbrdf");
+        const std::string table = test::temp_path(std::string("polarised-") + to_string(pol) + ".gbrdf");
         write_gbrdf(t, table);
         const std::string msg = bind_error(scene, "paper=" + table);
-        if (pol == 0) {
+        if (pol == Polarization::Unpolarized) {
             EXPECT_EQ(msg, "(no error)");
             continue;
         }
-        EXPECT_NE(
-            msg.find(table + ": the table was simulated with " + (pol == 1 ? "s" : "p") + "-polarised light"),
-            std::string::npos)
+        EXPECT_NE(msg.find(table + ": the table was simulated with " + to_string(pol) + "-polarised light"),
+                  std::string::npos)
             << msg;
         EXPECT_NE(msg.find("\"polarization\": \"unpolarized\""), std::string::npos) << msg;
     }

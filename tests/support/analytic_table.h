@@ -113,7 +113,7 @@ inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavel
         }
         builder.set_result(k, static_cast<uint64_t>(rays), t, nullptr, mean, err, zero, zero);
     }
-    return builder.finish("captured", seed, 0, phis.size() == 1);
+    return builder.finish("captured", seed, Polarization::Unpolarized, phis.size() == 1);
 }
 
 /// A one-wavelength (670 nm) capture of the Lambert + GGX BRDF.

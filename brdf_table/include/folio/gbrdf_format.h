@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "folio/geodesic_dome.h"
+#include "folio/polarization.h"
 
 namespace folio {
 
@@ -52,7 +53,7 @@ struct TaggedDome {
 struct TableData {
     std::string name;
     uint64_t seed = 0;
-    int polarization = 0;  ///< 0 unpolarised, 1 s, 2 p
+    Polarization polarization = Polarization::Unpolarized;  ///< of the light simulated
     bool isotropic = true;
     bool isotropy_assumed = false;  ///< isotropic because the model said so (capture.assume_isotropic)
     bool has_transmission = false;

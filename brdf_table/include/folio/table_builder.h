@@ -66,7 +66,7 @@ class TableBuilder {
 
     /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
     /// counted in dropped_energy().
-    TableData finish(const std::string& name, uint64_t seed, int polarization, bool isotropic,
+    TableData finish(const std::string& name, uint64_t seed, Polarization polarization, bool isotropic,
                      bool isotropy_assumed = false) const;
     double dropped_energy() const { return m_dropped; }
 

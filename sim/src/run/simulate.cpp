@@ -248,11 +248,8 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
         }
     }
     if (table) {
-        const int pol = model.polarization == Polarization::S   ? 1
-                        : model.polarization == Polarization::P ? 2
-                                                                : 0;
-        report.table =
-            table->finish(model.name, report.seed, pol, model.isotropic(), model.isotropy_assumed());
+        report.table = table->finish(model.name, report.seed, model.polarization, model.isotropic(),
+                                     model.isotropy_assumed());
         report.dropped_energy = table->dropped_energy();
     }
     report.seconds = seconds_since(t0);

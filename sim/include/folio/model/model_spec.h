@@ -11,7 +11,7 @@
 #include "folio/geometry/sample_scene.h"
 #include "folio/material/material.h"
 #include "folio/optics/film_stack.h"
-#include "folio/optics/polarization.h"
+#include "folio/polarization.h"
 
 namespace folio {
 

@@ -14,7 +14,7 @@
 //   f_d(wi, wo) = (1 - R(theta_i)) (1 - R_u(theta_o)) / (pi (1 - R_bar)),
 //   R_bar = integral_0^(pi/2) R_u(theta) 2 sin(theta) cos(theta) d(theta),
 // which integrates to 1 - R(theta_i) against cos(theta_o) over the hemisphere.
-#include "folio/optics/polarization.h"
+#include "folio/polarization.h"
 
 namespace folio::theory {
 

@@ -26,7 +26,7 @@
 // of the light incident on the sheet (irradiance E cos(theta_i) per unit area, each sphere
 // intercepting E pi r^2) into a cell of exit directions; its BRDF is
 // f = n_A dsigma/dOmega / (cos theta_i cos theta_o).
-#include "folio/optics/polarization.h"
+#include "folio/polarization.h"
 #include "folio/vec3.h"
 
 namespace folio::theory {

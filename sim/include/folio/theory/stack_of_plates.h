@@ -6,7 +6,7 @@
 // one averaged Fresnel coefficient: the stack is non-linear in r).
 #include <cstdint>
 
-#include "folio/optics/polarization.h"
+#include "folio/polarization.h"
 #include "folio/theory/scallan_borch.h"
 
 namespace folio::theory {

@@ -1,4 +1,4 @@
-#include "folio/optics/polarization.h"
+#include "folio/polarization.h"
 
 #include "folio/error.h"
 

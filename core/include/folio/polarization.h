@@ -1,5 +1,6 @@
 #pragma once
-// Polarisation of the incident light, relative to its plane of incidence at the sample.
+// Polarisation of the incident light, relative to its plane of incidence at the sample: one
+// type for the model, the transport and the table's header.
 #include <string>
 
 namespace folio {
