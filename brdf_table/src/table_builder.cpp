@@ -139,7 +139,8 @@ void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& 
                               const DomeTally* transmission, const std::vector<double>& albedo,
                               const std::vector<double>& albedo_stderr,
                               const std::vector<double>& transmittance,
-                              const std::vector<double>& transmittance_stderr) {
+                              const std::vector<double>& transmittance_stderr,
+                              const std::vector<int64_t>& rays_per_wavelength) {
     TableIncidence& r = m_results.at(incidence);
     r.theta_deg = m_incidences[incidence].first;
     r.phi_deg = m_incidences[incidence].second;
@@ -148,6 +149,8 @@ void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& 
     r.albedo_stderr = albedo_stderr;
     r.transmittance = transmittance;
     r.transmittance_stderr = transmittance_stderr;
+    m_rays_per_wavelength.resize(m_incidences.size());
+    m_rays_per_wavelength[incidence] = rays_per_wavelength;
     m_reflection_tallies[incidence] = reflection;
     if (transmission) m_transmission_tallies[incidence] = *transmission;
 }
@@ -170,9 +173,11 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
             if (!any) continue;
             const Vec3 up = frame(k, transmitted).to_frame(Vec3{0, 0, transmitted ? -1.0 : 1.0});
             const double omega_p = projected_solid_angle_above(v[0], v[1], v[2], up);
+            const std::vector<int64_t>& carried =
+                k < m_rays_per_wavelength.size() ? m_rays_per_wavelength[k] : std::vector<int64_t>{};
             const auto trials = [&](size_t w) {
-                return std::max<int64_t>(1, t.trials.empty() ? static_cast<int64_t>(m_results[k].rays)
-                                                             : t.trials[w]);
+                return std::max<int64_t>(1, carried.empty() ? static_cast<int64_t>(m_results[k].rays)
+                                                            : carried[w]);
             };
             if (!(omega_p > 0)) {
                 for (size_t w = 0; w < W; ++w)

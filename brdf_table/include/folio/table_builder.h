@@ -30,11 +30,9 @@ struct CaptureSettings {
 };
 
 /// Tallies of one incidence on one dome: the running statistics of the non-zero exit weights
-/// per leaf and wavelength, and per wavelength the rays that carried it (the ones that missed
-/// a leaf contribute zeros to it).
+/// per leaf and wavelength (the rays that missed a leaf contribute zeros to it).
 struct DomeTally {
     std::vector<RunningStats> stats;  ///< leaf * W + wavelength
-    std::vector<int64_t> trials;      ///< per wavelength; empty: every ray of the incidence
 };
 
 class TableBuilder {
@@ -59,10 +57,13 @@ class TableBuilder {
     }
 
     /// The main pass's tallies of one incidence and its albedo / transmittance estimates.
+    /// `rays_per_wavelength`: the rays that carried each wavelength (a dispersive capture gives
+    /// each ray one); empty when every ray carried all of them.
     void set_result(size_t incidence, uint64_t rays, const DomeTally& reflection,
                     const DomeTally* transmission, const std::vector<double>& albedo,
                     const std::vector<double>& albedo_stderr, const std::vector<double>& transmittance,
-                    const std::vector<double>& transmittance_stderr);
+                    const std::vector<double>& transmittance_stderr,
+                    const std::vector<int64_t>& rays_per_wavelength = {});
 
     /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
     /// counted in dropped_energy().
@@ -87,6 +88,7 @@ class TableBuilder {
     uint64_t m_pilot_rays = 1, m_main_rays = 1;
     GeodesicDome m_reflection_dome{0}, m_transmission_dome{0};
     std::vector<TableIncidence> m_results;
+    std::vector<std::vector<int64_t>> m_rays_per_wavelength;  // per incidence; empty: rays
     std::vector<DomeTally> m_reflection_tallies, m_transmission_tallies;
     mutable double m_dropped = 0;
 };

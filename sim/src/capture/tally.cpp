@@ -13,7 +13,6 @@ IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bot
     for (auto [capture, tally] : {std::pair{&m_top, &m_dome_top}, std::pair{&m_bottom, &m_dome_bottom}}) {
         if (!capture->dome) continue;
         tally->stats.assign(static_cast<size_t>(capture->dome->leaf_count()) * W, RunningStats{});
-        tally->trials.assign(W, 0);
     }
 }
 
@@ -29,8 +28,6 @@ void IncidenceTally::add(const PathOutcome& o) {
     for (int i = 0; i < o.wavelength_count; ++i) {
         const size_t l = static_cast<size_t>(o.first_wavelength + i);
         ++m_carried[l];
-        if (!m_dome_top.trials.empty()) ++m_dome_top.trials[l];
-        if (!m_dome_bottom.trials.empty()) ++m_dome_bottom.trials[l];
         const double left = left_to ? o.weight[static_cast<size_t>(i)] : 0.0;
         if (left_to && left != 0) (*left_to)[l].add(left);
         const double absorbed = 1.0 - left;
@@ -67,11 +64,6 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     add(m_a, other.m_a);
     add(m_dome_top.stats, other.m_dome_top.stats);
     add(m_dome_bottom.stats, other.m_dome_bottom.stats);
-    for (DomeTally* t : {&m_dome_top, &m_dome_bottom}) {
-        const DomeTally& o = t == &m_dome_top ? other.m_dome_top : other.m_dome_bottom;
-        for (size_t l = 0; l < t->trials.size() && l < o.trials.size(); ++l)
-            t->trials[l] += o.trials[l];
-    }
 }
 
 Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {

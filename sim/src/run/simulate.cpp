@@ -244,7 +244,8 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                 te.push_back(r.transmittance[l].stderr_);
             }
             table->set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
-                              model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te);
+                              model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
+                              r.tally.rays_per_wavelength());
         }
     }
     if (table) {

@@ -35,6 +35,7 @@ class IncidenceTally {
     int64_t segments() const { return m_segments; }
     /// Rays that carried wavelength l (all rays unless the model is dispersive).
     int64_t rays_carrying(int wavelength) const { return m_carried[static_cast<size_t>(wavelength)]; }
+    const std::vector<int64_t>& rays_per_wavelength() const { return m_carried; }
     Estimate reflectance(int wavelength) const;
     Estimate transmittance(int wavelength) const;
     Estimate absorptance(int wavelength) const;
