@@ -2,6 +2,7 @@
 # random numbers, the one error type, running statistics, colour (CIE 1931), outputs written
 # safely. Standard library only; everything else depends on it, it on nothing.
 add_library(folio_core STATIC
+  src/blend_bsdf.cpp
   src/cie.cpp
   src/output_file.cpp
   src/parallel.cpp

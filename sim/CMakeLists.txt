@@ -2,7 +2,7 @@
 add_library(folio_sim STATIC
   src/optics/fresnel.cpp
   src/optics/mueller.cpp
-  src/material/spectrum.cpp
+  src/material/spectral_curve.cpp
   src/material/material.cpp
   src/theory/scallan_borch.cpp
   src/theory/stack_of_plates.cpp

@@ -22,6 +22,7 @@ folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/brdf_table_test.cpp
   brdf_table/gbrdf_regression_test.cpp
   brdf_table/lobes_test.cpp
+  brdf_table/bsdf_test.cpp
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
   brdf_table/output_file_test.cpp)
@@ -31,7 +32,7 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/mueller_test.cpp
   sim/scallan_borch_test.cpp
   sim/kubelka_munk_test.cpp
-  sim/spectrum_test.cpp
+  sim/spectral_curve_test.cpp
   sim/model_spec_test.cpp
   sim/transport_unit_test.cpp
   sim/spheres_test.cpp
@@ -64,6 +65,7 @@ endif()
 
 if(FOLIO_WITH_RENDERER)
   folio_gtest(folio_render_unit_tests unit LIBRARIES folio_render nlohmann_json::nlohmann_json SOURCES
+    renderer/bsdf_arena_test.cpp
     renderer/color_image_test.cpp
     renderer/gltf_test.cpp
     renderer/gltf_regression_test.cpp)

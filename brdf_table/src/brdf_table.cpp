@@ -170,51 +170,51 @@ Vec3 BrdfTable::from_frame(const Query& q, const Vec3& v) const {
     return m_data.isotropic ? rotate_z(w, q.rot_cos, -q.rot_sin) : w;
 }
 
-void BrdfTable::f(const Vec3& wi, const Vec3& wo, double* out) const {
-    const size_t W = m_data.wavelength_count();
-    std::fill(out, out + W, 0.0);
-    if (!(wi.z > 0) || !(wo.z > 0)) return;
+Spectrum BrdfTable::f(const Vec3& wi, const Vec3& wo) const {
+    Spectrum out(wavelength_count());
+    if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    blend(q, m_data.reflection.dome.locate(to_frame(q, wo)), out);
+    blend(q, m_data.reflection, m_data.reflection.dome.locate(to_frame(q, wo)), out);
+    return out;
 }
 
-void BrdfTable::blend(const Query& q, int32_t leaf, double* out) const {
+void BrdfTable::blend(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
     const size_t W = m_data.wavelength_count();
-    const TaggedDome& d = m_data.reflection;
     for (int c = 0; c < q.count; ++c) {
         const int64_t e = d.find(leaf, q.n[c].incidence);
         if (e < 0) continue;
         for (size_t l = 0; l < W; ++l)
-            out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+            out.v[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
     }
 }
 
-void BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, double* out, double* stderr_out) const {
+Spectrum BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, Spectrum* stderr_out) const {
     const size_t W = m_data.wavelength_count();
-    std::fill(out, out + W, 0.0);
-    if (stderr_out) std::fill(stderr_out, stderr_out + W, 0.0);
-    if (k >= m_data.incidences.size() || !(wo.z > 0)) return;
+    Spectrum out(wavelength_count());
+    if (stderr_out) *stderr_out = Spectrum(wavelength_count());
+    if (k >= m_data.incidences.size() || !(wo.z > 0)) return out;
     const TaggedDome& d = m_data.reflection;
     const int32_t leaf = d.dome.locate(m_frames[k].to_frame(wo));
     const int64_t e = d.find(leaf, k);
     if (e < 0) {
         const double omega_p = projected_solid_angle(k, leaf);
         if (stderr_out && omega_p > 0)
-            std::fill(stderr_out, stderr_out + W,
-                      1.0 /
-                          (static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays)) * omega_p));
-        return;
+            *stderr_out = Spectrum(
+                wavelength_count(),
+                1.0 / (static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays)) * omega_p));
+        return out;
     }
     for (size_t l = 0; l < W; ++l) {
-        out[l] = d.value[static_cast<size_t>(e) * W + l];
-        if (stderr_out) stderr_out[l] = d.stderr_[static_cast<size_t>(e) * W + l];
+        out.v[l] = d.value[static_cast<size_t>(e) * W + l];
+        if (stderr_out) stderr_out->v[l] = d.stderr_[static_cast<size_t>(e) * W + l];
     }
+    return out;
 }
 
-void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
+Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     const size_t W = m_data.wavelength_count();
-    std::fill(out, out + W, 0.0);
-    if (!(wi.z > 0) || !(wo.z > 0)) return;
+    Spectrum out(wavelength_count());
+    if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
     const TaggedDome& d = m_data.reflection;
     const int32_t leaf = d.dome.locate(to_frame(q, wo));
@@ -228,22 +228,22 @@ void BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo, double* out) const {
             const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
             const double s = omega_p > 0 ? q.n[c].weight / (rays * omega_p) : 0.0;
             for (size_t l = 0; l < W; ++l)
-                out[l] += s * s;
+                out.v[l] += s * s;
             continue;
         }
         for (size_t l = 0; l < W; ++l) {
             const double s = q.n[c].weight * d.stderr_[static_cast<size_t>(e) * W + l];
-            out[l] += s * s;
+            out.v[l] += s * s;
         }
     }
     for (size_t l = 0; l < W; ++l)
-        out[l] = std::sqrt(out[l]);
+        out.v[l] = std::sqrt(out.v[l]);
+    return out;
 }
 
-void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) const {
-    const size_t W = m_data.wavelength_count();
-    std::fill(out, out + W, 0.0);
-    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return;
+Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
+    Spectrum out(wavelength_count());
+    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return out;
     const Query q = query(wi);
     const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
     const SpecularFrame frame = SpecularFrame::transmission_towards(
@@ -251,24 +251,25 @@ void BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo, double* out) cons
     const TaggedDome& d = m_data.transmission;
     const int32_t leaf =
         d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
-    for (int c = 0; c < q.count; ++c) {
-        const int64_t e = d.find(leaf, q.n[c].incidence);
-        if (e < 0) continue;
-        for (size_t l = 0; l < W; ++l)
-            out[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
-    }
+    blend(q, d, leaf, out);
+    return out;
 }
 
-bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const {
-    out.pdf = 0;
-    if (!(wi.z > 0)) return false;
+double BrdfTable::mixture_total(const Query& q) const {
+    double total = 0;
+    for (int c = 0; c < q.count; ++c)
+        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    return total;
+}
+
+std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, double u1, double u2) const {
+    if (!(wi.z > 0)) return std::nullopt;
     const Query q = query(wi);
-    double p[4], total = 0;
-    for (int c = 0; c < q.count; ++c) {
+    double p[4];
+    for (int c = 0; c < q.count; ++c)
         p[c] = q.n[c].weight * m_incidence_energy[q.n[c].incidence];
-        total += p[c];
-    }
-    if (!(total > 0)) return false;
+    const double total = mixture_total(q);
+    if (!(total > 0)) return std::nullopt;
     // Neighbour by uc, then uc re-used (rescaled) to pick the leaf.
     double u_leaf = 0;
     const int chosen = sample_discrete(p, q.count, uc, nullptr, &u_leaf);
@@ -285,38 +286,36 @@ bool BrdfTable::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSa
         1;
     const auto& v = d.dome.leaf(leaf).v;
     const Vec3 dir = sample_spherical_triangle(v[0], v[1], v[2], m_leaf_solid_angle[leaf], u1, u2);
+    ExitSample out;
     out.wo = from_frame(q, dir);
-    if (!(out.wo.z > 0)) return false;
-    // The leaf holding the sample, located again so that pdf(wi, wo) == out.pdf exactly even
-    // for a direction on a facet's edge.
+    if (!(out.wo.z > 0)) return std::nullopt;
+    // The leaf holding the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly
+    // even for a direction on a facet's edge.
     const int32_t at = d.dome.locate(to_frame(q, out.wo));
     out.pdf = density(q, at, total);
-    std::fill(out.f.begin(), out.f.begin() + static_cast<long>(m_data.wavelength_count()), 0.0);
-    blend(q, at, out.f.data());
-    return out.pdf > 0;
+    if (!(out.pdf > 0)) return std::nullopt;
+    out.f = Spectrum(wavelength_count());
+    blend(q, d, at, out.f);
+    return out;
 }
 
-double BrdfTable::pdf(const Vec3& wi, const Vec3& wo) const {
+double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Query q = query(wi);
-    double total = 0;
-    for (int c = 0; c < q.count; ++c)
-        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+    const double total = mixture_total(q);
     if (!(total > 0)) return 0;
     return density(q, m_data.reflection.dome.locate(to_frame(q, wo)), total);
 }
 
-double BrdfTable::f_pdf(const Vec3& wi, const Vec3& wo, double* out) const {
-    const size_t W = m_data.wavelength_count();
-    std::fill(out, out + W, 0.0);
-    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
+BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
+    BsdfEval out{Spectrum(wavelength_count()), 0};
+    if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
     const int32_t leaf = m_data.reflection.dome.locate(to_frame(q, wo));
-    blend(q, leaf, out);
-    double total = 0;
-    for (int c = 0; c < q.count; ++c)
-        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
-    return total > 0 ? density(q, leaf, total) : 0.0;
+    blend(q, m_data.reflection, leaf, out.f);
+    const double total = mixture_total(q);
+    out.pdf = total > 0 ? density(q, leaf, total) : 0.0;
+    return out;
 }
 
 double BrdfTable::density(const Query& q, int32_t leaf, double total) const {

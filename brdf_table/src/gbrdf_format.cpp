@@ -164,12 +164,14 @@ int64_t TaggedDome::find(int32_t leaf, uint16_t incidence) const {
 std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     const size_t W = t.wavelength_count();
     const std::string where = t.name.empty() ? "table" : t.name;
-    if (W < 1 || W > kGbrdfMaxWavelengths) throw Error(where + ": 1 to 64 wavelengths");
+    if (W < 1 || W > static_cast<size_t>(kMaxWavelengths))
+        throw Error(where + ": 1 to " + std::to_string(kMaxWavelengths) + " wavelengths");
     if (t.incidences.empty() || t.incidences.size() > kGbrdfMaxIncidences)
-        throw Error(where + ": 1 to 4096 incidences");
-    if (t.name.size() > kMaxNameBytes) throw Error(where + ": name longer than 1024 bytes");
+        throw Error(where + ": 1 to " + std::to_string(kGbrdfMaxIncidences) + " incidences");
+    if (t.name.size() > kMaxNameBytes)
+        throw Error(where + ": name longer than " + std::to_string(kMaxNameBytes) + " bytes");
     if (t.max_depth < 0 || t.max_depth > kGbrdfMaxDepth)
-        throw Error(where + ": max_depth must lie in [0, 10]");
+        throw Error(where + ": max_depth must lie in [0, " + std::to_string(kGbrdfMaxDepth) + "]");
     for (const TableIncidence& inc : t.incidences) {
         if (inc.albedo.size() != W || inc.albedo_stderr.size() != W || inc.transmittance.size() != W ||
             inc.transmittance_stderr.size() != W)
@@ -244,13 +246,15 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     const uint32_t name_bytes = r.get<uint32_t>(), max_depth = r.get<uint32_t>();
     const uint64_t seed = r.get<uint64_t>();
     r.get<uint32_t>();
-    if (W < 1 || W > kGbrdfMaxWavelengths)
-        r.fail("wavelength count " + std::to_string(W) + " outside [1, 64]");
+    if (W < 1 || W > static_cast<uint32_t>(kMaxWavelengths))
+        r.fail("wavelength count " + std::to_string(W) + " outside [1, " + std::to_string(kMaxWavelengths) +
+               "]");
     if (I < 1 || I > kGbrdfMaxIncidences)
-        r.fail("incidence count " + std::to_string(I) + " outside [1, 4096]");
-    if (name_bytes > kMaxNameBytes) r.fail("name longer than 1024 bytes");
+        r.fail("incidence count " + std::to_string(I) + " outside [1, " +
+               std::to_string(kGbrdfMaxIncidences) + "]");
+    if (name_bytes > kMaxNameBytes) r.fail("name longer than " + std::to_string(kMaxNameBytes) + " bytes");
     if (max_depth > static_cast<uint32_t>(kGbrdfMaxDepth))
-        r.fail("max_depth " + std::to_string(max_depth) + " above 10");
+        r.fail("max_depth " + std::to_string(max_depth) + " above " + std::to_string(kGbrdfMaxDepth));
     const bool transmission = flags & 2u;
     if (!transmission && (counts[1][0] || counts[1][1] || counts[1][2]))
         r.fail("transmission counts without the transmission flag");

@@ -67,8 +67,8 @@ struct PointEstimate {
     explicit PointEstimate(size_t W) : value(W), sigma(W), plus(W), minus(W), s_plus(W), s_minus(W) {}
 
     void at(const BrdfTable& table, const Vec3& wi, const Vec3& wo) {
-        table.f(wi, wo, value.data());
-        table.f_stderr(wi, wo, sigma.data());
+        value = table.f(wi, wo).to_vector();
+        sigma = table.f_stderr(wi, wo).to_vector();
         const std::vector<double> f0 = value, s0 = sigma;
         for (double& s : sigma)
             s *= s;
@@ -85,10 +85,10 @@ struct PointEstimate {
             const Vec3 wp = table.sheet_direction(wi, normalize(c * std::cos(h) + e * std::sin(h)));
             const Vec3 wm = table.sheet_direction(wi, normalize(c * std::cos(h) - e * std::sin(h)));
             if (!(wp.z > 0) || !(wm.z > 0)) continue;
-            table.f(wi, wp, plus.data());
-            table.f(wi, wm, minus.data());
-            table.f_stderr(wi, wp, s_plus.data());
-            table.f_stderr(wi, wm, s_minus.data());
+            plus = table.f(wi, wp).to_vector();
+            minus = table.f(wi, wm).to_vector();
+            s_plus = table.f_stderr(wi, wp).to_vector();
+            s_minus = table.f_stderr(wi, wm).to_vector();
             const double o = dot(v - c, e) / std::sin(h);  // offset in units of h
             const double second = (o * o + 0.25) / 2;
             for (size_t l = 0; l < value.size(); ++l) {

@@ -100,9 +100,7 @@ int info(const std::string& path, bool json) {
 int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json) {
     const folio::BrdfTable table = folio::BrdfTable::load(path);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
-    std::vector<double> f(static_cast<size_t>(table.wavelength_count())), s(f.size());
-    table.f(wi, wo, f.data());
-    table.f_stderr(wi, wo, s.data());
+    const std::vector<double> f = table.f(wi, wo).to_vector(), s = table.f_stderr(wi, wo).to_vector();
     if (json) {
         std::cout << Json{{"brdf", f}, {"brdf_stderr", s}}.dump() << "\n";
     } else {
@@ -122,13 +120,12 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
     for (double nm : table.data().wavelengths_nm)
         csv << ",brdf_" << nm;
     csv << "\n";
-    std::vector<double> f(static_cast<size_t>(table.wavelength_count()));
     const int n = static_cast<int>(std::floor(180.0 / step + 1e-9));
     for (int i = 0; i <= n; ++i) {
         const double exit = -90.0 + i * step;
         // Exactly grazing exits have no solid angle; take the facet just above the horizon.
         const double e = std::clamp(exit, -89.9999, 89.9999);
-        table.f(wi, folio::in_plane_exit_direction(phi_i, e), f.data());
+        const std::vector<double> f = table.f(wi, folio::in_plane_exit_direction(phi_i, e)).to_vector();
         csv << exit;
         for (double v : f)
             csv << "," << v;

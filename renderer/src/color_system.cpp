@@ -55,9 +55,9 @@ bool ColorSystem::can_carry_colour(const std::vector<double>& wl, std::string* w
 ColorSystem ColorSystem::spectral(const std::vector<double>& wl) {
     std::string why;
     if (!can_carry_colour(wl, &why)) throw Error("spectral rendering: " + why);
-    if (wl.size() > static_cast<size_t>(kMaxChannels))
+    if (wl.size() > static_cast<size_t>(kMaxWavelengths))
         throw Error("spectral rendering: " + std::to_string(wl.size()) + " wavelengths, at most " +
-                    std::to_string(kMaxChannels));
+                    std::to_string(kMaxWavelengths));
     ColorSystem cs;
     cs.m_spectral = true;
     cs.m_wavelengths_nm = wl;

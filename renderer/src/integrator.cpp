@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace folio::render {
 namespace {
@@ -35,6 +36,7 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
     double prev_pdf = 0;  // solid-angle density of the material sample that made this ray
     bool from_camera = true;
     Vec3 prev_p = o;
+    BsdfArena arena;
 
     for (int depth = 0; depth <= options.max_depth; ++depth) {
         SurfaceHit hit;
@@ -68,7 +70,8 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         const Basis frame = shading_frame(ns, hit.dpdu, material.anisotropic());
         const Vec3 wo = frame.to_local(wo_world);
         if (!(wo.z > 1e-9)) break;  // shading normal turned away from the viewer: no reflection
-        const ShadingPoint sp{hit.u, hit.v};
+        arena.clear();
+        const Bsdf& bsdf = material.bsdf(ShadingPoint{hit.u, hit.v}, arena);
         const Vec3 origin = hit.p + ng * scene.accel().offset(hit.p);
 
         // Next-event estimation.
@@ -78,8 +81,8 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
             if (lights.sample(hit.p, ul, u1, u2, ls) && dot(ls.wi, ng) > 0) {
                 const Vec3 wi = frame.to_local(ls.wi);
                 if (wi.z > 0) {
-                    double material_pdf = 0;
-                    const Channels f = material.f_pdf(sp, wi, wo, material_pdf);
+                    const BsdfEval e = bsdf.eval(wi, wo);
+                    const Channels f = material.to_channels(e.f);
                     if (!f.is_black()) {
                         const double tmax = std::isfinite(ls.distance)
                                                 ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p)
@@ -88,7 +91,7 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
                         if (tmax > 0 && !scene.accel().occluded(origin, ls.wi, tmax)) {
                             const double w = (ls.delta || options.strategy == Strategy::LightOnly)
                                                  ? 1.0
-                                                 : power_heuristic(ls.pdf, material_pdf);
+                                                 : power_heuristic(ls.pdf, e.pdf);
                             radiance += beta * f * ls.radiance * (wi.z * w / ls.pdf);
                         }
                     }
@@ -97,16 +100,14 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         }
 
         // Material sampling: the next ray.
-        Vec3 wi;
-        double pdf = 0;
-        Channels f;
         const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-        if (!material.sample(sp, wo, uc, u1, u2, wi, pdf, f) || !(pdf > 0)) break;
-        const Vec3 wi_world = frame.to_world(wi);
+        const std::optional<BsdfSample> s = bsdf.sample(wo, uc, u1, u2);
+        if (!s) break;
+        const Vec3 wi_world = frame.to_world(s->wi);
         if (!(dot(wi_world, ng) > 0)) break;  // below the geometric surface
-        beta *= f * (wi.z / pdf);
+        beta *= material.to_channels(s->f) * (s->wi.z / s->pdf);
         if (!beta.is_valid() || beta.is_black()) break;
-        prev_pdf = pdf;
+        prev_pdf = s->pdf;
         prev_p = hit.p;
         from_camera = false;
         o = origin;

@@ -5,7 +5,9 @@
 
 #include "folio/error.h"
 #include "folio/fit/fit_json.h"
+#include "folio/lobes/fit_model.h"
 #include "folio/render/image.h"
+#include "folio/table_bsdf.h"
 
 namespace folio::render {
 
@@ -35,12 +37,12 @@ TableBinding parse_binding(const std::string& arg, bool fit) {
 
 RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_desc(std::move(desc)) {
     // Tables and fits: only the bound ones are read.
-    std::map<std::string, std::shared_ptr<const BxDF>> loaded;
-    std::map<const BxDF*, std::vector<double>> wavelengths_of;
-    const auto load = [&](const std::string& path, bool fit) -> std::shared_ptr<const BxDF> {
+    std::map<std::string, std::shared_ptr<const Bsdf>> loaded;
+    std::map<const Bsdf*, std::vector<double>> wavelengths_of;
+    const auto load = [&](const std::string& path, bool fit) -> std::shared_ptr<const Bsdf> {
         auto it = loaded.find(path);
         if (it != loaded.end()) return it->second;
-        std::shared_ptr<const BxDF> t;
+        std::shared_ptr<const Bsdf> t;
         if (fit) {
             LobeParams p = fit::read_fit(path);
             auto m = std::make_shared<const FitModel>(std::move(p));
@@ -57,15 +59,15 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                             "-polarised light (light.polarization \"" + to_string(pol) +
                             "\"), which is not reciprocal and cannot be rendered; simulate the model with "
                             "\"polarization\": \"unpolarized\" for rendering");
-            wavelengths_of[b.get()] = b->data().wavelengths_nm;
-            t = b;
+            t = std::make_shared<const TableBsdf>(b);
+            wavelengths_of[t.get()] = b->data().wavelengths_nm;
         }
         loaded[path] = t;
         m_loaded_tables.push_back(path);
         return t;
     };
     struct Bound {
-        std::shared_ptr<const BxDF> paper, inked;
+        std::shared_ptr<const Bsdf> paper, inked;
         std::shared_ptr<const Texture> coverage;
         bool fit;
     };

@@ -8,6 +8,7 @@
 #include "folio/error.h"
 #include "folio/parallel.h"
 #include "folio/render/camera.h"
+#include "folio/rng_streams.h"
 #include "folio/running_stats.h"
 
 namespace folio::render {
@@ -93,9 +94,7 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
                 for (int x = x0; x < std::min(x0 + kTile, opt.width); ++x) {
                     const uint64_t pixel = static_cast<uint64_t>(y) * static_cast<uint64_t>(opt.width) +
                                            static_cast<uint64_t>(x);
-                    Rng rng(splitmix64(opt.seed) ^
-                                splitmix64(static_cast<uint64_t>(pass) + 0x51ed270b27a3c9f1ull),
-                            pixel);
+                    Rng rng(streams::render_pass_seed(opt.seed, static_cast<uint64_t>(pass)), pixel);
                     Vec3 o, d;
                     camera.generate(x + rng.uniform(), y + rng.uniform(), o, d);
                     const Rgb c = scene.colour().to_rgb(

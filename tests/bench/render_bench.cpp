@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <benchmark/benchmark.h>
 
@@ -16,6 +17,7 @@
 #include "folio/render/gltf_loader.h"
 #include "folio/render/renderer.h"
 #include "folio/sampling.h"
+#include "folio/table_bsdf.h"
 
 namespace {
 
@@ -131,40 +133,37 @@ void BM_PageFits(benchmark::State& state) {
         state.counters["table_time_over_fit"] = (samples / seconds) / g_table_samples_per_second;
 }
 
-// One evaluation of the default paper's table against its fitted lobes (8 wavelengths).
-const BrdfTable& paper_table() {
-    static const BrdfTable t = BrdfTable::load(kDefault + "paper.gbrdf");
+// One evaluation of the default paper's table against its fitted lobes (8 wavelengths), both
+// as the renderer sees them (bsdf.h).
+const TableBsdf& paper_table() {
+    static const TableBsdf t(std::make_shared<const BrdfTable>(BrdfTable::load(kDefault + "paper.gbrdf")));
     return t;
 }
 const FitModel& paper_fit() {
     static const FitModel m(fit::read_fit(kDefault + "paper.fit.json"));
     return m;
 }
-template <class F> void evaluate(benchmark::State& state, const BxDF& b) {
+template <class F> void evaluate(benchmark::State& state, const Bsdf& b) {
     Rng rng(1, 2);
     std::vector<Vec3> wi, wo;
     for (int i = 0; i < 1024; ++i) {
         wi.push_back(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
         wo.push_back(sample_cosine_hemisphere(rng.uniform(), rng.uniform()));
     }
-    double out[kMaxBxdfWavelengths];
     size_t i = 0;
     for (auto _ : state) {
-        F{}(b, wi[i & 1023], wo[i & 1023], out, rng);
-        benchmark::DoNotOptimize(out[0]);
+        benchmark::DoNotOptimize(F{}(b, wi[i & 1023], wo[i & 1023], rng));
         ++i;
     }
 }
 struct EvalF {
-    void operator()(const BxDF& b, const Vec3& wi, const Vec3& wo, double* out, Rng&) const {
-        b.f(wi, wo, out);
-    }
+    double operator()(const Bsdf& b, const Vec3& wi, const Vec3& wo, Rng&) const { return b.f(wi, wo)[0]; }
 };
 struct EvalSample {
-    void operator()(const BxDF& b, const Vec3& wi, const Vec3&, double* out, Rng& rng) const {
-        BxdfSample s;
-        b.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s);
-        out[0] = s.pdf;
+    double operator()(const Bsdf& b, const Vec3&, const Vec3& wo, Rng& rng) const {
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        const std::optional<BsdfSample> s = b.sample(wo, uc, u1, u2);
+        return s ? s->pdf : 0.0;
     }
 };
 void BM_TableF(benchmark::State& s) {

@@ -63,9 +63,8 @@ template <class F> double time_ns_per_call(benchmark::State& state, F&& call) {
 void BM_GgxF(benchmark::State& state) {
     const GgxLobe ggx(0.3, 0.12, {0.4});
     const Queries& q = queries();
-    double f[64];
     g_ggx_f_ns = time_ns_per_call(state, [&](int i) {
-        ggx.f(q.wi[i], q.wo[i], f);
+        const Spectrum f = ggx.f(q.wi[i], q.wo[i]);
         benchmark::DoNotOptimize(f[0]);
     });
     state.counters["ns_per_call"] = g_ggx_f_ns;
@@ -74,9 +73,8 @@ void BM_GgxF(benchmark::State& state) {
 void BM_GgxSampleF(benchmark::State& state) {
     const GgxLobe ggx(0.3, 0.12, {0.4});
     const Queries& q = queries();
-    BxdfSample s;
     g_ggx_sample_ns = time_ns_per_call(state, [&](int i) {
-        benchmark::DoNotOptimize(ggx.sample_f(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2], s));
+        benchmark::DoNotOptimize(ggx.sample(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]));
     });
     state.counters["ns_per_call"] = g_ggx_sample_ns;
 }
@@ -84,9 +82,8 @@ void BM_GgxSampleF(benchmark::State& state) {
 void BM_TableF(benchmark::State& state) {
     const BrdfTable& t = table();
     const Queries& q = queries();
-    double f[64];
     const double ns = time_ns_per_call(state, [&](int i) {
-        t.f(q.wi[i], q.wo[i], f);
+        const Spectrum f = t.f(q.wi[i], q.wo[i]);
         benchmark::DoNotOptimize(f[0]);
     });
     state.counters["ns_per_call"] = ns;
@@ -96,9 +93,8 @@ void BM_TableF(benchmark::State& state) {
 void BM_TableSampleF(benchmark::State& state) {
     const BrdfTable& t = table();
     const Queries& q = queries();
-    BxdfSample s;
     const double ns = time_ns_per_call(state, [&](int i) {
-        benchmark::DoNotOptimize(t.sample_f(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2], s));
+        benchmark::DoNotOptimize(t.sample_exit(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]));
     });
     state.counters["ns_per_call"] = ns;
     if (g_ggx_sample_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_sample_ns;

@@ -27,11 +27,13 @@ ModelSpec layered_sheet(int layers) {
     return parse_model(j, "bench");
 }
 
-// A fibre web (Fig. 8a-like, 15 deg spread) and a coating over it (Fig. 10a-like).
+// A fibre web (Fig. 8a-like, 15 deg spread) and a coating over it (Fig. 10a-like). The web is
+// anisotropic; one azimuth is enough to time the transport, so the capture assumes isotropy.
 ModelSpec paper_scene(bool coated) {
     Json j = Json::parse(R"({
       "name": "bench-web", "light": {"wavelengths_nm": [670], "polarization": "s"},
       "incidence": {"theta_deg": [45]}, "rays_per_incidence": 4000, "seed": 1,
+      "capture": {"assume_isotropic": true},
       "materials": {"cellulose": {"ior": 1.56, "absorption_per_um": 0.002}, "calcite": {"ior": 1.6},
                     "binder": {"ior": 1.1}},
       "sample": {"tile_um": [420, 420], "components": [

@@ -93,16 +93,17 @@ TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
             EXPECT_NEAR(integral, inc.albedo[0],
                         2 * LogQuantizer::max_relative_error() * inc.albedo[0] + 1e-6)
                 << "incidence " << k;
-            // And by importance sampling with the table's own sample_f: E[f cos / pdf] = albedo.
+            // And by importance sampling with the table's own sample_exit: E[f cos / pdf] = albedo.
             const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
             std::mt19937_64 gen(k);
             std::uniform_real_distribution<double> u(0, 1);
             double sum = 0, sum2 = 0;
             const int n = 20000;
             for (int i = 0; i < n; ++i) {
-                BxdfSample s;
-                if (!table->sample_f(wi, u(gen), u(gen), u(gen), s)) continue;
-                const double x = s.f[0] * s.wo.z / s.pdf;
+                const double uc = u(gen), u1 = u(gen), u2 = u(gen);
+                const std::optional<ExitSample> s = table->sample_exit(wi, uc, u1, u2);
+                if (!s) continue;
+                const double x = s->f[0] * s->wo.z / s->pdf;
                 sum += x;
                 sum2 += x * x;
             }
@@ -114,13 +115,13 @@ TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
 
 TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
     const BrdfTable& t = anisotropic_table();
-    double f0[64], f1[64], f2[64];
+    Spectrum f0, f1, f2;
     // At a sampled incidence the lookup is the stored value of the leaf holding M_k wo.
     const Vec3 wi = direction_deg(30, 90), wo = direction_deg(40, 250);
     BrdfTable::Neighbour n[4];
     ASSERT_EQ(t.neighbours(wi, n), 1);
     EXPECT_DOUBLE_EQ(n[0].weight, 1.0);
-    t.f(wi, wo, f0);
+    f0 = t.f(wi, wo);
     const int32_t leaf = t.data().reflection.dome.locate(t.dome_direction(wi, wo));
     const int64_t e = t.data().reflection.find(leaf, n[0].incidence);
     ASSERT_GE(e, 0);
@@ -139,18 +140,18 @@ TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
         EXPECT_NEAR(s, 1.0, 1e-12);
     }
     // No seam at phi = 0 / 360: the same directions either side of it.
-    t.f(direction_deg(45, 359.9999), direction_deg(45, 179.9999), f1);
-    t.f(direction_deg(45, 0.0001), direction_deg(45, 180.0001), f2);
+    f1 = t.f(direction_deg(45, 359.9999), direction_deg(45, 179.9999));
+    f2 = t.f(direction_deg(45, 0.0001), direction_deg(45, 180.0001));
     EXPECT_NEAR(f1[0], f2[0], 1e-3 * f1[0]);
     // No pole artefact: at normal incidence the phi of wi does not matter.
     for (double phi : {0.0, 33.0, 90.0, 271.0}) {
-        t.f(direction_deg(0, phi), direction_deg(35, 60), f1);
-        t.f(direction_deg(0, 0), direction_deg(35, 60), f2);
+        f1 = t.f(direction_deg(0, phi), direction_deg(35, 60));
+        f2 = t.f(direction_deg(0, 0), direction_deg(35, 60));
         EXPECT_DOUBLE_EQ(f1[0], f2[0]) << phi;
     }
     // Continuous in wi: approaching a sampled theta from either side.
-    t.f(direction_deg(30 - 1e-7, 10), direction_deg(50, 200), f1);
-    t.f(direction_deg(30 + 1e-7, 10), direction_deg(50, 200), f2);
+    f1 = t.f(direction_deg(30 - 1e-7, 10), direction_deg(50, 200));
+    f2 = t.f(direction_deg(30 + 1e-7, 10), direction_deg(50, 200));
     EXPECT_NEAR(f1[0], f2[0], 1e-4 * std::max(f1[0], 1e-9));
 }
 
@@ -187,21 +188,22 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
                 centre += p;
             const Vec3 wo = t.sheet_direction(c.wi, normalize(centre));
             ASSERT_EQ(dome.locate(t.dome_direction(c.wi, wo)), l);
-            expected[l] = t.pdf(c.wi, wo) * area * samples;
+            expected[l] = t.exit_pdf(c.wi, wo) * area * samples;
             total_probability += expected[l] / samples;
         }
         std::mt19937_64 gen(17);
         std::uniform_real_distribution<double> u(0, 1);
         int failures = 0;
         for (int i = 0; i < samples; ++i) {
-            BxdfSample s;
-            if (!t.sample_f(c.wi, u(gen), u(gen), u(gen), s)) {
+            const double uc = u(gen), u1 = u(gen), u2 = u(gen);
+            const std::optional<ExitSample> s = t.sample_exit(c.wi, uc, u1, u2);
+            if (!s) {
                 ++failures;
                 continue;
             }
-            ASSERT_TRUE(is_finite(s.wo));
-            ASSERT_EQ(t.pdf(c.wi, s.wo), s.pdf);  // pdf(sample.wo) == sample.pdf
-            observed[dome.locate(t.dome_direction(c.wi, s.wo))] += 1;
+            ASSERT_TRUE(is_finite(s->wo));
+            ASSERT_EQ(t.exit_pdf(c.wi, s->wo), s->pdf);  // exit_pdf(sample.wo) == sample.pdf
+            observed[dome.locate(t.dome_direction(c.wi, s->wo))] += 1;
         }
         // The pdf integrates to the probability of a valid sample.
         EXPECT_LE(total_probability, 1.0 + 1e-9);
@@ -216,28 +218,26 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
 
 TEST(BrdfTable, StiffDirectionsGiveFiniteValues) {
     const BrdfTable& t = isotropic_table();
-    double f[64], s[64];
+    Spectrum f, s;
     for (const Vec3& wi : {direction_deg(0, 0), direction_deg(89.9, 0), direction_deg(89.9999999, 45),
                            direction_deg(37, 359.9999999)}) {
         for (const Vec3& wo : {mirror_direction(wi), wi, direction_deg(90, 10), direction_deg(89.9999, 180),
                                direction_deg(0, 0), Vec3{0, 0, -1}}) {
-            t.f(wi, wo, f);
-            t.f_stderr(wi, wo, s);
-            const double p = t.pdf(wi, wo);
+            f = t.f(wi, wo);
+            s = t.f_stderr(wi, wo);
+            const double p = t.exit_pdf(wi, wo);
             EXPECT_TRUE(std::isfinite(f[0]) && f[0] >= 0);
             EXPECT_TRUE(std::isfinite(s[0]) && s[0] >= 0);
             EXPECT_TRUE(std::isfinite(p) && p >= 0);
         }
-        BxdfSample smp;
         for (double uc : {0.0, 0.5, 0.9999999999}) {
-            const bool ok = t.sample_f(wi, uc, 0.9999999999, 0.0, smp);
-            if (ok) {
-                EXPECT_TRUE(is_finite(smp.wo) && std::isfinite(smp.pdf) && smp.pdf > 0);
+            if (const std::optional<ExitSample> smp = t.sample_exit(wi, uc, 0.9999999999, 0.0)) {
+                EXPECT_TRUE(is_finite(smp->wo) && std::isfinite(smp->pdf) && smp->pdf > 0);
             }
         }
     }
     // Below the sheet: zero.
-    t.f(direction_deg(30, 0), Vec3{0, 0, -1}, f);
+    f = t.f(direction_deg(30, 0), Vec3{0, 0, -1});
     EXPECT_EQ(f[0], 0.0);
 }
 

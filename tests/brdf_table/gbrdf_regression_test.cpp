@@ -33,10 +33,9 @@ TEST(GbrdfRegression, EveryCorpusFileDecodesOrFailsCleanly) {
             }
             try {
                 const BrdfTable table(decode_gbrdf(bytes.data(), bytes.size(), entry.path().string()));
-                double f[64];
-                table.f(direction_deg(30, 10), direction_deg(40, 200), f);
-                BxdfSample s;
-                table.sample_f(direction_deg(30, 10), 0.3, 0.6, 0.2, s);
+                const Spectrum f = table.f(direction_deg(30, 10), direction_deg(40, 200));
+                const std::optional<ExitSample> s = table.sample_exit(direction_deg(30, 10), 0.3, 0.6, 0.2);
+                EXPECT_TRUE(f.is_valid() && (!s || s->pdf > 0));
                 valid += pass;
             } catch (const Error& e) {
                 EXPECT_NE(std::string(e.what()), "");

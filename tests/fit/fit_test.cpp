@@ -52,16 +52,15 @@ BrdfTable table_of(const FitModel& model, const std::vector<double>& thetas, con
     d.reflection.stderr_ = d.reflection.value;
     const BrdfTable frames(d);
     Rng rng(5, 6);
-    std::vector<double> f(W);
     for (int32_t l = 0; l < leaves; ++l)
         for (size_t k = 0; k < K; ++k) {
             const Vec3 wi = direction_deg(d.incidences[k].theta_deg, d.incidences[k].phi_deg);
             const Vec3 wo = frames.sheet_direction(wi, d.reflection.dome.centre(l));
-            model.f(wi, wo, f.data());
+            const Spectrum f = model.f(wi, wo);
             for (size_t w = 0; w < W; ++w) {
                 const size_t e = (static_cast<size_t>(l) * K + k) * W + w;
-                d.reflection.value[e] = std::max(0.0, f[w] * (1 + noise * rng.normal()));
-                d.reflection.stderr_[e] = std::max(1e-6, noise * f[w]);
+                d.reflection.value[e] = std::max(0.0, f.v[w] * (1 + noise * rng.normal()));
+                d.reflection.stderr_[e] = std::max(1e-6, noise * f.v[w]);
             }
         }
     for (size_t k = 0; k < K; ++k)  // albedo from the values themselves, so sampling works
@@ -97,7 +96,7 @@ TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
         CaptureSettings settings;
         settings.max_depth = 6;
         const BrdfTable table(
-            test::capture_bxdf(model, t.wavelengths_nm, {0, 20, 40, 60, 75}, {0, 90}, b.rays, 8, settings));
+            test::capture_bsdf(model, t.wavelengths_nm, {0, 20, 40, 60, 75}, {0, 90}, b.rays, 8, settings));
         FitOptions o;
         o.robust = true;
         const FitResult r = fit_table(table, o);

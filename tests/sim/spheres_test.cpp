@@ -150,7 +150,7 @@ TEST(Spheres, TouchingSpheresTraceCleanly) {
     std::map<std::string, Material> materials;
     Material calcite;
     calcite.name = "calcite";
-    calcite.ior = Spectrum(1.6);
+    calcite.ior = SpectralCurve(1.6);
     materials["calcite"] = calcite;
     SceneBuilder builder(materials, {670}, 10, 10, Backing::None, "touching");
     SphereMedia media;

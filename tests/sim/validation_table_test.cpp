@@ -93,9 +93,7 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
                     bool specular = false, resolved = true;
                     const double expected = expected_f(t, wi, wo, specular, resolved);
                     if (specular || !resolved) continue;
-                    double f, s;
-                    t.f(wi, wo, &f);
-                    t.f_stderr(wi, wo, &s);
+                    const double f = t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
                     ++checked;
                     const double dev = std::fabs(f - expected);
                     worst = std::max(worst, dev / s);

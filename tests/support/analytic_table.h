@@ -5,7 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "folio/bxdf.h"
+#include "folio/blend_bsdf.h"
+#include "folio/bsdf.h"
 #include "folio/conventions.h"
 #include "folio/lobes/ggx.h"
 #include "folio/rng.h"
@@ -22,35 +23,33 @@ struct AnalyticBrdf {
     }
 };
 
-/// The Lambert + GGX BRDF as a BxDF, sampled by the 50/50 mixture of the two lobes.
-class AnalyticBxdf final : public BxDF {
+/// The Lambert + GGX BRDF as a Bsdf: the blend, at weight 1/2, of Lambert (2 kd) and GGX
+/// (2 ks), so that f is the sum and sampling the 50/50 mixture of the two lobes.
+class AnalyticBsdf final : public Bsdf {
   public:
-    explicit AnalyticBxdf(const AnalyticBrdf& b)
-        : m_brdf(b), m_ggx(b.alpha_x, b.alpha_y, {1.0}), m_lambert({1.0}) {}
+    explicit AnalyticBsdf(const AnalyticBrdf& b)
+        : m_lambert({2 * b.kd}), m_ggx(b.alpha_x, b.alpha_y, {2 * b.ks}), m_blend(m_lambert, m_ggx, 0.5) {}
     int wavelength_count() const override { return 1; }
-    void f(const Vec3& wi, const Vec3& wo, double* out) const override { out[0] = m_brdf.f(wi, wo); }
-    bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& s) const override {
-        const bool ok = uc < 0.5 ? m_lambert.sample_f(wi, 0, u1, u2, s) : m_ggx.sample_f(wi, 0, u1, u2, s);
-        if (!ok) return false;
-        s.pdf = pdf(wi, s.wo);
-        s.f[0] = m_brdf.f(wi, s.wo);
-        return true;
-    }
-    double pdf(const Vec3& wi, const Vec3& wo) const override {
-        return 0.5 * m_lambert.pdf(wi, wo) + 0.5 * m_ggx.pdf(wi, wo);
+    Spectrum f(const Vec3& wi, const Vec3& wo) const override { return m_blend.f(wi, wo); }
+    double pdf(const Vec3& wi, const Vec3& wo) const override { return m_blend.pdf(wi, wo); }
+    BsdfEval eval(const Vec3& wi, const Vec3& wo) const override { return m_blend.eval(wi, wo); }
+    std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override {
+        return m_blend.sample(wo, uc, u1, u2);
     }
 
   private:
-    AnalyticBrdf m_brdf;
-    GgxLobe m_ggx;
     LambertLobe m_lambert;
+    GgxLobe m_ggx;
+    BlendBsdf m_blend;
 };
 
-/// A table captured by Monte Carlo from any BxDF, as the simulator captures a sheet: each "ray"
-/// of incidence k leaves in a direction the BxDF samples, with weight f cos / pdf per
-/// wavelength, and goes through the same TableBuilder (pilot, refinement, tallies). The facet
-/// values are then facet averages with Monte Carlo noise, like a simulated table's.
-inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavelengths_nm,
+/// A table captured by Monte Carlo from any reciprocal Bsdf, as the simulator captures a sheet:
+/// each "ray" of incidence k leaves in the direction the Bsdf draws with the incidence as its
+/// fixed direction (for a reciprocal BRDF the density of the other direction is the same
+/// whichever is fixed), with weight f cos / pdf per wavelength, and goes through the same
+/// TableBuilder (pilot, refinement, tallies). The facet values are then facet averages with
+/// Monte Carlo noise, like a simulated table's.
+inline TableData capture_bsdf(const Bsdf& bsdf, const std::vector<double>& wavelengths_nm,
                               const std::vector<double>& thetas, const std::vector<double>& phis,
                               int64_t rays, uint64_t seed, CaptureSettings settings = {}) {
     std::vector<std::pair<double, double>> incs;
@@ -62,14 +61,13 @@ inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavel
     // One exit of incidence k: its direction and weights; false when it carries no energy.
     const auto exit = [&](size_t k, Rng& rng, Vec3& wo, double* w) {
         const Vec3 wi = direction_deg(incs[k].first, incs[k].second);
-        BxdfSample s;
-        if (!bxdf.sample_f(wi, rng.uniform(), rng.uniform(), rng.uniform(), s) || !(s.pdf > 0) ||
-            !(s.wo.z > 0))
-            return false;
-        wo = s.wo;
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        const std::optional<BsdfSample> s = bsdf.sample(wi, uc, u1, u2);
+        if (!s || !(s->wi.z > 0)) return false;
+        wo = s->wi;
         bool any = false;
         for (size_t l = 0; l < W; ++l) {
-            w[l] = s.f[l] * wo.z / s.pdf;
+            w[l] = s->f[static_cast<int>(l)] * wo.z / s->pdf;
             any = any || w[l] > 0;
         }
         return any;
@@ -120,7 +118,7 @@ inline TableData capture_bxdf(const BxDF& bxdf, const std::vector<double>& wavel
 inline TableData capture_analytic(const AnalyticBrdf& brdf, const std::vector<double>& thetas,
                                   const std::vector<double>& phis, int64_t rays, uint64_t seed,
                                   CaptureSettings settings = {}) {
-    return capture_bxdf(AnalyticBxdf(brdf), {670.0}, thetas, phis, rays, seed, settings);
+    return capture_bsdf(AnalyticBsdf(brdf), {670.0}, thetas, phis, rays, seed, settings);
 }
 
 }  // namespace folio::test

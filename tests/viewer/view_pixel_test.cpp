@@ -59,7 +59,6 @@ TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
         s.light_phi_deg = 20;
         const Vec3 light = light_direction(s);
         const Disk d = sphere_layout(W, H);
-        std::vector<double> f(weights.y.size());
         int compared = 0;
         double worst = 0;
         for (int y = 0; y < H; y += 7)
@@ -68,8 +67,7 @@ TEST(Viewer, ScreenshotMatchesTheCpuEvaluationOfTheLobes) {
                 if (qx * qx + qy * qy > 0.9) continue;
                 const Vec3 n{qx, qy, std::sqrt(1 - qx * qx - qy * qy)};
                 const Vec3 wi = to_local(n, light), wo = to_local(n, {0, 0, 1});
-                model.f(wi, wo, f.data());
-                const Rgb3 rgb = spectrum_to_linear_srgb(weights, f.data());
+                const Rgb3 rgb = spectrum_to_linear_srgb(weights, model.f(wi, wo).data());
                 for (int k = 0; k < 3; ++k) {
                     const double expected =
                         255 * srgb(rgb[static_cast<size_t>(k)] * std::max(0.0, wi.z) * std::exp2(0.5));

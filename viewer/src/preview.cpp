@@ -15,7 +15,7 @@ std::array<Rgb3, kLobeCount> lobe_rgb(const FitModel& model, const SpectralWeigh
                                       const PreviewSettings& s) {
     std::array<Rgb3, kLobeCount> out{};
     for (int l = 0; l < kLobeCount; ++l) {
-        if (!model.params().has[l] || !s.enabled[l]) continue;
+        if (!model.params().lobes.contains(static_cast<Lobe>(l)) || !s.enabled[l]) continue;
         out[static_cast<size_t>(l)] =
             spectrum_to_linear_srgb(w, model.params().amplitude(static_cast<Lobe>(l)).data());
     }

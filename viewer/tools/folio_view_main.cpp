@@ -73,21 +73,16 @@ Curves in_plane_curves(const FitModel& model, const BrdfTable* table, const Spec
                        double phi) {
     Curves c;
     const Vec3 wi = direction_deg(theta, phi);
-    std::vector<double> f(w.y.size());
-    const auto lum = [&] {
+    const auto lum = [&](const Spectrum& f) {
         double y = 0;
-        for (size_t i = 0; i < f.size(); ++i)
-            y += w.y[i] * f[i];
+        for (int i = 0; i < f.n && i < static_cast<int>(w.y.size()); ++i)
+            y += w.y[static_cast<size_t>(i)] * f[i];
         return y;
     };
     for (int e = -89; e <= 89; ++e) {
         const Vec3 wo = in_plane_exit_direction(phi, e);
-        model.f(wi, wo, f.data());
-        c.fit.push_back(static_cast<float>(lum()));
-        if (table) {
-            table->f(wi, wo, f.data());
-            c.table.push_back(static_cast<float>(lum()));
-        }
+        c.fit.push_back(static_cast<float>(lum(model.f(wi, wo))));
+        if (table) c.table.push_back(static_cast<float>(lum(table->f(wi, wo))));
     }
     return c;
 }
@@ -253,7 +248,7 @@ int run(const std::string& fit_path, const std::string& table_path, const std::s
             if (ImGui::SliderFloat("ambient", &am, 0, 0.5f)) s.ambient = am;
             const char* lobe_names[kLobeCount] = {"diffuse", "specular (GGX)", "retro", "Lafortune"};
             for (int k = 0; k < kLobeCount; ++k) {
-                if (!p.has[k]) continue;
+                if (!p.lobes.contains(static_cast<Lobe>(k))) continue;
                 if (ImGui::Checkbox(lobe_names[k], &s.enabled[k]))
                     model.set_enabled(static_cast<Lobe>(k), s.enabled[k]);
             }

@@ -40,11 +40,11 @@ nlohmann::json params_to_json(const LobeParams& p) {
     j["ks"] = p.ks;
     j["alpha_x"] = p.alpha_x;
     j["alpha_y"] = p.alpha_y;
-    if (p.has[2]) {
+    if (p.lobes.contains(Lobe::Retro)) {
         j["kr"] = p.kr;
         j["alpha_r"] = p.alpha_r;
     }
-    if (p.has[3]) {
+    if (p.lobes.contains(Lobe::Lafortune)) {
         j["kl"] = p.kl;
         j["cx"] = p.cx;
         j["cy"] = p.cy;
@@ -74,11 +74,11 @@ LobeParams params_from_json(const nlohmann::json& root, const std::string& where
     p.ks = spectrum(j, "ks", n, where);
     p.alpha_x = number(j, "alpha_x", where);
     p.alpha_y = number(j, "alpha_y", where);
-    if (p.has[2]) {
+    if (p.lobes.contains(Lobe::Retro)) {
         p.kr = spectrum(j, "kr", n, where);
         p.alpha_r = number(j, "alpha_r", where);
     }
-    if (p.has[3]) {
+    if (p.lobes.contains(Lobe::Lafortune)) {
         p.kl = spectrum(j, "kl", n, where);
         p.cx = number(j, "cx", where);
         p.cy = number(j, "cy", where);

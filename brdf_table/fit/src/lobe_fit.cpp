@@ -55,8 +55,8 @@ Solved solve(const std::vector<FitSample>& samples, const TableData& d, const st
     for (size_t k = 0; k < d.incidences.size(); ++k)
         if (d.incidences[k].theta_deg < d.incidences[k0].theta_deg) k0 = k;
     for (size_t l = 0; l < W; ++l)
-        amp[l] = {std::clamp(0.8 * d.incidences[k0].albedo[l], 0.0, 1.0), 0.1, p.has[2] ? 0.03 : 0.0,
-                  p.has[3] ? 0.03 : 0.0};
+        amp[l] = {std::clamp(0.8 * d.incidences[k0].albedo[l], 0.0, 1.0), 0.1,
+                  p.lobes.contains(Lobe::Retro) ? 0.03 : 0.0, p.lobes.contains(Lobe::Lafortune) ? 0.03 : 0.0};
 
     ceres::Problem::Options po;
     ceres::Problem problem(po);
@@ -75,13 +75,13 @@ Solved solve(const std::vector<FitSample>& samples, const TableData& d, const st
     // What the model does not have stays fixed.
     std::vector<int> fixed_shape;
     if (d.isotropic) fixed_shape.push_back(1);
-    if (!p.has[2]) fixed_shape.push_back(2);
+    if (!p.lobes.contains(Lobe::Retro)) fixed_shape.push_back(2);
     if (!p.oren_nayar) fixed_shape.push_back(3);
-    if (!p.has[3]) fixed_shape.insert(fixed_shape.end(), {4, 5, 6, 7});
+    if (!p.lobes.contains(Lobe::Lafortune)) fixed_shape.insert(fixed_shape.end(), {4, 5, 6, 7});
     if (!fixed_shape.empty()) problem.SetManifold(shape, new ceres::SubsetManifold(kShape, fixed_shape));
     std::vector<int> fixed_amp;
-    if (!p.has[2]) fixed_amp.push_back(2);
-    if (!p.has[3]) fixed_amp.push_back(3);
+    if (!p.lobes.contains(Lobe::Retro)) fixed_amp.push_back(2);
+    if (!p.lobes.contains(Lobe::Lafortune)) fixed_amp.push_back(3);
     for (size_t l = 0; l < W; ++l) {
         if (!fixed_amp.empty())
             problem.SetManifold(amp[l].data(), new ceres::SubsetManifold(kAmp, fixed_amp));

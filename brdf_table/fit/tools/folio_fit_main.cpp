@@ -32,13 +32,11 @@ void write_compare(const std::string& path, const BrdfTable& table, const FitMod
     for (double w : d.wavelengths_nm)
         f << ",fit_" << w;
     f << "\n";
-    std::vector<double> a(d.wavelength_count()), b(a.size());
     for (const TableIncidence& inc : d.incidences) {
         const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
         for (double e = -90 + step / 2; e < 90; e += step) {
             const Vec3 wo = in_plane_exit_direction(inc.phi_deg, e);
-            table.f(wi, wo, a.data());
-            model.f(wi, wo, b.data());
+            const std::vector<double> a = table.f(wi, wo).to_vector(), b = model.f(wi, wo).to_vector();
             f << inc.theta_deg << "," << inc.phi_deg << "," << e;
             for (double x : a)
                 f << "," << x;
@@ -129,7 +127,7 @@ int main(int argc, char** argv) {
             std::printf("  l2_cos %.4f  log_rmse %.4f  log_rmse_below_80 %.4f\n", r.errors.l2_cos,
                         r.errors.log_rmse, r.errors.log_rmse_below_80);
             std::printf("  alpha_x %.4f alpha_y %.4f", r.params.alpha_x, r.params.alpha_y);
-            if (r.params.has[2]) std::printf(" alpha_r %.4f", r.params.alpha_r);
+            if (r.params.lobes.contains(Lobe::Retro)) std::printf(" alpha_r %.4f", r.params.alpha_r);
             if (r.params.oren_nayar) std::printf(" sigma %.4f", r.params.sigma);
             std::printf("; kd[0] %.4f ks[0] %.4f\n", r.params.kd[0], r.params.ks[0]);
         }

@@ -8,45 +8,57 @@
 // neighbour k is looked up in the leaf holding M_q(wo), M_q the specular-aligned frame of the
 // query's own incidence (frame.h), so specular peaks line up instead of smearing.
 //
-// sample_f picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of k,
-// averaged over wavelengths), a leaf by its share of E_k, and a direction uniformly inside the
-// leaf's spherical triangle, mapped back by M_q^-1. The pdf is the exact mixture
-//   pdf(wo) = sum_k P_k (E_kL / E_k) / Omega(L),  L the leaf of M_q(wo);
-// directions that land below the sheet are returned as failures, so pdf integrates to <= 1.
+// The table is indexed by the light's incidence and samples exits, as the capture made it:
+// sample_exit(wi) picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of
+// k, averaged over wavelengths), a leaf by its share of E_k, and a direction uniformly inside
+// the leaf's spherical triangle, mapped back by M_q^-1. The density is the exact mixture
+//   exit_pdf(wi, wo) = sum_k P_k (E_kL / E_k) / Omega(L),  L the leaf of M_q(wo);
+// directions that land below the sheet are returned as failures, so it integrates to <= 1.
+// TableBsdf (table_bsdf.h) presents a table in the convention of bsdf.h.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "folio/bxdf.h"
+#include "folio/bsdf.h"
 #include "folio/frame.h"
 #include "folio/gbrdf_format.h"
 
 namespace folio {
 
-class BrdfTable final : public BxDF {
+/// An exit direction drawn for a fixed incidence.
+struct ExitSample {
+    Spectrum f;      ///< f(wi, wo) per wavelength (1/sr)
+    Vec3 wo;         ///< the drawn exit
+    double pdf = 0;  ///< solid-angle density of wo given wi, > 0
+};
+
+class BrdfTable {
   public:
     explicit BrdfTable(TableData data, const std::string& where = "table");
     static BrdfTable load(const std::string& path);
 
     const TableData& data() const { return m_data; }
-    int wavelength_count() const override { return static_cast<int>(m_data.wavelength_count()); }
+    int wavelength_count() const { return static_cast<int>(m_data.wavelength_count()); }
 
-    void f(const Vec3& wi, const Vec3& wo, double* out) const override;
-    bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
-    double pdf(const Vec3& wi, const Vec3& wo) const override;
-    /// f and pdf from one lookup of wi's neighbours and one location of wo.
-    double f_pdf(const Vec3& wi, const Vec3& wo, double* out) const override;
+    /// f(wi, wo) for light from wi: the blend of wi's neighbouring incidences.
+    Spectrum f(const Vec3& wi, const Vec3& wo) const;
+    /// Draws an exit wo for the incidence wi with density exit_pdf(wi, wo).
+    std::optional<ExitSample> sample_exit(const Vec3& wi, double uc, double u1, double u2) const;
+    double exit_pdf(const Vec3& wi, const Vec3& wo) const;
+    /// f(wi, wo) and exit_pdf(wi, wo) from one lookup of wi's neighbours and one location of wo.
+    BsdfEval f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const;
 
     /// f of one sampled incidence k in its own frame, no blending: what the capture stored for
     /// the exit wo (at theta_i = 0 this tells the azimuths apart, e.g. for s light on an
     /// anisotropic sheet, which f, blind to polarisation, does not).
-    void f_at_incidence(uint16_t k, const Vec3& wo, double* out, double* stderr_out = nullptr) const;
+    Spectrum f_at_incidence(uint16_t k, const Vec3& wo, Spectrum* stderr_out = nullptr) const;
 
     /// Standard error of f per wavelength (the same blend of the neighbours' errors, in
     /// quadrature; a leaf no ray of a neighbour reached counts with the resolution of one ray).
-    void f_stderr(const Vec3& wi, const Vec3& wo, double* out) const;
+    Spectrum f_stderr(const Vec3& wi, const Vec3& wo) const;
     /// Transmission (BTDF, 1/sr, no cosine) for wo below the sheet; 0 without a transmission dome.
-    void f_transmission(const Vec3& wi, const Vec3& wo, double* out) const;
+    Spectrum f_transmission(const Vec3& wi, const Vec3& wo) const;
 
     struct Neighbour {
         uint16_t incidence = 0;
@@ -75,8 +87,10 @@ class BrdfTable final : public BxDF {
         int count = 0;
     };
     Query query(const Vec3& wi) const;
-    /// Adds the neighbours' values of `leaf` into out (zeroed by the caller).
-    void blend(const Query& q, int32_t leaf, double* out) const;
+    /// Adds the neighbours' values of `leaf` of dome d (reflection or transmission) into out.
+    void blend(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const;
+    /// sum_k w_k E_k: the normalisation of the sampling mixture (0 when nothing was captured).
+    double mixture_total(const Query& q) const;
     /// The mixture density on `leaf`; total = sum_k w_k E_k.
     double density(const Query& q, int32_t leaf, double total) const;
     Vec3 to_frame(const Query& q, const Vec3& wo) const;

@@ -23,11 +23,11 @@
 
 #include "folio/geodesic_dome.h"
 #include "folio/polarization.h"
+#include "folio/spectrum.h"
 
 namespace folio {
 
 inline constexpr uint32_t kGbrdfVersion = 1;
-inline constexpr uint32_t kGbrdfMaxWavelengths = 64;
 inline constexpr uint32_t kGbrdfMaxIncidences = 4096;
 inline constexpr int kGbrdfMaxDepth = 10;
 

@@ -40,17 +40,17 @@ LobeParams LobeParams::of_model(const std::string& model, const std::vector<doub
     p.kr.assign(n, 0.0);
     p.kl.assign(n, 0.0);
     if (model == "lambert+ggx") {
-        p.has[2] = p.has[3] = false;
+        p.lobes = {Lobe::Diffuse, Lobe::Specular};
     } else if (model == "lambert+ggx+retro") {
-        p.has[2] = true;
+        p.lobes.insert(Lobe::Retro);
         p.kr.assign(n, 0.05);
     } else if (model == "oren-nayar+ggx+retro") {
         p.oren_nayar = true;
         p.sigma = 0.3;
-        p.has[2] = true;
+        p.lobes.insert(Lobe::Retro);
         p.kr.assign(n, 0.05);
     } else if (model == "lambert+ggx+retro+lafortune") {
-        p.has[2] = p.has[3] = true;
+        p.lobes = {Lobe::Diffuse, Lobe::Specular, Lobe::Retro, Lobe::Lafortune};
         p.kr.assign(n, 0.05);
         p.kl.assign(n, 0.05);
     } else {
@@ -62,8 +62,8 @@ LobeParams LobeParams::of_model(const std::string& model, const std::vector<doub
 
 std::string LobeParams::model_name() const {
     std::string s = oren_nayar ? "oren-nayar+ggx" : "lambert+ggx";
-    if (has[2]) s += "+retro";
-    if (has[3]) s += "+lafortune";
+    if (lobes.contains(Lobe::Retro)) s += "+retro";
+    if (lobes.contains(Lobe::Lafortune)) s += "+lafortune";
     return s;
 }
 
@@ -90,7 +90,7 @@ FitModel::FitModel(LobeParams params) : m_p(std::move(params)) {
         a.resize(n, 0.0);
         for (double& x : a)
             x = std::isfinite(x) ? std::max(0.0, x) : 0.0;
-        m_on[l] = m_p.has[l];
+        m_on[l] = m_p.lobes.contains(static_cast<Lobe>(l));
     }
     const auto finite_or = [](double x, double d) { return std::isfinite(x) ? x : d; };
     m_p.alpha_x = std::clamp(finite_or(m_p.alpha_x, 0.2), 1e-4, 10.0);
@@ -105,7 +105,7 @@ FitModel::FitModel(LobeParams params) : m_p(std::move(params)) {
 }
 
 void FitModel::set_enabled(Lobe l, bool on) {
-    m_on[static_cast<int>(l)] = on && m_p.has[static_cast<int>(l)];
+    m_on[index(l)] = on && m_p.lobes.contains(l);
     update_weights();
 }
 
@@ -140,33 +140,40 @@ double FitModel::lobe_shape(Lobe l, const Vec3& wi, const Vec3& wo) const {
     return std::isfinite(s) ? s : 0.0;
 }
 
-void FitModel::f(const Vec3& wi, const Vec3& wo, double* out) const {
-    const size_t n = m_p.wavelengths_nm.size();
-    std::fill(out, out + n, 0.0);
+Spectrum FitModel::f(const Vec3& wi, const Vec3& wo) const {
+    Spectrum out(wavelength_count());
     for (int l = 0; l < kLobeCount; ++l) {
         if (!m_on[l]) continue;
         const double s = lobe_shape(static_cast<Lobe>(l), wi, wo);
         if (s == 0) continue;
         const std::vector<double>& a = m_p.amplitude(static_cast<Lobe>(l));
-        for (size_t k = 0; k < n; ++k)
-            out[k] += a[k] * s;
+        for (int k = 0; k < out.n; ++k)
+            out[k] += a[static_cast<size_t>(k)] * s;
     }
+    return out;
+}
+
+// The Lafortune lobe's axis for the fixed direction: C * w, normalised (none when it vanishes).
+std::optional<Vec3> FitModel::lafortune_axis(const Vec3& w) const {
+    const Vec3 s{m_p.cx * w.x, m_p.cy * w.y, m_p.cz * w.z};
+    const double len = length(s);
+    if (!(len > 0)) return std::nullopt;
+    return s / len;
 }
 
 double FitModel::lobe_pdf(Lobe l, const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     switch (l) {
     case Lobe::Diffuse:
-        return wo.z * kInvPi;
+        return cosine_hemisphere_pdf(wi.z);
     case Lobe::Specular:
         return GgxShape(m_p.alpha_x, m_p.alpha_y).pdf(wi, wo);
     case Lobe::Retro:
-        return GgxShape(m_p.alpha_r, m_p.alpha_r).pdf(wi, Vec3{-wo.x, -wo.y, wo.z});
+        return GgxShape(m_p.alpha_r, m_p.alpha_r).pdf(mirror_direction(wi), wo);
     case Lobe::Lafortune: {
-        const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
-        const double len = length(s);
-        if (!(len > 0)) return 0;
-        const double c = dot(s / len, wo);
+        const std::optional<Vec3> axis = lafortune_axis(wo);
+        if (!axis) return 0;
+        const double c = dot(*axis, wi);
         return c > 0 ? (m_p.n + 1) / (2 * kPi) * std::pow(c, m_p.n) : 0.0;
     }
     }
@@ -181,36 +188,34 @@ double FitModel::pdf(const Vec3& wi, const Vec3& wo) const {
     return std::isfinite(p) ? p : 0.0;
 }
 
-bool FitModel::sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const {
-    out.pdf = 0;
-    if (!(wi.z > 0)) return false;
-    const int l = sample_discrete(m_weight, kLobeCount, uc);
-    if (l < 0) return false;
-    Vec3 wo;
-    switch (static_cast<Lobe>(l)) {
+std::optional<Vec3> FitModel::sample_lobe(Lobe l, const Vec3& wo, double u1, double u2) const {
+    switch (l) {
     case Lobe::Diffuse:
-        wo = sample_cosine_hemisphere(u1, u2);
-        break;
+        return sample_cosine_hemisphere(u1, u2);
     case Lobe::Specular:
-        if (!GgxShape(m_p.alpha_x, m_p.alpha_y).sample(wi, u1, u2, wo)) return false;
-        break;
-    case Lobe::Retro:
-        if (!GgxShape(m_p.alpha_r, m_p.alpha_r).sample(wi, u1, u2, wo)) return false;
-        wo = {-wo.x, -wo.y, wo.z};
-        break;
+        return GgxShape(m_p.alpha_x, m_p.alpha_y).sample(wo, u1, u2);
+    case Lobe::Retro: {
+        const std::optional<Vec3> w = GgxShape(m_p.alpha_r, m_p.alpha_r).sample(wo, u1, u2);
+        if (!w) return std::nullopt;
+        return mirror_direction(*w);
+    }
     case Lobe::Lafortune: {
-        const Vec3 s{m_p.cx * wi.x, m_p.cy * wi.y, m_p.cz * wi.z};
-        if (!(length(s) > 0)) return false;
+        const std::optional<Vec3> axis = lafortune_axis(wo);
+        if (!axis) return std::nullopt;
         // cos^n around the axis: cos = u^(1 / (n + 1)).
-        wo = around(normalize(s), std::pow(u1, 1.0 / (m_p.n + 1)), 2 * kPi * u2);
-        break;
+        return around(*axis, std::pow(u1, 1.0 / (m_p.n + 1)), 2 * kPi * u2);
     }
     }
-    if (!(wo.z > 0)) return false;
-    out.wo = wo;
-    out.pdf = pdf(wi, wo);
-    f(wi, wo, out.f.data());
-    return out.pdf > 0;
+    return std::nullopt;
+}
+
+std::optional<BsdfSample> FitModel::sample(const Vec3& wo, double uc, double u1, double u2) const {
+    if (!(wo.z > 0)) return std::nullopt;
+    const int l = sample_discrete(m_weight, kLobeCount, uc);
+    if (l < 0) return std::nullopt;
+    const std::optional<Vec3> wi = sample_lobe(static_cast<Lobe>(l), wo, u1, u2);
+    if (!wi || !(wi->z > 0)) return std::nullopt;
+    return make_sample(*wi, eval(*wi, wo));
 }
 
 }  // namespace folio

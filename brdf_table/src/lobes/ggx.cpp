@@ -4,111 +4,100 @@
 #include <cmath>
 
 #include "folio/check.h"
+#include "folio/conventions.h"
+#include "folio/lobes/lobe_math.h"
 #include "folio/sampling.h"
 
 namespace folio {
+namespace {
+
+lobes::V3<double> v(const Vec3& a) {
+    return {a.x, a.y, a.z};
+}
+
+// A NaN is a bug; overflow as a cosine goes to 0 is a limit, kept finite.
+double finite_or_zero(double x) {
+    FOLIO_DCHECK(!std::isnan(x));
+    return std::isfinite(x) ? x : 0.0;
+}
+
+Spectrum scaled(const std::vector<double>& amplitude, double s) {
+    Spectrum out(static_cast<int>(amplitude.size()));
+    for (int l = 0; l < out.n; ++l)
+        out[l] = amplitude[static_cast<size_t>(l)] * s;
+    return out;
+}
+
+}  // namespace
 
 GgxShape::GgxShape(double alpha_x, double alpha_y)
     : ax(std::isfinite(alpha_x) ? std::max(alpha_x, 1e-4) : 1.0),
       ay(std::isfinite(alpha_y) ? std::max(alpha_y, 1e-4) : 1.0) {}
 
 double GgxShape::distribution(const Vec3& h) const {
-    if (!(h.z > 0)) return 0;
-    const double x = h.x / ax, y = h.y / ay;
-    const double d = x * x + y * y + h.z * h.z;
-    return 1.0 / (kPi * ax * ay * d * d);
+    return h.z > 0 ? lobes::ggx_distribution(ax, ay, v(h)) : 0.0;
 }
 
 double GgxShape::lambda(const Vec3& w) const {
-    if (!(w.z > 0)) return 0;
-    const double a = (w.x * w.x * ax * ax + w.y * w.y * ay * ay) / (w.z * w.z);
-    return a / (2 * (1 + std::sqrt(1 + a)));
+    return w.z > 0 ? lobes::ggx_lambda(ax, ay, v(w)) : 0.0;
 }
-
-namespace {
-
-// The half vector of two directions above the surface; false when either is below (or they
-// cancel).
-bool half_vector(const Vec3& wi, const Vec3& wo, Vec3& h) {
-    if (!(wi.z > 0) || !(wo.z > 0)) return false;
-    const Vec3 sum = wi + wo;
-    const double l = length(sum);
-    if (!(l > 0)) return false;
-    h = sum / l;
-    return true;
-}
-
-}  // namespace
 
 double GgxShape::value(const Vec3& wi, const Vec3& wo) const {
-    Vec3 h;
-    if (!half_vector(wi, wo, h)) return 0;
-    const double g2 = 1.0 / (1 + lambda(wi) + lambda(wo));
-    const double v = distribution(h) * g2 / (4 * wi.z * wo.z);
-    FOLIO_DCHECK(!std::isnan(v));  // a NaN is a bug; overflow as cos -> 0 is a limit, kept finite
-    return std::isfinite(v) ? v : 0.0;
+    return finite_or_zero(lobes::ggx_value(ax, ay, v(wi), v(wo)));
 }
 
-bool GgxShape::sample(const Vec3& wi, double u1, double u2, Vec3& wo) const {
-    if (!(wi.z > 0)) return false;
+std::optional<Vec3> GgxShape::sample(const Vec3& fixed, double u1, double u2) const {
+    if (!(fixed.z > 0)) return std::nullopt;
     const double r = std::sqrt(u1 / std::max(1e-300, 1 - u1));
     const double phi = 2 * kPi * u2;
     const Vec3 h = normalize(Vec3{ax * r * std::cos(phi), ay * r * std::sin(phi), 1.0});
-    const double wh = dot(wi, h);
-    if (!(wh > 0)) return false;
-    wo = h * (2 * wh) - wi;
-    return wo.z > 0;
+    const double wh = dot(fixed, h);
+    if (!(wh > 0)) return std::nullopt;
+    const Vec3 drawn = h * (2 * wh) - fixed;
+    if (!(drawn.z > 0)) return std::nullopt;
+    return drawn;
 }
 
-double GgxShape::pdf(const Vec3& wi, const Vec3& wo) const {
-    Vec3 h;
-    if (!half_vector(wi, wo, h)) return 0;
-    const double wh = dot(wi, h);
+double GgxShape::pdf(const Vec3& drawn, const Vec3& fixed) const {
+    if (!(drawn.z > 0) || !(fixed.z > 0)) return 0;
+    const Vec3 sum = drawn + fixed;
+    const double l = length(sum);
+    if (!(l > 0)) return 0;
+    const Vec3 h = sum / l;
+    const double wh = dot(fixed, h);
     if (!(wh > 0)) return 0;
-    const double p = distribution(h) * h.z / (4 * wh);
-    FOLIO_DCHECK(!std::isnan(p));
-    return std::isfinite(p) ? p : 0.0;
+    return finite_or_zero(distribution(h) * h.z / (4 * wh));
 }
 
 GgxLobe::GgxLobe(double alpha_x, double alpha_y, std::vector<double> amplitude)
     : m_shape(alpha_x, alpha_y), m_amplitude(std::move(amplitude)) {}
 
-void GgxLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
-    const double s = shape(wi, wo);
-    for (size_t l = 0; l < m_amplitude.size(); ++l)
-        out[l] = m_amplitude[l] * s;
-}
-
-bool GgxLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
-    out.pdf = 0;
-    if (!m_shape.sample(wi, u1, u2, out.wo)) return false;
-    out.pdf = pdf(wi, out.wo);
-    f(wi, out.wo, out.f.data());
-    return out.pdf > 0;
+Spectrum GgxLobe::f(const Vec3& wi, const Vec3& wo) const {
+    return scaled(m_amplitude, shape(wi, wo));
 }
 
 double GgxLobe::pdf(const Vec3& wi, const Vec3& wo) const {
     return m_shape.pdf(wi, wo);
 }
 
-void LambertLobe::f(const Vec3& wi, const Vec3& wo, double* out) const {
-    const bool above = wi.z > 0 && wo.z > 0;
-    for (size_t l = 0; l < m_albedo.size(); ++l)
-        out[l] = above ? m_albedo[l] * kInvPi : 0.0;
+std::optional<BsdfSample> GgxLobe::sample(const Vec3& wo, double, double u1, double u2) const {
+    const std::optional<Vec3> wi = m_shape.sample(wo, u1, u2);
+    if (!wi) return std::nullopt;
+    return make_sample(*wi, eval(*wi, wo));
 }
 
-bool LambertLobe::sample_f(const Vec3& wi, double, double u1, double u2, BxdfSample& out) const {
-    out.pdf = 0;
-    if (!(wi.z > 0)) return false;
-    out.wo = sample_cosine_hemisphere(u1, u2);
-    if (!(out.wo.z > 0)) return false;
-    out.pdf = out.wo.z * kInvPi;
-    f(wi, out.wo, out.f.data());
-    return true;
+Spectrum LambertLobe::f(const Vec3& wi, const Vec3& wo) const {
+    return scaled(m_albedo, (wi.z > 0 && wo.z > 0) ? kInvPi : 0.0);
 }
 
 double LambertLobe::pdf(const Vec3& wi, const Vec3& wo) const {
-    return (wi.z > 0 && wo.z > 0) ? wo.z * kInvPi : 0.0;
+    return wo.z > 0 ? cosine_hemisphere_pdf(wi.z) : 0.0;
+}
+
+std::optional<BsdfSample> LambertLobe::sample(const Vec3& wo, double, double u1, double u2) const {
+    if (!(wo.z > 0)) return std::nullopt;
+    const Vec3 wi = sample_cosine_hemisphere(u1, u2);
+    return make_sample(wi, eval(wi, wo));
 }
 
 }  // namespace folio

@@ -5,6 +5,10 @@
 //  - directions point away from the surface: wi towards the light, wo towards the viewer, so the
 //    mirror of wi = (theta, phi) is (theta, phi + 180 deg) and the retro direction is wi itself;
 //  - f(wi, wo) is the BRDF in 1/sr without the cosine;
+//  - every BSDF implements bsdf.h: sample(wo, ...) fixes wo, the direction the path arrived
+//    along, and draws wi; pdf(wi, wo) is the solid-angle density of wi given wo. A table is
+//    indexed by the light's incidence and samples exits; it meets this convention by
+//    reciprocity in one place (table_bsdf.h);
 //  - lengths in micrometres (_um), wavelengths in nanometres (_nm), absorption per micrometre;
 //  - in-plane curves: signed exit angle in degrees, positive on the specular side (mirror at
 //    +theta_i), negative on the light's side (retro at -theta_i).

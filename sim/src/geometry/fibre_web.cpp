@@ -17,6 +17,7 @@
 #include "folio/geometry/component.h"
 #include "folio/geometry/fibres.h"
 #include "folio/rng.h"
+#include "folio/rng_streams.h"
 
 namespace folio {
 
@@ -132,7 +133,7 @@ std::vector<EllipticCylinder> place_fibre_web(const FibreWebSpec& s, double tile
            << ", or fibres would meet their own periodic image";
         throw Error(os.str());
     }
-    Rng rng(seed, 0xF1B3);
+    Rng rng(seed, streams::kFibreWeb);
     double shift_x = 0, shift_y = 0;
     // Spatial index: cells of a few fibre widths; each placed fibre is listed in every cell its
     // footprint's bounding box covers (wrapped), so a new fibre meets only fibres near it.

@@ -10,6 +10,7 @@
 #include "folio/geometry/component.h"
 #include "folio/geometry/layer_stack.h"
 #include "folio/rng.h"
+#include "folio/rng_streams.h"
 
 namespace folio {
 
@@ -109,7 +110,7 @@ class Formation final : public Component {
     }
 
     void draw_counts(int64_t nx, int64_t ny, uint64_t seed) {
-        Rng rng(seed, 0xF0F0);
+        Rng rng(seed, streams::kFormation);
         m_counts.assign(static_cast<size_t>(nx * ny), 0);
         // Poisson by inversion of its CDF, tabulated out to where the tail is negligible.
         std::vector<double> cdf;

@@ -10,6 +10,7 @@
 #include "folio/error.h"
 #include "folio/geometry/component.h"
 #include "folio/rng.h"
+#include "folio/rng_streams.h"
 
 namespace folio {
 
@@ -40,7 +41,7 @@ class Ink final : public Component {
         if (inked_count < total && scene.has_full_plane(z_base))
             throw Error(m_where + ": partial coverage directly on a flat layer top would coincide with it; "
                                   "use coverage 1 there, or put the ink on a fibre web or coating");
-        Rng rng(seed, 0x1A4);
+        Rng rng(seed, streams::kInkPatches);
         // Patches: a random choice of inked_count cells (Fisher-Yates).
         std::vector<int> order(static_cast<size_t>(total));
         std::iota(order.begin(), order.end(), 0);

@@ -7,6 +7,7 @@
 
 #include "folio/conventions.h"
 #include "folio/rng.h"
+#include "folio/rng_streams.h"
 
 namespace folio {
 
@@ -63,7 +64,7 @@ PackingResult pack_spheres(double tile_x, double tile_y, double z0, double z1, d
     const auto cell_of = [&](double v, double size, int64_t n) {
         return std::clamp<int64_t>(static_cast<int64_t>(std::floor(v / size)), 0, n - 1);
     };
-    Rng rng(seed, 0x5EED5);
+    Rng rng(seed, streams::kSpherePacking);
     int64_t failures = 0;
     while (static_cast<int64_t>(out.spheres.size()) < target) {
         const Vec3 c{rng.uniform() * tile_x, rng.uniform() * tile_y,

@@ -31,15 +31,15 @@ const char* to_string(Backing b) {
 namespace {
 
 // A spectral quantity: a number, or {"nm": [...], "<value_key>": [...]}.
-Spectrum parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key,
-                        bool positive_only) {
+SpectralCurve parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key,
+                             bool positive_only) {
     const Json& j = r.raw(key);
     if (j.is_number()) {
         const double v = r.number(key);
         if (positive_only ? !(v > 0) : v < 0)
             r.fail(key, std::string("expected a number ") + (positive_only ? "> 0" : ">= 0") + ", got " +
                             j.dump());
-        return Spectrum(v);
+        return SpectralCurve(v);
     }
     if (!j.is_object())
         r.fail(key, "expected a number or a spectral table {\"nm\": [...], \"" + value_key + "\": [...]}");
@@ -50,7 +50,7 @@ Spectrum parse_spectrum(JsonReader& r, const std::string& key, const std::string
     for (double v : values)
         if (positive_only ? !(v > 0) : v < 0)
             r.fail(key, std::string("spectral values must be ") + (positive_only ? "> 0" : ">= 0"));
-    return Spectrum(std::move(nm), std::move(values), r.where(key));
+    return SpectralCurve(std::move(nm), std::move(values), r.where(key));
 }
 
 Material parse_material(JsonReader& r, const std::string& name) {
@@ -110,7 +110,7 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
 
     JsonReader light = top.object("light");
     m.wavelengths_nm = light.numbers("wavelengths_nm", 1);
-    if (m.wavelengths_nm.size() > kMaxWavelengths)
+    if (m.wavelengths_nm.size() > static_cast<size_t>(kMaxWavelengths))
         light.fail("wavelengths_nm", "at most " + std::to_string(kMaxWavelengths) + " wavelengths");
     for (double nm : m.wavelengths_nm)
         if (!(nm >= 100 && nm <= 100000))

@@ -18,7 +18,6 @@ double InPlaneCurve::at(double exit) const {
 std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_deg, double min_exit,
                                           double max_exit) {
     std::vector<InPlaneCurve> out;
-    std::vector<double> f(static_cast<size_t>(table.wavelength_count())), s(f.size());
     for (size_t k = 0; k < table.data().incidences.size(); ++k) {
         const TableIncidence& inc = table.data().incidences[k];
         InPlaneCurve c;
@@ -28,7 +27,8 @@ std::vector<InPlaneCurve> in_plane_curves(const BrdfTable& table, double step_de
         for (int i = 0; i <= n; ++i) {
             const double e = min_exit + i * step_deg;
             const Vec3 wo = in_plane_exit_direction(inc.phi_deg, std::clamp(e, -89.9999, 89.9999));
-            table.f_at_incidence(static_cast<uint16_t>(k), wo, f.data(), s.data());
+            Spectrum s;
+            const Spectrum f = table.f_at_incidence(static_cast<uint16_t>(k), wo, &s);
             c.exit_deg.push_back(e);
             c.brdf.push_back(f[0]);
             c.brdf_stderr.push_back(s[0]);

@@ -8,6 +8,7 @@
 #include "folio/conventions.h"
 #include "folio/geometry/scene_builder.h"
 #include "folio/parallel.h"
+#include "folio/rng_streams.h"
 #include "folio/table_builder.h"
 
 namespace folio {
@@ -97,7 +98,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                          model.backing, model.file);
     double z = 0;
     for (size_t i = 0; i < model.components.size(); ++i) {
-        z = model.components[i]->build(builder, z, splitmix64(report.seed ^ (0xC0FFEEull + i)));
+        z = model.components[i]->build(builder, z, streams::component_seed(report.seed, i));
         Json realised = model.components[i]->realised();
         realised["type"] = model.components[i]->type();
         report.components.push_back(realised);
@@ -153,8 +154,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                 const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
                 const int64_t first = (chunk % pilot_chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
-                Rng rng(report.seed, splitmix64((1ull << 62) ^ (static_cast<uint64_t>(inc) << 32) ^
-                                                static_cast<uint64_t>(chunk % pilot_chunks)));
+                Rng rng(report.seed, streams::pilot_chunk(inc, static_cast<uint64_t>(chunk % pilot_chunks)));
                 std::vector<PilotExit> exits;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
@@ -207,8 +207,7 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
             const int64_t first = in_inc * kChunkRays;
             const int64_t count = std::min(kChunkRays, rays - first);
             IncidenceTally tally = make_tally(inc);
-            Rng rng(report.seed, splitmix64(static_cast<uint64_t>(inc) * 0x100000001B3ull +
-                                            static_cast<uint64_t>(in_inc)));
+            Rng rng(report.seed, streams::capture_chunk(inc, static_cast<uint64_t>(in_inc)));
             PathOutcome outcome;
             for (int64_t k = 0; k < count; ++k) {
                 trace_path(*scene, setups[inc], first + k, rng, outcome);

@@ -2,24 +2,44 @@
 // A handful of analytic lobes with spectral amplitudes: what folio-fit fits to a table, and what
 // the renderer (--fit) and the viewer evaluate instead of it. Formulas in lobe_math.h.
 //   f = kd Diffuse + ks GGX(ax, ay) + kr Retro(ar) + kl Lafortune(C, n)     (per wavelength)
-// Diffuse is Lambert (1/pi) or Oren-Nayar(sigma). sample_f picks a lobe with probability in
-// proportion to its mean amplitude and samples it (cosine; GGX's D cos; GGX mirrored; the
-// cos^n lobe around C * wi); pdf is the exact mixture.
+// Diffuse is Lambert (1/pi) or Oren-Nayar(sigma). sample picks a lobe with probability in
+// proportion to its mean amplitude and samples wi for wo (cosine; GGX's D cos; GGX mirrored;
+// the cos^n lobe around C * wo -- every lobe is symmetric in wi and wo); pdf is the exact
+// mixture.
+#include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "folio/bxdf.h"
+#include "folio/bsdf.h"
 
 namespace folio {
 
 enum class Lobe { Diffuse = 0, Specular = 1, Retro = 2, Lafortune = 3 };
 inline constexpr int kLobeCount = 4;
+constexpr int index(Lobe l) {
+    return static_cast<int>(l);
+}
+
+/// Which lobes a model has.
+class LobeSet {
+  public:
+    constexpr LobeSet(std::initializer_list<Lobe> lobes) {
+        for (Lobe l : lobes)
+            m_bits |= 1u << index(l);
+    }
+    constexpr bool contains(Lobe l) const { return (m_bits >> index(l)) & 1u; }
+    constexpr void insert(Lobe l) { m_bits |= 1u << index(l); }
+
+  private:
+    unsigned m_bits = 0;
+};
 
 struct LobeParams {
     std::vector<double> wavelengths_nm;
     bool oren_nayar = false;  ///< diffuse lobe: Oren-Nayar instead of Lambert
     double sigma = 0;         ///< Oren-Nayar roughness (radians)
-    bool has[kLobeCount] = {true, true, false, false};
+    LobeSet lobes{Lobe::Diffuse, Lobe::Specular};
     std::vector<double> kd, ks, kr, kl;       ///< amplitudes per wavelength
     double alpha_x = 0.2, alpha_y = 0.2;      ///< GGX roughness along MD, CD
     double alpha_r = 0.3;                     ///< retro lobe roughness
@@ -33,24 +53,28 @@ struct LobeParams {
     std::vector<double>& amplitude(Lobe l);
 };
 
-class FitModel final : public BxDF {
+class FitModel final : public Bsdf {
   public:
     explicit FitModel(LobeParams params);
     int wavelength_count() const override { return static_cast<int>(m_p.wavelengths_nm.size()); }
-    void f(const Vec3& wi, const Vec3& wo, double* out) const override;
-    bool sample_f(const Vec3& wi, double uc, double u1, double u2, BxdfSample& out) const override;
+    Spectrum f(const Vec3& wi, const Vec3& wo) const override;
     double pdf(const Vec3& wi, const Vec3& wo) const override;
+    std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override;
 
     /// One lobe's value without its amplitude.
     double lobe_shape(Lobe l, const Vec3& wi, const Vec3& wo) const;
     /// Switches a lobe off (or on again) for evaluation and sampling.
     void set_enabled(Lobe l, bool on);
-    bool enabled(Lobe l) const { return m_on[static_cast<int>(l)]; }
+    bool enabled(Lobe l) const { return m_on[index(l)]; }
     const LobeParams& params() const { return m_p; }
 
   private:
     void update_weights();
+    /// Density of wi given wo under lobe l's own sampling.
     double lobe_pdf(Lobe l, const Vec3& wi, const Vec3& wo) const;
+    /// The direction lobe l draws for wo, if any.
+    std::optional<Vec3> sample_lobe(Lobe l, const Vec3& wo, double u1, double u2) const;
+    std::optional<Vec3> lafortune_axis(const Vec3& w) const;
     LobeParams m_p;
     bool m_on[kLobeCount];
     double m_weight[kLobeCount] = {0, 0, 0, 0};  // sampling probabilities

@@ -6,15 +6,15 @@
 #include <string>
 #include <vector>
 
-#include "folio/material/spectrum.h"
+#include "folio/material/spectral_curve.h"
 
 namespace folio {
 
 struct Material {
     std::string name;
-    Spectrum ior{1.0};
-    std::optional<Spectrum> k;
-    std::optional<Spectrum> absorption_per_um;
+    SpectralCurve ior{1.0};
+    std::optional<SpectralCurve> k;
+    std::optional<SpectralCurve> absorption_per_um;
 };
 
 /// A material evaluated at the model's wavelengths: the optical state a ray needs.

@@ -12,6 +12,7 @@
 #include "folio/material/material.h"
 #include "folio/optics/film_stack.h"
 #include "folio/polarization.h"
+#include "folio/spectrum.h"
 
 namespace folio {
 
@@ -56,7 +57,6 @@ struct ModelSpec {
 
 /// The largest ray count per incidence a model or --rays may ask for.
 inline constexpr int64_t kMaxRaysPerIncidence = 10'000'000'000;
-inline constexpr size_t kMaxWavelengths = 64;
 
 ModelSpec load_model(const std::string& path);
 ModelSpec parse_model(const Json& document, const std::string& file);

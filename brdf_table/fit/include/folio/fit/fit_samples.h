@@ -31,6 +31,6 @@ struct FitErrors {
 };
 
 /// The errors of `model` over `samples`, or over those of one incidence (incidence >= 0).
-FitErrors evaluate_errors(const BxDF& model, const std::vector<FitSample>& samples, int incidence = -1);
+FitErrors evaluate_errors(const Bsdf& model, const std::vector<FitSample>& samples, int incidence = -1);
 
 }  // namespace folio::fit

@@ -1,4 +1,4 @@
-#include "folio/material/spectrum.h"
+#include "folio/material/spectral_curve.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 namespace folio {
 
-Spectrum::Spectrum(std::vector<double> nm, std::vector<double> values, const std::string& where)
+SpectralCurve::SpectralCurve(std::vector<double> nm, std::vector<double> values, const std::string& where)
     : m_nm(std::move(nm)), m_values(std::move(values)) {
     if (m_nm.empty() || m_nm.size() != m_values.size())
         throw Error(where + ": a spectral table needs as many values as wavelengths, and at least one");
@@ -20,7 +20,7 @@ Spectrum::Spectrum(std::vector<double> nm, std::vector<double> values, const std
     }
 }
 
-double Spectrum::at(double wavelength_nm, const std::string& where) const {
+double SpectralCurve::at(double wavelength_nm, const std::string& where) const {
     if (m_nm.empty()) return m_values.empty() ? 0.0 : m_values[0];
     if (wavelength_nm < m_nm.front() || wavelength_nm > m_nm.back()) {
         std::ostringstream os;
@@ -36,7 +36,7 @@ double Spectrum::at(double wavelength_nm, const std::string& where) const {
     return m_values[lo] + u * (m_values[hi] - m_values[lo]);
 }
 
-double Spectrum::min_value() const {
+double SpectralCurve::min_value() const {
     return m_values.empty() ? 0.0 : *std::min_element(m_values.begin(), m_values.end());
 }
 

@@ -6,12 +6,12 @@
 
 namespace folio {
 
-class Spectrum {
+class SpectralCurve {
   public:
-    Spectrum() = default;
-    explicit Spectrum(double constant) : m_values{constant} {}
+    SpectralCurve() = default;
+    explicit SpectralCurve(double constant) : m_values{constant} {}
     /// A table; nm strictly increasing, one value per wavelength. `where` names it in errors.
-    Spectrum(std::vector<double> nm, std::vector<double> values, const std::string& where);
+    SpectralCurve(std::vector<double> nm, std::vector<double> values, const std::string& where);
 
     bool is_constant() const { return m_nm.empty(); }
     /// Value at wavelength_nm; throws folio::Error naming `where` outside the table's range.

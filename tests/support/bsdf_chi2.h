@@ -1,0 +1,50 @@
+#pragma once
+// The chi-square test of a Bsdf's sampling against its own pdf, in the style of pbrt-v3's
+// bsdfs_test.cpp: a (cos theta, phi) histogram of the directions wi drawn for a fixed wo
+// against pdf(wi, wo) integrated over each cell (8 x 8 midpoints per cell). Every returned
+// sample must also carry pdf(wi, wo) and f(wi, wo) of the drawn wi.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "folio/bsdf.h"
+#include "folio/conventions.h"
+#include "folio/rng.h"
+#include "support/chi2.h"
+
+namespace folio::test {
+
+inline Chi2Result bsdf_sampling_chi2(const Bsdf& bsdf, const Vec3& wo, int samples, uint64_t seed) {
+    const int n_theta = 12, n_phi = 24;
+    std::vector<double> observed(static_cast<size_t>(n_theta * n_phi), 0), expected(observed.size(), 0);
+    Rng rng(7, seed);
+    for (int s = 0; s < samples; ++s) {
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        const std::optional<BsdfSample> out = bsdf.sample(wo, uc, u1, u2);
+        if (!out) continue;
+        EXPECT_NEAR(bsdf.pdf(out->wi, wo), out->pdf, 1e-9 * out->pdf);
+        EXPECT_NEAR(bsdf.f(out->wi, wo)[0], out->f[0], 1e-9 * out->f[0]);
+        const int it = std::min(n_theta - 1, static_cast<int>((1 - out->wi.z) * n_theta));
+        const int ip = std::min(n_phi - 1, static_cast<int>(phi_of(out->wi) / (2 * kPi) * n_phi));
+        observed[static_cast<size_t>(it * n_phi + ip)] += 1;
+    }
+    for (int it = 0; it < n_theta; ++it)
+        for (int ip = 0; ip < n_phi; ++ip) {
+            double sum = 0;
+            for (int a = 0; a < 8; ++a)
+                for (int b = 0; b < 8; ++b) {
+                    const double cz = 1 - (it + (a + 0.5) / 8) / n_theta;
+                    const double ph = (ip + (b + 0.5) / 8) / n_phi * 2 * kPi;
+                    const double st = std::sqrt(std::max(0.0, 1 - cz * cz));
+                    sum += bsdf.pdf({st * std::cos(ph), st * std::sin(ph), cz}, wo);
+                }
+            expected[static_cast<size_t>(it * n_phi + ip)] =
+                sum / 64 * (1.0 / n_theta) * (2 * kPi / n_phi) * samples;
+        }
+    return chi2_test(observed, expected);
+}
+
+}  // namespace folio::test
