@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <sstream>
 
 #include "folio/error.h"
@@ -224,7 +223,9 @@ int SceneDesc::find_material(const std::string& name) const {
     return -1;
 }
 
-SceneDesc load_gltf(const std::string& path) {
+namespace {
+
+tinygltf::Model read_model(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
@@ -238,29 +239,51 @@ SceneDesc load_gltf(const std::string& path) {
             msg.pop_back();
         throw Error(path + ": not a loadable glTF file: " + msg);
     }
-    const Reader reader(model, path);
-    SceneDesc scene;
-    scene.source = path;
-    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    return model;
+}
 
-    // Textures: decoded by tinygltf; colour textures are sRGB, data textures linear.
-    std::vector<int> texture_of_image_srgb(model.textures.size(), -1),
-        texture_of_image_linear(model.textures.size(), -1);
-    const auto texture = [&](int tex_index, bool srgb) -> int {
+/// A parsed glTF model turned into Folio's scene description, one part at a time: textures (on
+/// demand), materials, the environment, then the node tree with its cameras, lights and meshes.
+class Importer {
+  public:
+    Importer(const tinygltf::Model& model, const std::string& path)
+        : m_model(model), m_reader(model, path), m_dir(std::filesystem::path(path).parent_path()),
+          m_texture_srgb(model.textures.size(), -1), m_texture_linear(model.textures.size(), -1) {
+        m_scene.source = path;
+    }
+
+    SceneDesc run() {
+        for (const tinygltf::Material& m : m_model.materials)
+            m_scene.materials.push_back(material(m));
+        const int scene_index = m_model.defaultScene >= 0 ? m_model.defaultScene : 0;
+        if (m_model.scenes.empty()) m_reader.fail("no scene");
+        if (static_cast<size_t>(scene_index) >= m_model.scenes.size())
+            m_reader.fail("the default scene does not exist");
+        const tinygltf::Scene& gscene = m_model.scenes[static_cast<size_t>(scene_index)];
+        environment(gscene.extras);
+        for (int n : gscene.nodes)
+            visit(n, kIdentity);
+        if (m_scene.meshes.empty()) m_reader.fail("the scene has no triangles");
+        return std::move(m_scene);
+    }
+
+  private:
+    /// The scene texture of glTF texture tex_index, decoded once per colour space (colour
+    /// textures are sRGB, data textures linear); -1 for none.
+    int texture(int tex_index, bool srgb) {
         if (tex_index < 0) return -1;
-        if (static_cast<size_t>(tex_index) >= model.textures.size())
-            reader.fail("texture " + std::to_string(tex_index) + " does not exist");
-        std::vector<int>& cache = srgb ? texture_of_image_srgb : texture_of_image_linear;
-        int& slot = cache[static_cast<size_t>(tex_index)];
+        if (static_cast<size_t>(tex_index) >= m_model.textures.size())
+            m_reader.fail("texture " + std::to_string(tex_index) + " does not exist");
+        int& slot = (srgb ? m_texture_srgb : m_texture_linear)[static_cast<size_t>(tex_index)];
         if (slot >= 0) return slot;
-        const int src = model.textures[static_cast<size_t>(tex_index)].source;
-        if (src < 0 || static_cast<size_t>(src) >= model.images.size())
-            reader.fail("texture " + std::to_string(tex_index) + " names a missing image");
-        const tinygltf::Image& im = model.images[static_cast<size_t>(src)];
+        const int src = m_model.textures[static_cast<size_t>(tex_index)].source;
+        if (src < 0 || static_cast<size_t>(src) >= m_model.images.size())
+            m_reader.fail("texture " + std::to_string(tex_index) + " names a missing image");
+        const tinygltf::Image& im = m_model.images[static_cast<size_t>(src)];
         if (im.width <= 0 || im.height <= 0 || im.component < 1 || im.component > 4 || im.bits != 8 ||
             im.image.size() != static_cast<size_t>(im.width) * static_cast<size_t>(im.height) *
                                    static_cast<size_t>(im.component))
-            reader.fail("image " + std::to_string(src) + " (" + im.uri + ") is not a decoded 8-bit image");
+            m_reader.fail("image " + std::to_string(src) + " (" + im.uri + ") is not a decoded 8-bit image");
         std::vector<float> rgba(static_cast<size_t>(im.width) * static_cast<size_t>(im.height) * 4, 1.0f);
         for (size_t p = 0, n = rgba.size() / 4; p < n; ++p)
             for (int c = 0; c < 4; ++c) {
@@ -269,12 +292,12 @@ SceneDesc load_gltf(const std::string& path) {
                 rgba[p * 4 + static_cast<size_t>(c)] =
                     im.image[p * static_cast<size_t>(im.component) + static_cast<size_t>(from)] / 255.0f;
             }
-        scene.textures.emplace_back(im.width, im.height, std::move(rgba), srgb);
-        slot = static_cast<int>(scene.textures.size()) - 1;
+        m_scene.textures.emplace_back(im.width, im.height, std::move(rgba), srgb);
+        slot = static_cast<int>(m_scene.textures.size()) - 1;
         return slot;
-    };
+    }
 
-    for (const tinygltf::Material& m : model.materials) {
+    MaterialDesc material(const tinygltf::Material& m) {
         MaterialDesc d;
         d.name = m.name;
         d.base_color = rgb_of(m.pbrMetallicRoughness.baseColorFactor, {1, 1, 1});
@@ -294,181 +317,209 @@ SceneDesc load_gltf(const std::string& path) {
         if (m.extras.IsObject() && m.extras.Has("folio_bind")) {
             const tinygltf::Value& b = m.extras.Get("folio_bind");
             if (!b.IsString())
-                reader.fail("material \"" + m.name + "\": extras.folio_bind must be a string of file names");
+                m_reader.fail("material \"" + m.name +
+                              "\": extras.folio_bind must be a string of file names");
             std::stringstream files(b.Get<std::string>());
             for (std::string f; std::getline(files, f, ',');)
-                d.default_binding.push_back((dir / f).string());
+                d.default_binding.push_back((m_dir / f).string());
             if (d.default_binding.empty() || d.default_binding.size() > 3)
-                reader.fail("material \"" + m.name +
-                            "\": extras.folio_bind names 1 to 3 files (TABLE[,INKED,COVERAGE])");
+                m_reader.fail("material \"" + m.name +
+                              "\": extras.folio_bind names 1 to 3 files (TABLE[,INKED,COVERAGE])");
         }
-        scene.materials.push_back(d);
+        return d;
     }
 
-    const int scene_index = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (model.scenes.empty()) reader.fail("no scene");
-    if (static_cast<size_t>(scene_index) >= model.scenes.size())
-        reader.fail("the default scene does not exist");
-    const tinygltf::Scene& gscene = model.scenes[static_cast<size_t>(scene_index)];
-    if (gscene.extras.IsObject()) {
-        const tinygltf::Value& x = gscene.extras;
+    /// The scene's extras: an environment map or colour and its strength.
+    void environment(const tinygltf::Value& x) {
+        if (!x.IsObject()) return;
         if (x.Has("environment_exr") && x.Get("environment_exr").IsString())
-            scene.environment.exr_path = (dir / x.Get("environment_exr").Get<std::string>()).string();
+            m_scene.environment.exr_path = (m_dir / x.Get("environment_exr").Get<std::string>()).string();
         if (x.Has("environment_color") && x.Get("environment_color").IsArray() &&
             x.Get("environment_color").ArrayLen() == 3)
             for (int c = 0; c < 3; ++c)
-                scene.environment.color[static_cast<size_t>(c)] =
+                m_scene.environment.color[static_cast<size_t>(c)] =
                     x.Get("environment_color").Get(c).GetNumberAsDouble();
-        scene.environment.strength = number(x, "environment_strength", 1.0);
+        m_scene.environment.strength = number(x, "environment_strength", 1.0);
     }
 
-    std::vector<int> visiting;
-    std::function<void(int, const Mat4&)> visit = [&](int node_index, const Mat4& parent) {
-        if (node_index < 0 || static_cast<size_t>(node_index) >= model.nodes.size())
-            reader.fail("node " + std::to_string(node_index) + " does not exist");
-        if (std::find(visiting.begin(), visiting.end(), node_index) != visiting.end())
-            reader.fail("node " + std::to_string(node_index) + " is its own ancestor");
-        visiting.push_back(node_index);
-        const tinygltf::Node& node = model.nodes[static_cast<size_t>(node_index)];
+    /// A node and its subtree under the parent's world transform; cycles are refused.
+    void visit(int node_index, const Mat4& parent) {
+        if (node_index < 0 || static_cast<size_t>(node_index) >= m_model.nodes.size())
+            m_reader.fail("node " + std::to_string(node_index) + " does not exist");
+        if (std::find(m_visiting.begin(), m_visiting.end(), node_index) != m_visiting.end())
+            m_reader.fail("node " + std::to_string(node_index) + " is its own ancestor");
+        m_visiting.push_back(node_index);
+        const tinygltf::Node& node = m_model.nodes[static_cast<size_t>(node_index)];
         const Mat4 world = multiply(parent, local_transform(node));
-
-        if (node.camera >= 0 && !scene.camera.present) {
-            if (static_cast<size_t>(node.camera) >= model.cameras.size())
-                reader.fail("node " + std::to_string(node_index) + " names missing camera " +
-                            std::to_string(node.camera));
-            const tinygltf::Camera& c = model.cameras[static_cast<size_t>(node.camera)];
-            CameraDesc& cam = scene.camera;
-            cam.present = true;
-            cam.perspective = c.type != "orthographic";
-            if (cam.perspective) {
-                cam.yfov_rad = c.perspective.yfov;
-                cam.aspect = c.perspective.aspectRatio;
-                if (!(cam.yfov_rad > 0 && cam.yfov_rad < 3.1))
-                    reader.fail("camera " + std::to_string(node.camera) + ": yfov must be in (0, pi)");
-            } else {
-                cam.xmag = c.orthographic.xmag;
-                cam.ymag = c.orthographic.ymag;
-                if (!(cam.xmag > 0 && cam.ymag > 0))
-                    reader.fail("camera " + std::to_string(node.camera) + ": xmag and ymag must be > 0");
-            }
-            cam.position = transform_point(world, {0, 0, 0});
-            cam.forward = normalize(transform_vector(world, {0, 0, -1}));
-            cam.up = normalize(transform_vector(world, {0, 1, 0}));
-        }
-
-        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end()) {
-            const int li = static_cast<int>(number(it->second, "light", -1));
-            if (li < 0 || static_cast<size_t>(li) >= model.lights.size())
-                reader.fail("node " + std::to_string(node_index) + " names missing light " +
-                            std::to_string(li));
-            const tinygltf::Light& l = model.lights[static_cast<size_t>(li)];
-            PunctualLightDesc d;
-            if (l.type == "point")
-                d.kind = PunctualLightDesc::Kind::Point;
-            else if (l.type == "spot")
-                d.kind = PunctualLightDesc::Kind::Spot;
-            else if (l.type == "directional")
-                d.kind = PunctualLightDesc::Kind::Directional;
-            else
-                reader.fail("light " + std::to_string(li) + ": unknown type \"" + l.type + "\"");
-            d.color = rgb_of(l.color, {1, 1, 1});
-            d.intensity = l.intensity;
-            d.inner_cone_rad = l.spot.innerConeAngle;
-            d.outer_cone_rad = l.spot.outerConeAngle;
-            d.position = transform_point(world, {0, 0, 0});
-            d.direction = normalize(transform_vector(world, {0, 0, -1}));
-            if (!(d.intensity >= 0) || !std::isfinite(d.intensity))
-                reader.fail("light " + std::to_string(li) + ": intensity must be >= 0");
-            scene.lights.push_back(d);
-        }
-
-        if (node.mesh >= 0) {
-            if (static_cast<size_t>(node.mesh) >= model.meshes.size())
-                reader.fail("node " + std::to_string(node_index) + " names missing mesh " +
-                            std::to_string(node.mesh));
-            const tinygltf::Mesh& gm = model.meshes[static_cast<size_t>(node.mesh)];
-            const int levels = static_cast<int>(number(gm.extras, "subdivide", 0));
-            if (levels < 0 || levels > 6)
-                reader.fail("mesh \"" + gm.name + "\": extras.subdivide must be 0..6");
-            for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-                const tinygltf::Primitive& prim = gm.primitives[pi];
-                const std::string what = "mesh \"" + gm.name + "\" primitive " + std::to_string(pi);
-                if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1)
-                    continue;  // points and lines carry no surface
-                const auto pos = prim.attributes.find("POSITION");
-                if (pos == prim.attributes.end()) reader.fail(what + ": no POSITION");
-                MeshDesc mesh;
-                mesh.name = gm.name;
-                mesh.material = prim.material;
-                if (mesh.material >= static_cast<int>(scene.materials.size()))
-                    reader.fail(what + ": material " + std::to_string(prim.material) + " does not exist");
-                const std::vector<double> p = reader.floats(pos->second, 3, what + " POSITION");
-                const size_t nv = p.size() / 3;
-                for (size_t i = 0; i < nv; ++i)
-                    mesh.positions.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]});
-                if (auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end()) {
-                    const std::vector<double> v = reader.floats(n->second, 3, what + " NORMAL");
-                    if (v.size() != p.size()) reader.fail(what + ": NORMAL and POSITION counts differ");
-                    for (size_t i = 0; i < nv; ++i)
-                        mesh.normals.push_back({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
-                }
-                if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
-                    const std::vector<double> v = reader.floats(t->second, 2, what + " TEXCOORD_0");
-                    if (v.size() / 2 != nv) reader.fail(what + ": TEXCOORD_0 and POSITION counts differ");
-                    for (size_t i = 0; i < nv; ++i)
-                        mesh.uvs.push_back({v[2 * i], v[2 * i + 1]});
-                }
-                std::vector<uint32_t> idx;
-                if (prim.indices >= 0)
-                    idx = reader.indices(prim.indices, what + " indices");
-                else
-                    for (uint32_t i = 0; i < nv; ++i)
-                        idx.push_back(i);
-                if (idx.size() % 3)
-                    reader.fail(what + ": " + std::to_string(idx.size()) +
-                                " indices is not a whole number of triangles");
-                for (size_t i = 0; i < idx.size(); i += 3) {
-                    for (int k = 0; k < 3; ++k)
-                        if (idx[i + static_cast<size_t>(k)] >= nv)
-                            reader.fail(what + ": index " + std::to_string(idx[i + static_cast<size_t>(k)]) +
-                                        " at position " + std::to_string(i + static_cast<size_t>(k)) +
-                                        " is out of range (" + std::to_string(nv) + " vertices)");
-                    mesh.triangles.push_back({idx[i], idx[i + 1], idx[i + 2]});
-                }
-                if (levels > 0) {
-                    subdivide_catmull_clark(mesh, levels);
-                    ++scene.subdivided_meshes;
-                }
-                for (Vec3& v : mesh.positions)
-                    v = transform_point(world, v);
-                for (Vec3& n : mesh.normals) {
-                    const Vec3 t = transform_normal(world, n);
-                    const double len = length(t);
-                    n = len > 0 && std::isfinite(len) ? t / len : Vec3{0, 0, 0};
-                }
-                // Drop zero-area triangles: they have no normal and no surface.
-                std::vector<std::array<uint32_t, 3>> kept;
-                kept.reserve(mesh.triangles.size());
-                for (const auto& t : mesh.triangles) {
-                    const Vec3 c = cross(mesh.positions[t[1]] - mesh.positions[t[0]],
-                                         mesh.positions[t[2]] - mesh.positions[t[0]]);
-                    if (length(c) > 0 && std::isfinite(length(c)))
-                        kept.push_back(t);
-                    else
-                        ++scene.degenerate_triangles;
-                }
-                mesh.triangles.swap(kept);
-                if (!mesh.triangles.empty()) scene.meshes.push_back(std::move(mesh));
-            }
-        }
+        if (node.camera >= 0 && !m_scene.camera.present) camera(node_index, node.camera, world);
+        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end())
+            light(node_index, static_cast<int>(number(it->second, "light", -1)), world);
+        if (node.mesh >= 0) mesh(node_index, node.mesh, world);
         for (int child : node.children)
             visit(child, world);
-        visiting.pop_back();
-    };
-    for (int n : gscene.nodes)
-        visit(n, kIdentity);
-    if (scene.meshes.empty()) reader.fail("the scene has no triangles");
-    return scene;
+        m_visiting.pop_back();
+    }
+
+    /// The first camera met: perspective or orthographic, placed by its node.
+    void camera(int node_index, int index, const Mat4& world) {
+        if (static_cast<size_t>(index) >= m_model.cameras.size())
+            m_reader.fail("node " + std::to_string(node_index) + " names missing camera " +
+                          std::to_string(index));
+        const tinygltf::Camera& c = m_model.cameras[static_cast<size_t>(index)];
+        CameraDesc& cam = m_scene.camera;
+        cam.present = true;
+        cam.perspective = c.type != "orthographic";
+        if (cam.perspective) {
+            cam.yfov_rad = c.perspective.yfov;
+            cam.aspect = c.perspective.aspectRatio;
+            if (!(cam.yfov_rad > 0 && cam.yfov_rad < 3.1))
+                m_reader.fail("camera " + std::to_string(index) + ": yfov must be in (0, pi)");
+        } else {
+            cam.xmag = c.orthographic.xmag;
+            cam.ymag = c.orthographic.ymag;
+            if (!(cam.xmag > 0 && cam.ymag > 0))
+                m_reader.fail("camera " + std::to_string(index) + ": xmag and ymag must be > 0");
+        }
+        cam.position = transform_point(world, {0, 0, 0});
+        cam.forward = normalize(transform_vector(world, {0, 0, -1}));
+        cam.up = normalize(transform_vector(world, {0, 1, 0}));
+    }
+
+    /// A KHR_lights_punctual light placed by its node.
+    void light(int node_index, int li, const Mat4& world) {
+        if (li < 0 || static_cast<size_t>(li) >= m_model.lights.size())
+            m_reader.fail("node " + std::to_string(node_index) + " names missing light " +
+                          std::to_string(li));
+        const tinygltf::Light& l = m_model.lights[static_cast<size_t>(li)];
+        PunctualLightDesc d;
+        if (l.type == "point")
+            d.kind = PunctualLightDesc::Kind::Point;
+        else if (l.type == "spot")
+            d.kind = PunctualLightDesc::Kind::Spot;
+        else if (l.type == "directional")
+            d.kind = PunctualLightDesc::Kind::Directional;
+        else
+            m_reader.fail("light " + std::to_string(li) + ": unknown type \"" + l.type + "\"");
+        d.color = rgb_of(l.color, {1, 1, 1});
+        d.intensity = l.intensity;
+        d.inner_cone_rad = l.spot.innerConeAngle;
+        d.outer_cone_rad = l.spot.outerConeAngle;
+        d.position = transform_point(world, {0, 0, 0});
+        d.direction = normalize(transform_vector(world, {0, 0, -1}));
+        if (!(d.intensity >= 0) || !std::isfinite(d.intensity))
+            m_reader.fail("light " + std::to_string(li) + ": intensity must be >= 0");
+        m_scene.lights.push_back(d);
+    }
+
+    /// Every triangle primitive of a mesh, subdivided if its extras ask, in world space.
+    void mesh(int node_index, int index, const Mat4& world) {
+        if (static_cast<size_t>(index) >= m_model.meshes.size())
+            m_reader.fail("node " + std::to_string(node_index) + " names missing mesh " +
+                          std::to_string(index));
+        const tinygltf::Mesh& gm = m_model.meshes[static_cast<size_t>(index)];
+        const int levels = static_cast<int>(number(gm.extras, "subdivide", 0));
+        if (levels < 0 || levels > kMaxSubdivisionLevels)
+            m_reader.fail("mesh \"" + gm.name + "\": extras.subdivide must be 0.." +
+                          std::to_string(kMaxSubdivisionLevels));
+        for (size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+            const tinygltf::Primitive& prim = gm.primitives[pi];
+            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // no surface
+            MeshDesc mesh =
+                primitive(gm.name, prim, "mesh \"" + gm.name + "\" primitive " + std::to_string(pi));
+            if (levels > 0) {
+                subdivide_catmull_clark(mesh, levels);
+                ++m_scene.subdivided_meshes;
+            }
+            to_world(mesh, world);
+            drop_degenerate_triangles(mesh);
+            if (!mesh.triangles.empty()) m_scene.meshes.push_back(std::move(mesh));
+        }
+    }
+
+    /// One primitive's vertices (positions, normals, uvs) and triangles, every index checked.
+    MeshDesc primitive(const std::string& name, const tinygltf::Primitive& prim,
+                       const std::string& what) const {
+        const auto pos = prim.attributes.find("POSITION");
+        if (pos == prim.attributes.end()) m_reader.fail(what + ": no POSITION");
+        MeshDesc mesh;
+        mesh.name = name;
+        mesh.material = prim.material;
+        if (mesh.material >= static_cast<int>(m_scene.materials.size()))
+            m_reader.fail(what + ": material " + std::to_string(prim.material) + " does not exist");
+        const std::vector<double> p = m_reader.floats(pos->second, 3, what + " POSITION");
+        const size_t nv = p.size() / 3;
+        for (size_t i = 0; i < nv; ++i)
+            mesh.positions.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]});
+        if (auto n = prim.attributes.find("NORMAL"); n != prim.attributes.end()) {
+            const std::vector<double> v = m_reader.floats(n->second, 3, what + " NORMAL");
+            if (v.size() != p.size()) m_reader.fail(what + ": NORMAL and POSITION counts differ");
+            for (size_t i = 0; i < nv; ++i)
+                mesh.normals.push_back({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+        }
+        if (auto t = prim.attributes.find("TEXCOORD_0"); t != prim.attributes.end()) {
+            const std::vector<double> v = m_reader.floats(t->second, 2, what + " TEXCOORD_0");
+            if (v.size() / 2 != nv) m_reader.fail(what + ": TEXCOORD_0 and POSITION counts differ");
+            for (size_t i = 0; i < nv; ++i)
+                mesh.uvs.push_back({v[2 * i], v[2 * i + 1]});
+        }
+        std::vector<uint32_t> idx;
+        if (prim.indices >= 0)
+            idx = m_reader.indices(prim.indices, what + " indices");
+        else
+            for (uint32_t i = 0; i < nv; ++i)
+                idx.push_back(i);
+        if (idx.size() % 3)
+            m_reader.fail(what + ": " + std::to_string(idx.size()) +
+                          " indices is not a whole number of triangles");
+        for (size_t i = 0; i < idx.size(); i += 3) {
+            for (size_t k = 0; k < 3; ++k)
+                if (idx[i + k] >= nv)
+                    m_reader.fail(what + ": index " + std::to_string(idx[i + k]) + " at position " +
+                                  std::to_string(i + k) + " is out of range (" + std::to_string(nv) +
+                                  " vertices)");
+            mesh.triangles.push_back({idx[i], idx[i + 1], idx[i + 2]});
+        }
+        return mesh;
+    }
+
+    static void to_world(MeshDesc& mesh, const Mat4& world) {
+        for (Vec3& v : mesh.positions)
+            v = transform_point(world, v);
+        for (Vec3& n : mesh.normals) {
+            const Vec3 t = transform_normal(world, n);
+            const double len = length(t);
+            n = len > 0 && std::isfinite(len) ? t / len : Vec3{0, 0, 0};
+        }
+    }
+
+    /// Zero-area triangles have no normal and no surface: dropped and counted.
+    void drop_degenerate_triangles(MeshDesc& mesh) {
+        std::vector<std::array<uint32_t, 3>> kept;
+        kept.reserve(mesh.triangles.size());
+        for (const auto& t : mesh.triangles) {
+            const Vec3 c = cross(mesh.positions[t[1]] - mesh.positions[t[0]],
+                                 mesh.positions[t[2]] - mesh.positions[t[0]]);
+            if (length(c) > 0 && std::isfinite(length(c)))
+                kept.push_back(t);
+            else
+                ++m_scene.degenerate_triangles;
+        }
+        mesh.triangles.swap(kept);
+    }
+
+    const tinygltf::Model& m_model;
+    const Reader m_reader;
+    const std::filesystem::path m_dir;
+    std::vector<int> m_texture_srgb, m_texture_linear;  // scene texture per glTF texture, or -1
+    std::vector<int> m_visiting;                        // the nodes on the path from the root
+    SceneDesc m_scene;
+};
+
+}  // namespace
+
+SceneDesc load_gltf(const std::string& path) {
+    const tinygltf::Model model = read_model(path);
+    return Importer(model, path).run();
 }
 
 }  // namespace folio::render

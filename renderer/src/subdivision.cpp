@@ -67,7 +67,9 @@ void control_faces(const MeshDesc& mesh, std::vector<int>& sizes, std::vector<Fa
 
 void subdivide_catmull_clark(MeshDesc& mesh, int levels) {
     if (levels <= 0) return;
-    if (levels > 6) throw Error("mesh \"" + mesh.name + "\": at most 6 subdivision levels");
+    if (levels > kMaxSubdivisionLevels)
+        throw Error("mesh \"" + mesh.name + "\": at most " + std::to_string(kMaxSubdivisionLevels) +
+                    " subdivision levels");
     std::vector<int> sizes;
     std::vector<Far::Index> verts;
     control_faces(mesh, sizes, verts);

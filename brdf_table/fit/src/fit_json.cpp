@@ -90,7 +90,7 @@ LobeParams params_from_json(const nlohmann::json& root, const std::string& where
     return p;
 }
 
-LobeParams read_fit(const std::string& path) {
+nlohmann::json read_fit_json(const std::string& path) {
     if (!std::filesystem::is_regular_file(path)) throw Error(path + ": no such file");
     std::ifstream f(path);
     nlohmann::json j;
@@ -99,7 +99,11 @@ LobeParams read_fit(const std::string& path) {
     } catch (const std::exception& e) {
         throw Error(path + ": not JSON (" + e.what() + ")");
     }
-    return params_from_json(j, path);
+    return j;
+}
+
+LobeParams read_fit(const std::string& path) {
+    return params_from_json(read_fit_json(path), path);
 }
 
 }  // namespace folio::fit

@@ -12,14 +12,21 @@ namespace folio {
 
 inline constexpr int kMaxWavelengths = 64;
 
-/// n values of T in [0, n); the rest stay 0. Arithmetic runs over the first n.
+/// n values of T in [0, n). Only those are set, read and copied: the rest of the array is left
+/// uninitialised, so a spectrum of a few wavelengths costs a few values, not 64.
 template <class T> struct SpectrumOf {
-    std::array<T, kMaxWavelengths> v{};
+    std::array<T, kMaxWavelengths> v;
     int n = 0;
 
     SpectrumOf() = default;
     explicit SpectrumOf(int count, T value = T(0)) : n(std::clamp(count, 0, kMaxWavelengths)) {
         std::fill(v.begin(), v.begin() + n, value);
+    }
+    SpectrumOf(const SpectrumOf& o) : n(o.n) { std::copy(o.v.begin(), o.v.begin() + n, v.begin()); }
+    SpectrumOf& operator=(const SpectrumOf& o) {
+        n = o.n;
+        std::copy(o.v.begin(), o.v.begin() + n, v.begin());
+        return *this;
     }
 
     T& operator[](int i) { return v[static_cast<size_t>(i)]; }

@@ -82,83 +82,121 @@ struct PilotExit {
     bool transmitted;
 };
 
-}  // namespace
+/// The rays of one capture and how they fall into chunks: the pilot (only when a table is
+/// captured) decides where the shared dome subdivides, the main pass fills it.
+struct RayBudget {
+    int64_t rays = 0;        ///< main-pass rays per incidence
+    int64_t pilot_rays = 0;  ///< pilot rays per incidence (0 without a table)
+    int64_t pilot_chunks = 0, main_chunks = 0;
+    int64_t incidences = 0;
+    int64_t all_rays = 0;  ///< what progress counts to
 
-Report simulate(const ModelSpec& model, const SimOptions& options) {
-    const Clock::time_point t0 = Clock::now();
-    Report report;
-    report.model_name = model.name;
-    report.wavelengths_nm = model.wavelengths_nm;
-    report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
-    const int64_t rays = options.rays > 0 ? options.rays : model.rays_per_incidence;
-    report.threads = options.threads > 0 ? options.threads : hardware_threads();
-
-    // Build the sample, bottom up.
-    SceneBuilder builder(model.materials, model.wavelengths_nm, model.tile_x_um, model.tile_y_um,
-                         model.backing, model.file);
-    double z = 0;
-    for (size_t i = 0; i < model.components.size(); ++i) {
-        z = model.components[i]->build(builder, z, streams::component_seed(report.seed, i));
-        Json realised = model.components[i]->realised();
-        realised["type"] = model.components[i]->type();
-        report.components.push_back(realised);
+    RayBudget(int64_t rays_per_incidence, int64_t incidence_count, bool table)
+        : rays(rays_per_incidence), incidences(incidence_count) {
+        // 10 % of the rays, at least 20 000 (or all of them) and at most 500 000.
+        if (table)
+            pilot_rays =
+                std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
+        pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
+        main_chunks = (rays + kChunkRays - 1) / kChunkRays;
+        all_rays = (pilot_rays + rays) * incidences;
     }
-    const std::unique_ptr<SampleScene> scene = builder.commit(z);
-    report.primitives = scene->primitive_count();
-    report.z_top_um = z;
-    report.dispersive = is_dispersive(*scene) && !options.force_all_wavelengths;
-    report.build_seconds = seconds_since(t0);
+};
 
-    const int nl = static_cast<int>(model.wavelengths_nm.size());
-    const std::vector<Incidence> incidences = model.incidences();
-    const int64_t incidence_count = static_cast<int64_t>(incidences.size());
-
-    std::vector<PathSetup> setups;
-    for (const Incidence& inc : incidences) {
-        PathSetup s;
-        s.wi = direction_deg(inc.theta_deg, inc.phi_deg);
-        const double phi = radians(inc.phi_deg);
-        s.s_axis = {-std::sin(phi), std::cos(phi), 0.0};
-        s.incident_stokes = model.polarization == Polarization::S   ? optics::kSPolarized
-                            : model.polarization == Polarization::P ? optics::kPPolarized
-                                                                    : optics::kUnpolarized;
-        s.mode = choose_mode(model, *scene, inc, options.force_stokes);
-        s.wavelengths = nl;
-        s.dispersive = report.dispersive;
-        s.film_mode = model.capture.film_mode;
-        s.film_tolerance = model.capture.film_tolerance;
-        s.limits = options.limits;
-        setups.push_back(s);
+/// One run of simulate(), phase by phase: build the sample, set up each incidence's paths,
+/// the pilot and refinement of the table's dome, the main capture, the results.
+class Simulation {
+  public:
+    Simulation(const ModelSpec& model, const SimOptions& options)
+        : m_model(model), m_options(options), m_incidences(model.incidences()),
+          m_budget(options.rays > 0 ? options.rays : model.rays_per_incidence,
+                   static_cast<int64_t>(m_incidences.size()), options.capture_table) {
+        m_report.model_name = model.name;
+        m_report.wavelengths_nm = model.wavelengths_nm;
+        m_report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
+        m_report.threads = options.threads > 0 ? options.threads : hardware_threads();
     }
 
-    // Table capture: a pilot pass decides where the shared dome subdivides.
-    std::optional<TableBuilder> table;
-    const int64_t pilot_rays =
-        std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
-    const int64_t pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
-    const int64_t main_chunks = (rays + kChunkRays - 1) / kChunkRays;
-    const int64_t all_rays = (options.capture_table ? pilot_rays + rays : rays) * incidence_count;
-    if (options.capture_table) {
+    Report run() {
+        const Clock::time_point t0 = Clock::now();
+        build_sample();
+        m_report.build_seconds = seconds_since(t0);
+        set_up_paths();
+        if (m_options.capture_table) pilot_and_refine();
+        capture();
+        collect_results();
+        m_report.seconds = seconds_since(t0);
+        return std::move(m_report);
+    }
+
+  private:
+    int wavelength_count() const { return static_cast<int>(m_model.wavelengths_nm.size()); }
+
+    /// The components bottom up, each with its own seed; what each realised goes in the report.
+    void build_sample() {
+        SceneBuilder builder(m_model.materials, m_model.wavelengths_nm, m_model.tile_x_um, m_model.tile_y_um,
+                             m_model.backing, m_model.file);
+        double z = 0;
+        for (size_t i = 0; i < m_model.components.size(); ++i) {
+            Component& c = *m_model.components[i];
+            z = c.build(builder, z, streams::component_seed(m_report.seed, i));
+            Json realised = c.realised();
+            realised["type"] = c.type();
+            m_report.components.push_back(realised);
+        }
+        m_scene = builder.commit(z);
+        m_report.primitives = m_scene->primitive_count();
+        m_report.z_top_um = z;
+        m_report.dispersive = is_dispersive(*m_scene) && !m_options.force_all_wavelengths;
+    }
+
+    /// Each incidence's light: direction, s axis, Stokes vector and polarisation mode.
+    void set_up_paths() {
+        for (const Incidence& inc : m_incidences) {
+            PathSetup s;
+            s.wi = direction_deg(inc.theta_deg, inc.phi_deg);
+            const double phi = radians(inc.phi_deg);
+            s.s_axis = {-std::sin(phi), std::cos(phi), 0.0};
+            s.incident_stokes = m_model.polarization == Polarization::S   ? optics::kSPolarized
+                                : m_model.polarization == Polarization::P ? optics::kPPolarized
+                                                                          : optics::kUnpolarized;
+            s.mode = choose_mode(m_model, *m_scene, inc, m_options.force_stokes);
+            s.wavelengths = wavelength_count();
+            s.dispersive = m_report.dispersive;
+            s.film_mode = m_model.capture.film_mode;
+            s.film_tolerance = m_model.capture.film_tolerance;
+            s.limits = m_options.limits;
+            m_setups.push_back(s);
+        }
+    }
+
+    void report_progress(int64_t done) const {
+        if (m_options.progress) m_options.progress(done, m_budget.all_rays);
+    }
+
+    /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
+    void pilot_and_refine() {
         const Clock::time_point tp = Clock::now();
         std::vector<std::pair<double, double>> incs;
-        for (const Incidence& inc : incidences)
+        for (const Incidence& inc : m_incidences)
             incs.emplace_back(inc.theta_deg, inc.phi_deg);
         CaptureSettings settings;
-        settings.max_depth = model.capture.max_depth;
-        settings.target_rel_error = model.capture.target_rel_error;
-        settings.transmission = model.capture.transmission;
-        table.emplace(model.wavelengths_nm, incs, settings);
+        settings.max_depth = m_model.capture.max_depth;
+        settings.target_rel_error = m_model.capture.target_rel_error;
+        settings.transmission = m_model.capture.transmission;
+        m_table.emplace(m_model.wavelengths_nm, incs, settings);
+        const int64_t chunks = m_budget.pilot_chunks, pilot_rays = m_budget.pilot_rays;
         run_ordered<std::vector<PilotExit>>(
-            report.threads, pilot_chunks * incidence_count,
+            m_report.threads, chunks * m_budget.incidences,
             [&](int64_t chunk) {
-                const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
-                const int64_t first = (chunk % pilot_chunks) * kChunkRays;
+                const size_t inc = static_cast<size_t>(chunk / chunks);
+                const int64_t first = (chunk % chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
-                Rng rng(report.seed, streams::pilot_chunk(inc, static_cast<uint64_t>(chunk % pilot_chunks)));
+                Rng rng(m_report.seed, streams::pilot_chunk(inc, static_cast<uint64_t>(chunk % chunks)));
                 std::vector<PilotExit> exits;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
-                    trace_path(*scene, setups[inc], first + k, rng, o);
+                    trace_path(*m_scene, m_setups[inc], first + k, rng, o);
                     if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
                     double w = 0;
                     for (int i = 0; i < o.wavelength_count; ++i)
@@ -168,92 +206,114 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
                 return exits;
             },
             [&](int64_t chunk, std::vector<PilotExit>& exits) {
-                const size_t inc = static_cast<size_t>(chunk / pilot_chunks);
+                const size_t inc = static_cast<size_t>(chunk / chunks);
                 for (const PilotExit& e : exits)
-                    table->add_pilot(inc, e.transmitted, e.direction, e.weight);
+                    m_table->add_pilot(inc, e.transmitted, e.direction, e.weight);
             },
             [&](int64_t merged) {
-                if (options.progress)
-                    options.progress(std::min(merged * kChunkRays, pilot_rays * incidence_count), all_rays);
+                report_progress(std::min(merged * kChunkRays, pilot_rays * m_budget.incidences));
             });
-        report.pilot_rays_per_incidence = pilot_rays;
-        report.pilot_seconds = seconds_since(tp);
+        m_report.pilot_rays_per_incidence = pilot_rays;
+        m_report.pilot_seconds = seconds_since(tp);
         const Clock::time_point tr = Clock::now();
-        table->set_ray_counts(static_cast<uint64_t>(pilot_rays), static_cast<uint64_t>(rays));
-        table->refine();
-        report.refine_seconds = seconds_since(tr);
+        m_table->set_ray_counts(static_cast<uint64_t>(pilot_rays), static_cast<uint64_t>(m_budget.rays));
+        m_table->refine();
+        m_report.refine_seconds = seconds_since(tr);
     }
 
-    const auto make_tally = [&](size_t inc) {
-        if (!table) return IncidenceTally(nl);
-        DomeCapture top{&table->dome(false), table->frame(inc, false)};
+    /// An empty tally of incidence inc, with the table's domes when a table is captured.
+    IncidenceTally make_tally(size_t inc) const {
+        if (!m_table) return IncidenceTally(wavelength_count());
+        DomeCapture top{&m_table->dome(false), m_table->frame(inc, false)};
         DomeCapture bottom;
-        if (model.capture.transmission) bottom = {&table->dome(true), table->frame(inc, true)};
-        return IncidenceTally(nl, top, bottom);
-    };
-    for (size_t i = 0; i < incidences.size(); ++i) {
-        IncidenceResult r;
-        r.incidence = incidences[i];
-        r.mode = setups[i].mode;
-        r.tally = make_tally(i);
-        report.incidences.push_back(std::move(r));
+        if (m_model.capture.transmission) bottom = {&m_table->dome(true), m_table->frame(inc, true)};
+        return IncidenceTally(wavelength_count(), top, bottom);
     }
-    const int64_t done_before = options.capture_table ? pilot_rays * incidence_count : 0;
-    run_ordered<IncidenceTally>(
-        report.threads, main_chunks * incidence_count,
-        [&](int64_t chunk) {
-            const size_t inc = static_cast<size_t>(chunk / main_chunks);
-            const int64_t in_inc = chunk % main_chunks;
-            const int64_t first = in_inc * kChunkRays;
-            const int64_t count = std::min(kChunkRays, rays - first);
-            IncidenceTally tally = make_tally(inc);
-            Rng rng(report.seed, streams::capture_chunk(inc, static_cast<uint64_t>(in_inc)));
-            PathOutcome outcome;
-            for (int64_t k = 0; k < count; ++k) {
-                trace_path(*scene, setups[inc], first + k, rng, outcome);
-                tally.add(outcome);
-            }
-            return tally;
-        },
-        [&](int64_t chunk, IncidenceTally& tally) {
-            report.incidences[static_cast<size_t>(chunk / main_chunks)].tally.merge(tally);
-        },
-        [&](int64_t merged) {
-            if (options.progress)
-                options.progress(done_before + std::min(merged * kChunkRays, rays * incidence_count),
-                                 all_rays);
-        });
 
-    for (size_t i = 0; i < report.incidences.size(); ++i) {
-        IncidenceResult& r = report.incidences[i];
-        for (int l = 0; l < nl; ++l) {
-            r.reflectance.push_back(r.tally.reflectance(l));
-            r.transmittance.push_back(r.tally.transmittance(l));
-            r.absorptance.push_back(r.tally.absorptance(l));
-            r.lost.push_back(r.tally.lost(l));
+    /// The main pass: every chunk's tally merged into its incidence in chunk order.
+    void capture() {
+        for (size_t i = 0; i < m_incidences.size(); ++i) {
+            IncidenceResult r;
+            r.incidence = m_incidences[i];
+            r.mode = m_setups[i].mode;
+            r.tally = make_tally(i);
+            m_report.incidences.push_back(std::move(r));
         }
-        report.rays += r.tally.rays();
-        report.segments += r.tally.segments();
-        if (table) {
-            std::vector<double> a, ae, t, te;
+        const int64_t chunks = m_budget.main_chunks, rays = m_budget.rays;
+        const int64_t done_before = m_budget.pilot_rays * m_budget.incidences;
+        run_ordered<IncidenceTally>(
+            m_report.threads, chunks * m_budget.incidences,
+            [&](int64_t chunk) {
+                const size_t inc = static_cast<size_t>(chunk / chunks);
+                const int64_t in_inc = chunk % chunks;
+                const int64_t first = in_inc * kChunkRays;
+                const int64_t count = std::min(kChunkRays, rays - first);
+                IncidenceTally tally = make_tally(inc);
+                Rng rng(m_report.seed, streams::capture_chunk(inc, static_cast<uint64_t>(in_inc)));
+                PathOutcome outcome;
+                for (int64_t k = 0; k < count; ++k) {
+                    trace_path(*m_scene, m_setups[inc], first + k, rng, outcome);
+                    tally.add(outcome);
+                }
+                return tally;
+            },
+            [&](int64_t chunk, IncidenceTally& tally) {
+                m_report.incidences[static_cast<size_t>(chunk / chunks)].tally.merge(tally);
+            },
+            [&](int64_t merged) {
+                report_progress(done_before + std::min(merged * kChunkRays, rays * m_budget.incidences));
+            });
+    }
+
+    /// R, T, A and lost energy per incidence and wavelength, and the finished table.
+    void collect_results() {
+        const int nl = wavelength_count();
+        for (size_t i = 0; i < m_report.incidences.size(); ++i) {
+            IncidenceResult& r = m_report.incidences[i];
             for (int l = 0; l < nl; ++l) {
-                a.push_back(r.reflectance[l].mean);
-                ae.push_back(r.reflectance[l].stderr_);
-                t.push_back(r.transmittance[l].mean);
-                te.push_back(r.transmittance[l].stderr_);
+                r.reflectance.push_back(r.tally.reflectance(l));
+                r.transmittance.push_back(r.tally.transmittance(l));
+                r.absorptance.push_back(r.tally.absorptance(l));
+                r.lost.push_back(r.tally.lost(l));
             }
-            table->set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
-                              model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
-                              r.tally.rays_per_wavelength());
+            m_report.rays += r.tally.rays();
+            m_report.segments += r.tally.segments();
+            if (m_table) hand_to_table(i, r);
+        }
+        if (m_table) {
+            m_report.table = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
+                                             m_model.isotropic(), m_model.isotropy_assumed());
+            m_report.dropped_energy = m_table->dropped_energy();
         }
     }
-    if (table) {
-        report.table = table->finish(model.name, report.seed, model.polarization, model.isotropic(),
-                                     model.isotropy_assumed());
-        report.dropped_energy = table->dropped_energy();
+
+    void hand_to_table(size_t i, const IncidenceResult& r) {
+        std::vector<double> a, ae, t, te;
+        for (size_t l = 0; l < r.reflectance.size(); ++l) {
+            a.push_back(r.reflectance[l].mean);
+            ae.push_back(r.reflectance[l].stderr_);
+            t.push_back(r.transmittance[l].mean);
+            te.push_back(r.transmittance[l].stderr_);
+        }
+        m_table->set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
+                            m_model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
+                            r.tally.rays_per_wavelength());
     }
-    report.seconds = seconds_since(t0);
-    return report;
+
+    const ModelSpec& m_model;
+    const SimOptions& m_options;
+    const std::vector<Incidence> m_incidences;
+    const RayBudget m_budget;
+    Report m_report;
+    std::unique_ptr<SampleScene> m_scene;
+    std::vector<PathSetup> m_setups;
+    std::optional<TableBuilder> m_table;
+};
+
+}  // namespace
+
+Report simulate(const ModelSpec& model, const SimOptions& options) {
+    return Simulation(model, options).run();
 }
 
 Json Report::to_json() const {

@@ -149,7 +149,7 @@ template <bool kStokes> class Tracer {
             attenuate(c, medium, t);
             p = p + d * t;
             if (got) {
-                interface(c, p, d, medium, hit.normal, hit.front, hit.back, hit.film, offset);
+                interface(c, p, d, medium, hit, offset);
             } else if (t == t_floor && t_floor <= t_wall) {
                 if (!floor(c, p, d, medium, offset, out)) return;
             } else if (t == t_wall) {
@@ -190,15 +190,14 @@ template <bool kStokes> class Tracer {
         return true;
     }
 
-    /// Fresnel interaction at an interface with unit normal `normal` (front medium on its side).
-    /// Returns true when the ray was transmitted (it is then in the other medium).
-    bool interface(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& normal, int32_t front,
-                   int32_t back, int32_t film, double offset) {
-        const double dn = dot(d, normal);
-        const Vec3 nf = dn < 0 ? normal : -normal;  // faces the incoming ray
-        const int32_t m1 = dn < 0 ? front : back;
-        const int32_t m2 = dn < 0 ? back : front;
-        return fresnel(c, p, d, medium, nf, m1, m2, offset, film);
+    /// Fresnel interaction at the surface the ray hit (its front medium on the normal's side).
+    void interface(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const SurfaceHit& hit,
+                   double offset) {
+        const double dn = dot(d, hit.normal);
+        const Vec3 nf = dn < 0 ? hit.normal : -hit.normal;  // faces the incoming ray
+        const int32_t m1 = dn < 0 ? hit.front : hit.back;
+        const int32_t m2 = dn < 0 ? hit.back : hit.front;
+        fresnel(c, p, d, medium, nf, m1, m2, offset, hit.film);
     }
 
     /// The thin-film stack `film` as met going from m1 to m2 (nf faces the incoming ray):
@@ -219,6 +218,117 @@ template <bool kStokes> class Tracer {
                                      m_setup.film_mode, m_setup.film_tolerance);
     }
 
+    /// An interface as the ray meets it: the media before (a) and beyond (b), the normal nf
+    /// facing the ray, and the cosines of incidence and (real-index Snell) transmission.
+    struct Crossing {
+        const Medium& a;
+        const Medium& b;
+        Vec3 nf;
+        int32_t film;
+        double cos_i, cos_t, eta1, eta2;
+    };
+
+    /// What the interface does to each wavelength the ray carries, and the energies it would
+    /// reflect and transmit: Mueller matrices with the new s axis (Stokes), or the ray's
+    /// channel's R and T (scalar).
+    struct Split {
+        std::array<double, kMaxWavelengths> R{}, T{};
+        std::array<optics::FresnelMueller, kStokes ? kMaxWavelengths : 1> mr{}, mt{};
+        Vec3 e_s;
+        double reflected = 0, transmitted = 0;
+    };
+
+    /// Stokes: the Fresnel amplitudes (or the film's) as Mueller matrices in the plane of
+    /// incidence, after turning each Stokes vector onto that plane's s axis.
+    void split_stokes(Carrier<kStokes>& c, const Vec3& d, const Crossing& x, Split& out) const {
+        out.e_s = c.e_ref;
+        const Vec3 sx = cross(d, x.nf);
+        const double l = length(sx);
+        if (l > 1e-12) out.e_s = sx / l;
+        double c2 = 1, s2 = 0;
+        if (m_setup.rotate_stokes) optics::rotation_double_angle(c.e_ref, out.e_s, d, c2, s2);
+        for (int i = 0; i < c.count; ++i) {
+            const int l_i = c.first + i;
+            optics::FresnelAmplitudes amp;
+            optics::FresnelIntensities f;
+            if (x.film >= 0) {
+                const optics::FilmResponse fr = film_at(x.film, l_i, x.cos_i, x.a, x.b, x.nf);
+                amp = fr.amp;
+                f = fr.f;
+            } else {
+                amp = optics::fresnel_amplitudes(x.cos_i, x.a.eta[l_i], x.b.eta[l_i]);
+                // The ray follows the real-index Snell direction; where that is totally
+                // reflected, so is the power, whatever the complex coefficients say.
+                if (x.cos_t < 0 && x.b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
+                f = optics::fresnel_intensities(amp);
+            }
+            out.mr[i] = optics::reflection_mueller(amp);
+            out.mt[i] = optics::transmission_mueller(amp, f);
+            c.s[i] = optics::rotate_stokes(c.s[i], c2, s2);
+            out.reflected += out.mr[i].intensity(c.s[i]);
+            out.transmitted += out.mt[i].intensity(c.s[i]);
+        }
+    }
+
+    /// Scalar: R and T of the ray's channel (s, p, or their mean at normal incidence).
+    void split_scalar(const Carrier<kStokes>& c, const Crossing& x, Split& out) const {
+        out.e_s = c.e_ref;
+        for (int i = 0; i < c.count; ++i) {
+            const int l_i = c.first + i;
+            const optics::FresnelIntensities f =
+                x.film >= 0 ? film_at(x.film, l_i, x.cos_i, x.a, x.b, x.nf).f
+                            : optics::fresnel_intensities(x.cos_i, x.a.eta[l_i], x.b.eta[l_i]);
+            out.R[i] = m_channel == PolarizationMode::ScalarS ? f.Rs
+                       : m_channel == PolarizationMode::ScalarP
+                           ? f.Rp
+                           : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
+            out.T[i] = m_channel == PolarizationMode::ScalarS   ? f.Ts
+                       : m_channel == PolarizationMode::ScalarP ? f.Tp
+                                                                : 0.5 * (f.Ts + f.Tp);
+            out.reflected += c.w[i] * out.R[i];
+            out.transmitted += c.w[i] * out.T[i];
+        }
+    }
+
+    /// The ray's weights after the chosen event, divided by its probability `prob`.
+    static void weigh(Carrier<kStokes>& c, const Split& sp, bool reflect, double prob) {
+        for (int i = 0; i < c.count; ++i) {
+            if constexpr (kStokes) {
+                const optics::Stokes s = (reflect ? sp.mr[i] : sp.mt[i]).apply(c.s[i]);
+                for (int k = 0; k < 4; ++k)
+                    c.s[i][k] = s[k] / prob;
+            } else {
+                c.w[i] *= (reflect ? sp.R[i] : sp.T[i]) / prob;
+            }
+        }
+    }
+
+    /// Mirror or Snell direction after the event, the ray moved off the surface to its side.
+    /// Returns true when the ray was transmitted.
+    bool redirect(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, int32_t m2, const Crossing& x,
+                  const Vec3& e_s, bool reflect, double offset) const {
+        if (reflect) {
+            d = normalize(d + x.nf * (2 * x.cos_i));
+            p = p + x.nf * offset;
+        } else if (x.cos_t < 0) {
+            // Into an absorbing medium beyond the real-index critical angle: no propagating
+            // direction; the transmitted power is absorbed at the surface.
+            c.scale_all(0.0);
+            return true;
+        } else {
+            // Snell in vector form: t = eta d + (eta cos_i - cos_t) n, eta = n1 / n2.
+            const double eta = x.eta1 / x.eta2;
+            d = normalize(d * eta + x.nf * (eta * x.cos_i - x.cos_t));
+            p = p - x.nf * offset;
+            medium = m2;
+        }
+        if constexpr (kStokes) c.e_ref = perpendicular_axis(d, e_s);
+        return !reflect;
+    }
+
+    /// Fresnel reflection or transmission from medium m1 into m2 (nf facing the ray), chosen
+    /// with probability in proportion to the energy each carries away; the weights are divided
+    /// by that probability. Returns true when the ray was transmitted.
     bool fresnel(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, const Vec3& nf, int32_t m1,
                  int32_t m2, double offset, int32_t film = -1) {
         const Medium& a = m_scene.medium(m1);
@@ -230,95 +340,19 @@ template <bool kStokes> class Tracer {
         }
         const double cos_i = std::min(1.0, -dot(d, nf));
         const double eta1 = a.eta[c.first].real(), eta2 = b.eta[c.first].real();
-        const double cos_t = optics::snell_cos_t(cos_i, eta1, eta2);
-
-        std::array<double, kMaxWavelengths> R{}, T{};
-        double p_reflect;
-        std::array<optics::FresnelMueller, kStokes ? kMaxWavelengths : 1> mr{}, mt{};
-        Vec3 e_s = c.e_ref;
-        if constexpr (kStokes) {
-            const Vec3 sx = cross(d, nf);
-            const double l = length(sx);
-            if (l > 1e-12) e_s = sx / l;
-            double c2 = 1, s2 = 0;
-            if (m_setup.rotate_stokes) optics::rotation_double_angle(c.e_ref, e_s, d, c2, s2);
-            double transmitted = 0, reflected = 0;
-            for (int i = 0; i < c.count; ++i) {
-                const int l_i = c.first + i;
-                optics::FresnelAmplitudes amp;
-                optics::FresnelIntensities f;
-                if (film >= 0) {
-                    const optics::FilmResponse fr = film_at(film, l_i, cos_i, a, b, nf);
-                    amp = fr.amp;
-                    f = fr.f;
-                } else {
-                    amp = optics::fresnel_amplitudes(cos_i, a.eta[l_i], b.eta[l_i]);
-                    // The ray follows the real-index Snell direction; where that is totally
-                    // reflected, so is the power, whatever the complex coefficients say.
-                    if (cos_t < 0 && b.eta[l_i].imag() == 0) amp.total_internal_reflection = true;
-                    f = optics::fresnel_intensities(amp);
-                }
-                mr[i] = optics::reflection_mueller(amp);
-                mt[i] = optics::transmission_mueller(amp, f);
-                c.s[i] = optics::rotate_stokes(c.s[i], c2, s2);
-                reflected += mr[i].intensity(c.s[i]);
-                transmitted += mt[i].intensity(c.s[i]);
-            }
-            p_reflect = reflected + transmitted > 0 ? reflected / (reflected + transmitted) : 1.0;
-        } else {
-            double transmitted = 0, reflected = 0;
-            for (int i = 0; i < c.count; ++i) {
-                const int l_i = c.first + i;
-                optics::FresnelIntensities f;
-                if (film >= 0) {
-                    f = film_at(film, l_i, cos_i, a, b, nf).f;
-                } else {
-                    f = optics::fresnel_intensities(cos_i, a.eta[l_i], b.eta[l_i]);
-                }
-                R[i] = m_channel == PolarizationMode::ScalarS ? f.Rs
-                       : m_channel == PolarizationMode::ScalarP
-                           ? f.Rp
-                           : 0.5 * (f.Rs + f.Rp);  // ScalarNormal: Rs == Rp
-                T[i] = m_channel == PolarizationMode::ScalarS   ? f.Ts
-                       : m_channel == PolarizationMode::ScalarP ? f.Tp
-                                                                : 0.5 * (f.Ts + f.Tp);
-                reflected += c.w[i] * R[i];
-                transmitted += c.w[i] * T[i];
-            }
-            p_reflect = reflected + transmitted > 0 ? reflected / (reflected + transmitted) : 1.0;
-        }
-        const bool transparent_beyond = b.eta[c.first].imag() == 0;
-        if (cos_t < 0 && transparent_beyond) p_reflect = 1.0;  // total internal reflection
+        const Crossing x{a, b, nf, film, cos_i, optics::snell_cos_t(cos_i, eta1, eta2), eta1, eta2};
+        Split sp;
+        if constexpr (kStokes)
+            split_stokes(c, d, x, sp);
+        else
+            split_scalar(c, x, sp);
+        const double energy = sp.reflected + sp.transmitted;
+        double p_reflect = energy > 0 ? sp.reflected / energy : 1.0;
+        if (x.cos_t < 0 && b.eta[c.first].imag() == 0) p_reflect = 1.0;  // total internal reflection
         p_reflect = std::clamp(p_reflect, 0.0, 1.0);
-
         const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && m_rng.uniform() < p_reflect);
-        const double prob = reflect ? p_reflect : 1.0 - p_reflect;
-        for (int i = 0; i < c.count; ++i) {
-            if constexpr (kStokes) {
-                const optics::Stokes s = (reflect ? mr[i] : mt[i]).apply(c.s[i]);
-                for (int k = 0; k < 4; ++k)
-                    c.s[i][k] = s[k] / prob;
-            } else {
-                c.w[i] *= (reflect ? R[i] : T[i]) / prob;
-            }
-        }
-        if (reflect) {
-            d = normalize(d + nf * (2 * cos_i));
-            p = p + nf * offset;
-        } else if (cos_t < 0) {
-            // Into an absorbing medium beyond the real-index critical angle: no propagating
-            // direction; the transmitted power is absorbed at the surface.
-            c.scale_all(0.0);
-            return true;
-        } else {
-            // Snell in vector form: t = eta d + (eta cos_i - cos_t) n, eta = n1 / n2.
-            const double eta = eta1 / eta2;
-            d = normalize(d * eta + nf * (eta * cos_i - cos_t));
-            p = p - nf * offset;
-            medium = m2;
-        }
-        if constexpr (kStokes) c.e_ref = perpendicular_axis(d, e_s);
-        return !reflect;
+        weigh(c, sp, reflect, reflect ? p_reflect : 1.0 - p_reflect);
+        return redirect(c, p, d, medium, m2, x, sp.e_s, reflect, offset);
     }
 
     /// The analytic floor at z = 0. Returns false when the path ended there.

@@ -9,7 +9,10 @@
 
 namespace folio::render {
 
-/// Refines `mesh` in place by `levels` (1..6) Catmull-Clark steps.
+/// The most Catmull-Clark steps a mesh may ask for (each quadruples its faces).
+inline constexpr int kMaxSubdivisionLevels = 6;
+
+/// Refines `mesh` in place by `levels` (1..kMaxSubdivisionLevels) Catmull-Clark steps.
 void subdivide_catmull_clark(MeshDesc& mesh, int levels);
 
 }  // namespace folio::render
