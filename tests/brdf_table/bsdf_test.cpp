@@ -12,7 +12,7 @@
 #include "folio/rng.h"
 #include "folio/table_bsdf.h"
 #include "support/analytic_table.h"
-#include "support/bsdf_chi2.h"
+#include "support/bsdf_checks.h"
 
 namespace folio {
 namespace {
@@ -60,19 +60,10 @@ TEST(BlendBsdf, SamplingMatchesItsPdfAndIsUnbiased) {
                 test::bsdf_sampling_chi2(b, wo, 100000, static_cast<uint64_t>(100 * c + theta));
             EXPECT_GT(r.p_value, test::sidak(0.01, tests)) << "c " << c << ", theta " << theta;
             // E[f cos / pdf] over the blend's samples = the albedo by quadrature.
-            Rng rng(11, static_cast<uint64_t>(theta));
-            double s = 0, s2 = 0;
-            const int n = 100000;
-            for (int i = 0; i < n; ++i) {
-                const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-                const std::optional<BsdfSample> smp = b.sample(wo, uc, u1, u2);
-                const double w = smp ? smp->f[0] * smp->wi.z / smp->pdf : 0.0;
-                s += w;
-                s2 += w * w;
-            }
-            const double mean = s / n, err = std::sqrt((s2 / n - mean * mean) / (n - 1));
+            const test::SampledAlbedo a =
+                test::sampled_albedo(b, wo, 100000, 11, static_cast<uint64_t>(theta));
             const double albedo = quadrature_albedo(b, wo);
-            EXPECT_NEAR(mean, albedo, 4 * err + 1e-3 * albedo) << "c " << c << ", theta " << theta;
+            EXPECT_NEAR(a.mean, albedo, 4 * a.stderr_ + 1e-3 * albedo) << "c " << c << ", theta " << theta;
         }
     }
 }

@@ -7,7 +7,7 @@
 #include "folio/conventions.h"
 #include "folio/lobes/fit_model.h"
 #include "folio/rng.h"
-#include "support/bsdf_chi2.h"
+#include "support/bsdf_checks.h"
 
 namespace folio {
 namespace {
@@ -48,7 +48,7 @@ std::vector<Named> cases() {
             {"lafortune", one_lobe(Lobe::Lafortune)}, {"mixture", mix}};
 }
 
-// Each lobe's and the mixture's sampling against its pdf (support/bsdf_chi2.h).
+// Each lobe's and the mixture's sampling against its pdf (support/bsdf_checks.h).
 TEST(Lobes, SamplingMatchesThePdf) {
     const std::vector<Named> cs = cases();
     const int tests = static_cast<int>(cs.size()) * 4;
@@ -69,19 +69,9 @@ TEST(Lobes, EnergyIsBounded) {
     for (const Named& c : cases()) {
         const FitModel m(c.p);
         for (double theta : {0.0, 45.0, 80.0, 89.0}) {
-            const Vec3 wo = direction_deg(theta, 0);
-            Rng rng(3, static_cast<uint64_t>(theta));
-            double s = 0, s2 = 0;
-            const int n = 200000;
-            for (int i = 0; i < n; ++i) {
-                const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-                const std::optional<BsdfSample> out = m.sample(wo, uc, u1, u2);
-                const double w = out ? out->f[0] * out->wi.z / out->pdf : 0.0;
-                s += w;
-                s2 += w * w;
-            }
-            const double mean = s / n, err = std::sqrt(std::max(0.0, s2 / n - mean * mean) / n);
-            EXPECT_LE(mean, 1.0 + 4 * err) << c.name << " at " << theta;
+            const test::SampledAlbedo a =
+                test::sampled_albedo(m, direction_deg(theta, 0), 200000, 3, static_cast<uint64_t>(theta));
+            EXPECT_LE(a.mean, 1.0 + 4 * a.stderr_) << c.name << " at " << theta;
         }
     }
     LobeParams g = one_lobe(Lobe::Specular), r = one_lobe(Lobe::Retro);

@@ -1,8 +1,9 @@
 #pragma once
-// The chi-square test of a Bsdf's sampling against its own pdf, in the style of pbrt-v3's
-// bsdfs_test.cpp: a (cos theta, phi) histogram of the directions wi drawn for a fixed wo
-// against pdf(wi, wo) integrated over each cell (8 x 8 midpoints per cell). Every returned
-// sample must also carry pdf(wi, wo) and f(wi, wo) of the drawn wi.
+// Checks of any Bsdf against itself: the chi-square test of its sampling against its own pdf, in
+// the style of pbrt-v3's bsdfs_test.cpp (a (cos theta, phi) histogram of the directions wi drawn
+// for a fixed wo against pdf(wi, wo) integrated over each cell, 8 x 8 midpoints per cell; every
+// returned sample must also carry pdf(wi, wo) and f(wi, wo) of the drawn wi), and the
+// importance-sampled albedo with its standard error.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -45,6 +46,25 @@ inline Chi2Result bsdf_sampling_chi2(const Bsdf& bsdf, const Vec3& wo, int sampl
                 sum / 64 * (1.0 / n_theta) * (2 * kPi / n_phi) * samples;
         }
     return chi2_test(observed, expected);
+}
+
+struct SampledAlbedo {
+    double mean = 0, stderr_ = 0;
+};
+
+/// E[f cos(wi) / pdf] over n samples drawn for wo: the albedo seen from wo, with its error.
+inline SampledAlbedo sampled_albedo(const Bsdf& bsdf, const Vec3& wo, int n, uint64_t seed, uint64_t stream) {
+    Rng rng(seed, stream);
+    double s = 0, s2 = 0;
+    for (int i = 0; i < n; ++i) {
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        const std::optional<BsdfSample> out = bsdf.sample(wo, uc, u1, u2);
+        const double w = out ? out->f[0] * out->wi.z / out->pdf : 0.0;
+        s += w;
+        s2 += w * w;
+    }
+    const double mean = s / n;
+    return {mean, std::sqrt(std::max(0.0, s2 / n - mean * mean) / (n - 1))};
 }
 
 }  // namespace folio::test
