@@ -157,7 +157,9 @@ TEST(ValidationTable, SimulatedTablesPassTheReciprocityCheckAndBrokenOnesFail) {
             broken.reflection.value[e] *=
                 1 + 0.5 * std::sin(radians(broken.incidences[broken.reflection.tag[e]].theta_deg));
         const ReciprocityCheck bad = check_reciprocity(BrdfTable(broken));
-        if (rays >= 200000) EXPECT_FALSE(bad.passed());
+        if (rays >= 200000) {
+            EXPECT_FALSE(bad.passed());
+        }
         std::printf("%lld rays: simulated %zu/%zu beyond 4 sigma (largest %.1f), broken %zu/%zu (largest "
                     "%.1f, p %.2g)\n",
                     static_cast<long long>(rays), ok.beyond_4_sigma, ok.pairs, ok.largest_z,

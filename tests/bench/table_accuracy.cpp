@@ -1,0 +1,171 @@
+// folio_table_accuracy: how faithful a table is between its samples, measured against closed
+// forms at the query itself (never against the table's own neighbours):
+//  1. a clear slab (n 1.5) on the white backing (theory/clear_slab.h), captured at theta_i
+//     0/30/60/80 deg: the diffuse BRDF at sampled and interpolated incidences, exits 0-85 deg in
+//     the plane of incidence (both sides) and across it, against the closed form at the query;
+//  2. the largest step of an in-plane slice at 0.5 deg beyond the closed form's own change;
+//  3. the RMS relative error at random direction pairs below 80 deg of a quick capture;
+//  4. a Lambert + GGX capture against the analytic BRDF at 10^4 random pairs below 80 deg, for
+//     3, 5, 7 and 10 sampled incidences and two ray counts.
+// The mirror spike's facet is left out of 1-3 (the closed form there is a delta).
+//   folio_table_accuracy [--quick]    (--quick: 10x fewer rays, for the smoke test)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "folio/brdf_table.h"
+#include "folio/conventions.h"
+#include "folio/model/model_spec.h"
+#include "folio/rng.h"
+#include "folio/run/simulate.h"
+#include "folio/theory/clear_slab.h"
+#include "support/analytic_table.h"
+
+namespace folio {
+namespace {
+
+const theory::ClearSlabOnWhite kSlab(1.5);
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+BrdfTable slab_table(int64_t rays) {
+    ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
+    m.theta_deg = {0, 30, 60, 80};
+    SimOptions o;
+    o.rays = rays;
+    o.capture_table = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Report r = simulate(m, o);
+    std::printf("slab capture: 4 incidences x %lld rays, %.1f s\n", static_cast<long long>(rays),
+                seconds_since(t0));
+    return BrdfTable(*r.table, "slab");
+}
+
+double closed_form(const Vec3& wi, const Vec3& wo) {
+    return kSlab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
+}
+
+// The facet that holds the query's mirror direction: there the table holds the spike.
+bool in_mirror_facet(const BrdfTable& t, const Vec3& wi, const Vec3& wo) {
+    const GeodesicDome& dome = t.data().reflection.dome;
+    return dome.locate(t.dome_direction(wi, wo)) == dome.locate({0, 0, 1});
+}
+
+struct Errors {
+    double max_rel = 0, sum_rel2 = 0;
+    int n = 0, outside = 0;  // outside: beyond 4 sigma + 3 %
+    Vec3 worst;              // the exit of the largest relative error
+    void add(double f, double sigma, double truth, const Vec3& wo = {}) {
+        const double rel = std::fabs(f - truth) / truth;
+        if (rel > max_rel) worst = wo;
+        max_rel = std::max(max_rel, rel);
+        sum_rel2 += rel * rel;
+        ++n;
+        if (std::fabs(f - truth) > 4 * sigma + 0.03 * truth) ++outside;
+    }
+    double rms() const { return n ? std::sqrt(sum_rel2 / n) : 0.0; }
+};
+
+void slab_at_incidences(const BrdfTable& t) {
+    std::printf("\n1. slab diffuse against the closed form at the query (exits 0-85 deg, 5 deg steps)\n");
+    std::printf("   theta_i   kind          points  RMS rel   max rel   outside 4sigma+3%%\n");
+    for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {
+        const bool sampled = theta_i == 0 || theta_i == 30 || theta_i == 60 || theta_i == 80;
+        Errors e;
+        const Vec3 wi = direction_deg(theta_i, 0);
+        for (double phi_o : {0.0, 90.0, 180.0})
+            for (double theta_o = 0; theta_o <= 85; theta_o += 5) {
+                const Vec3 wo = direction_deg(theta_o, phi_o);
+                if (in_mirror_facet(t, wi, wo)) continue;
+                e.add(t.f(wi, wo)[0], t.f_stderr(wi, wo)[0], closed_form(wi, wo), wo);
+            }
+        std::printf("   %5.1f     %-12s  %4d    %6.2f %%  %6.2f %%  %2d      worst at exit (%.0f, %.0f)\n",
+                    theta_i, sampled ? "sampled" : "interpolated", e.n, 100 * e.rms(), 100 * e.max_rel,
+                    e.outside, degrees(theta_of(e.worst)), degrees(phi_of(e.worst)));
+    }
+}
+
+void slab_slice_steps(const BrdfTable& t) {
+    std::printf(
+        "\n2. in-plane slice at theta_i 45 deg, 0.5 deg steps: largest step beyond the closed form's\n");
+    const Vec3 wi = direction_deg(45, 0);
+    double worst = 0, at = 0;
+    for (double e = -85; e < 85; e += 0.5) {
+        const Vec3 a = in_plane_exit_direction(0, e), b = in_plane_exit_direction(0, e + 0.5);
+        if (in_mirror_facet(t, wi, a) || in_mirror_facet(t, wi, b)) continue;
+        const double fa = t.f(wi, a)[0], fb = t.f(wi, b)[0];
+        const double ca = closed_form(wi, a), cb = closed_form(wi, b);
+        const double step = std::fabs(fb - fa) / ca - std::fabs(cb - ca) / ca;
+        if (step > worst) {
+            worst = step;
+            at = e;
+        }
+    }
+    std::printf("   %.1f %% (between exits %.1f and %.1f deg)\n", 100 * worst, at, at + 0.5);
+}
+
+void slab_random_pairs(const BrdfTable& t, int64_t rays) {
+    Rng rng(5, 1);
+    Errors e;
+    for (int i = 0; i < 10000; ++i) {
+        const Vec3 wi = direction_deg(80 * rng.uniform(), 360 * rng.uniform());
+        const double cos_o = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+        const Vec3 wo = spherical_direction(std::acos(cos_o), 2 * kPi * rng.uniform());
+        if (in_mirror_facet(t, wi, wo)) continue;
+        e.add(t.f(wi, wo)[0], t.f_stderr(wi, wo)[0], closed_form(wi, wo));
+    }
+    std::printf(
+        "\n3. slab at %lld rays per incidence, %d random pairs below 80 deg: RMS rel %.2f %%, max %.1f %%\n",
+        static_cast<long long>(rays), e.n, 100 * e.rms(), 100 * e.max_rel);
+}
+
+void lambert_ggx(bool quick) {
+    std::printf("\n4. Lambert + GGX capture against the analytic BRDF, 10^4 random pairs below 80 deg\n");
+    std::printf("   incidences  rays/incidence  RMS rel   capture s\n");
+    const test::AnalyticBrdf brdf;
+    for (int count : {3, 5, 7, 10}) {
+        std::vector<double> thetas;
+        for (int k = 0; k < count; ++k)
+            thetas.push_back(80.0 * k / (count - 1));
+        for (int64_t rays : {int64_t(30000), int64_t(300000)}) {
+            const int64_t r = quick ? rays / 10 : rays;
+            const auto t0 = std::chrono::steady_clock::now();
+            const BrdfTable t(test::capture_analytic(brdf, thetas, {0}, r, 11));
+            const double secs = seconds_since(t0);
+            Rng rng(9, 2);
+            double sum = 0;
+            int n = 0;
+            for (int i = 0; i < 10000; ++i) {
+                const double ci = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+                const double co = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+                const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
+                const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
+                const double truth = brdf.f(wi, wo);
+                const double rel = (t.f(wi, wo)[0] - truth) / truth;
+                sum += rel * rel;
+                ++n;
+            }
+            std::printf("   %2d           %7lld         %6.2f %%   %.2f\n", count, static_cast<long long>(r),
+                        100 * std::sqrt(sum / n), secs);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace folio
+
+int main(int argc, char** argv) {
+    const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    const int64_t rays = quick ? 100000 : 1000000, quick_rays = quick ? 3000 : 30000;
+    const folio::BrdfTable slab = folio::slab_table(rays);
+    folio::slab_at_incidences(slab);
+    folio::slab_slice_steps(slab);
+    folio::slab_random_pairs(folio::slab_table(quick_rays), quick_rays);
+    folio::lambert_ggx(quick);
+    return 0;
+}
