@@ -4,6 +4,7 @@ add_library(folio_table STATIC
   src/crc32.cpp
   src/frame.cpp
   src/geodesic_dome.cpp
+  src/dome_mesh.cpp
   src/spherical_polygon.cpp
   src/gbrdf_format.cpp
   src/brdf_table.cpp
