@@ -134,6 +134,13 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
             s = (phi - m_phis[j0]) / (m_phis[j1] - m_phis[j0]);
         }
     }
+    q.i0 = i0;
+    q.i1 = i1;
+    q.t = t;
+    q.j[0] = j0;
+    q.j[1] = j1;
+    q.wphi[0] = 1 - s;
+    q.wphi[1] = s;
     const size_t is[2] = {i0, i1};
     const size_t js[2] = {j0, j1};
     const double wt[2] = {1 - t, t}, ws[2] = {1 - s, s};
@@ -174,17 +181,80 @@ Spectrum BrdfTable::f(const Vec3& wi, const Vec3& wo) const {
     Spectrum out(wavelength_count());
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    blend(q, m_data.reflection, m_data.reflection.dome.locate(to_frame(q, wo)), out);
+    interpolate(q, m_data.reflection, m_data.reflection.dome.locate(to_frame(q, wo)), out);
     return out;
 }
 
-void BrdfTable::blend(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
-    const size_t W = m_data.wavelength_count();
-    for (int c = 0; c < q.count; ++c) {
-        const int64_t e = d.find(leaf, q.n[c].incidence);
-        if (e < 0) continue;
-        for (size_t l = 0; l < W; ++l)
-            out.v[l] += q.n[c].weight * d.value[static_cast<size_t>(e) * W + l];
+namespace {
+
+/// Fritsch-Carlson slope at a knot between intervals of widths h0, h1 and secant slopes d0, d1:
+/// the weighted harmonic mean of the secants, 0 where they differ in sign (a local extremum).
+double monotone_slope(double h0, double d0, double h1, double d1) {
+    if (!(d0 * d1 > 0)) return 0;
+    const double w0 = 2 * h1 + h0, w1 = h1 + 2 * h0;
+    return (w0 + w1) / (w0 / d0 + w1 / d1);
+}
+
+/// The end slope of the last interval (width h, secant d) from the one before (hp, dp): the
+/// three-point estimate, limited to keep the end monotone (0 against the secant's sign, at most
+/// three times it).
+double end_slope(double h, double d, double hp, double dp) {
+    const double m = ((2 * h + hp) * d - h * dp) / (h + hp);
+    if (!(m * d > 0)) return 0;
+    return std::fabs(m) > 3 * std::fabs(d) ? 3 * d : m;
+}
+
+/// Cubic Hermite on [0, 1] with end values y0, y1 and end slopes m0, m1 (already times h).
+double hermite(double t, double y0, double y1, double m0, double m1) {
+    const double t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (3 * t2 - 2 * t3) * y1 + (t3 - t2) * m1;
+}
+
+}  // namespace
+
+void BrdfTable::interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
+    const size_t W = m_data.wavelength_count(), P = m_phis.size(), T = m_thetas.size();
+    // The entry of the leaf for sampled theta i at phi column j, or -1 (nothing captured: 0).
+    const auto entry = [&](size_t i, size_t j) {
+        return d.find(leaf, static_cast<uint16_t>(m_grid[i * P + j]));
+    };
+    const auto value = [&](int64_t e, size_t l) {
+        return e < 0 ? 0.0 : d.value[static_cast<size_t>(e) * W + l];
+    };
+    for (int c = 0; c < 2; ++c) {
+        if (!(q.wphi[c] > 0)) continue;
+        const size_t j = q.j[c];
+        const size_t i0 = q.i0, i1 = q.i1;
+        const int64_t e0 = entry(i0, j);
+        if (i0 == i1) {
+            for (size_t l = 0; l < W; ++l)
+                out.v[l] += q.wphi[c] * value(e0, l);
+            continue;
+        }
+        const int64_t e1 = entry(i1, j);
+        const int64_t ep = i0 > 0 ? entry(i0 - 1, j) : -1, en = i1 + 1 < T ? entry(i1 + 1, j) : -1;
+        const double h = m_thetas[i1] - m_thetas[i0];
+        const double hp = i0 > 0 ? m_thetas[i0] - m_thetas[i0 - 1] : 0;
+        const double hn = i1 + 1 < T ? m_thetas[i1 + 1] - m_thetas[i1] : 0;
+        for (size_t l = 0; l < W; ++l) {
+            const double y0 = value(e0, l), y1 = value(e1, l), dm = (y1 - y0) / h;
+            const double dp = i0 > 0 ? (y0 - value(ep, l)) / hp : dm;
+            const double dn = i1 + 1 < T ? (value(en, l) - y1) / hn : dm;
+            // Interior knots: Fritsch-Carlson. Normal incidence is a knot of zero slope: the sheet
+            // is the same under a half turn (fibres are lines, not arrows), so f is even in theta
+            // through the pole. Other ends: the limited three-point slope (the secant when there
+            // is a single interval).
+            double m0 = 0, m1 = 0;
+            if (i0 > 0)
+                m0 = monotone_slope(hp, dp, h, dm);
+            else if (m_thetas[i0] > 0)
+                m0 = i1 + 1 < T ? end_slope(h, dm, hn, dn) : dm;
+            if (i1 + 1 < T)
+                m1 = monotone_slope(h, dm, hn, dn);
+            else
+                m1 = i0 > 0 ? end_slope(h, dm, hp, dp) : dm;
+            out.v[l] += q.wphi[c] * std::max(0.0, hermite(q.t, y0, y1, m0 * h, m1 * h));
+        }
     }
 }
 
@@ -251,7 +321,7 @@ Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     const TaggedDome& d = m_data.transmission;
     const int32_t leaf =
         d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
-    blend(q, d, leaf, out);
+    interpolate(q, d, leaf, out);
     return out;
 }
 
@@ -295,7 +365,7 @@ std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, doub
     out.pdf = density(q, at, total);
     if (!(out.pdf > 0)) return std::nullopt;
     out.f = Spectrum(wavelength_count());
-    blend(q, d, at, out.f);
+    interpolate(q, d, at, out.f);
     return out;
 }
 
@@ -312,7 +382,7 @@ BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
     const int32_t leaf = m_data.reflection.dome.locate(to_frame(q, wo));
-    blend(q, m_data.reflection, leaf, out.f);
+    interpolate(q, m_data.reflection, leaf, out.f);
     const double total = mixture_total(q);
     out.pdf = total > 0 ? density(q, leaf, total) : 0.0;
     return out;

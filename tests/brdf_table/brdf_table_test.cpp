@@ -113,6 +113,75 @@ TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
     }
 }
 
+// Unpolarised Fresnel reflectance from air into n (the Fresnel equations, written out here so
+// that this test depends on nothing else).
+double fresnel_unpolarized(double cos_i, double n) {
+    const double sin_t2 = (1 - cos_i * cos_i) / (n * n), cos_t = std::sqrt(1 - sin_t2);
+    const double rs = (cos_i - n * cos_t) / (cos_i + n * cos_t),
+                 rp = (n * cos_i - cos_t) / (n * cos_i + cos_t);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// A table whose every facet holds g(theta_i) = 1 - R(theta_i), the diffuse share of a clear
+// n = 1.5 slab: across theta the table must follow Fresnel's convex fall towards grazing
+// (the linear blend is 7.7 % low at 70 deg between 60 and 80), never overshoot, and stay exact
+// at the sampled incidences.
+TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
+    const std::vector<double> thetas = {0, 30, 60, 80};
+    TableData d;
+    d.name = "fresnel";
+    d.isotropic = true;
+    d.wavelengths_nm = {550};
+    d.max_depth = 2;
+    const auto g = [](double theta_deg) {
+        return 1 - fresnel_unpolarized(std::cos(radians(theta_deg)), 1.5);
+    };
+    for (double t : thetas) {
+        TableIncidence inc;
+        inc.theta_deg = t;
+        inc.rays = 1000000;
+        inc.albedo = {0.5};
+        inc.albedo_stderr = {0.001};
+        inc.transmittance = {0};
+        inc.transmittance_stderr = {0};
+        d.incidences.push_back(inc);
+    }
+    d.reflection.dome = GeodesicDome(2);
+    const int32_t leaves = d.reflection.dome.leaf_count();
+    const size_t K = thetas.size();
+    for (int32_t l = 0; l <= leaves; ++l)
+        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
+    for (int32_t l = 0; l < leaves; ++l)
+        for (size_t k = 0; k < K; ++k) {
+            d.reflection.tag.push_back(static_cast<uint16_t>(k));
+            d.reflection.value.push_back(g(thetas[k]));
+            d.reflection.stderr_.push_back(1e-4);
+        }
+    const BrdfTable t(d);
+    const Vec3 wo = direction_deg(20, 90);
+    for (double theta : thetas)
+        EXPECT_DOUBLE_EQ(t.f(direction_deg(theta, 0), wo)[0], g(theta)) << theta;
+    double previous = t.f(direction_deg(0, 0), wo)[0];
+    for (double theta = 0.25; theta <= 80; theta += 0.25) {
+        const double f = t.f(direction_deg(theta, 0), wo)[0];
+        EXPECT_LE(f, previous + 1e-12) << "not monotone at " << theta;  // g falls: so must f
+        previous = f;
+    }
+    for (double theta : {15.0, 45.0, 70.0}) {
+        const double f = t.f(direction_deg(theta, 0), wo)[0];
+        EXPECT_NEAR(f, g(theta), 0.03 * g(theta)) << theta;
+    }
+    // The linear blend at 70 deg, for the record: beyond the 3 %.
+    EXPECT_GT(std::fabs(0.5 * (g(60) + g(80)) - g(70)), 0.03 * g(70));
+    // Nearer the last sampled theta the end slope is an estimate from the data alone (-4.5 % at
+    // 75 deg); still nearer the truth than the linear blend everywhere between 60 and 80.
+    for (double theta = 61; theta < 80; theta += 1) {
+        const double f = t.f(direction_deg(theta, 0), wo)[0];
+        const double linear = g(60) + (theta - 60) / 20 * (g(80) - g(60));
+        EXPECT_LT(std::fabs(f - g(theta)), std::fabs(linear - g(theta))) << theta;
+    }
+}
+
 TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
     const BrdfTable& t = anisotropic_table();
     Spectrum f0, f1, f2;

@@ -1,12 +1,20 @@
 #pragma once
 // Lookup and importance sampling of a .gbrdf table (docs/table-format.md).
 //
-// f(wi, wo) blends the four nearest sampled incidences -- the corners of wi's (theta, phi) cell,
-// bilinear weights; for an isotropic table the bracketing thetas, linear weights (the other two
-// of the four nearest get weight 0), so the weights are non-negative, sum to 1, make f exact at
-// sampled incidences and continuous in wi, with phi periodic (no seam at 0/360). Each
-// neighbour k is looked up in the leaf holding M_q(wo), M_q the specular-aligned frame of the
+// f(wi, wo) interpolates the sampled incidences around wi: across theta by monotone piecewise
+// cubic Hermite interpolation (Fritsch & Carlson 1980, "Monotone piecewise cubic
+// interpolation") through the sampled thetas of each bracketing phi, then linearly across phi
+// (periodic, no seam at 0/360); exact at sampled incidences and continuous in wi. Each
+// incidence is looked up in the leaf holding M_q(wo), M_q the specular-aligned frame of the
 // query's own incidence (frame.h), so specular peaks line up instead of smearing.
+//
+// Why cubic in theta: near grazing a sheet's BRDF changes with theta_i mostly through Fresnel
+// terms, which are strongly convex there. A clear slab's diffuse share 1 - R(theta_i) is 0.911
+// at 60 deg and 0.612 at 80 deg; the linear blend gives 0.762 at 70 deg against the true 0.825
+// (-7.7 %), the monotone cubic -2.5 %. Fritsch-Carlson slopes keep the interpolant between its
+// two bracketing values wherever the data are monotone and flat at their local extrema, so it
+// overshoots nowhere and never turns negative. The linear (bilinear) weights of neighbours()
+// remain what sampling mixes and what f_stderr propagates.
 //
 // The table is indexed by the light's incidence and samples exits, as the capture made it:
 // sample_exit(wi) picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of
@@ -83,12 +91,18 @@ class BrdfTable {
     struct Query {
         SpecularFrame frame;              // M_q
         double rot_cos = 1, rot_sin = 0;  // isotropic tables: turn the query's azimuth onto the stored one
-        Neighbour n[4];
+        Neighbour n[4];                   // the bilinear neighbours and weights (sampling, errors)
         int count = 0;
+        // The theta bracket [i0, i1] (i0 == i1 at a sampled or clamped theta), the query's
+        // position t in it, and the phi bracket with its weights.
+        size_t i0 = 0, i1 = 0;
+        double t = 0;
+        size_t j[2] = {0, 0};
+        double wphi[2] = {1, 0};
     };
     Query query(const Vec3& wi) const;
-    /// Adds the neighbours' values of `leaf` of dome d (reflection or transmission) into out.
-    void blend(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const;
+    /// Adds the interpolated value of `leaf` of dome d (reflection or transmission) into out.
+    void interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const;
     /// sum_k w_k E_k: the normalisation of the sampling mixture (0 when nothing was captured).
     double mixture_total(const Query& q) const;
     /// The mixture density on `leaf`; total = sum_k w_k E_k.
