@@ -210,50 +210,78 @@ double hermite(double t, double y0, double y1, double m0, double m1) {
     return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (3 * t2 - 2 * t3) * y1 + (t3 - t2) * m1;
 }
 
+/// The sampled incidences across theta that the interpolation at one phi column uses for a
+/// leaf: [0] before the bracket, [1] and [2] its ends, [3] after it (entry -1: nothing captured
+/// there, or no such node); the bracket's width h and the widths before and after it.
+struct ThetaNodes {
+    uint16_t incidence[4] = {0, 0, 0, 0};
+    int64_t entry[4] = {-1, -1, -1, -1};
+    bool bracket = false;  // false: a sampled (or clamped) theta, node [1] alone
+    bool prev = false, next = false;
+    bool normal_start = false;  // the bracket starts at normal incidence
+    double h = 1, hp = 0, hn = 0;
+};
+
+/// The nodes of the bracket [i0, i1] of `thetas` at phi column j (grid: incidence of (i, j)).
+ThetaNodes theta_nodes(size_t i0, size_t i1, size_t j, const std::vector<double>& thetas, size_t phis,
+                       const std::vector<int32_t>& grid, const TaggedDome& d, int32_t leaf) {
+    const auto incidence = [&](size_t i) { return static_cast<uint16_t>(grid[i * phis + j]); };
+    ThetaNodes n;
+    n.incidence[1] = incidence(i0);
+    n.entry[1] = d.find(leaf, n.incidence[1]);
+    if (i0 == i1) return n;
+    n.bracket = true;
+    n.incidence[2] = incidence(i1);
+    n.entry[2] = d.find(leaf, n.incidence[2]);
+    n.h = thetas[i1] - thetas[i0];
+    n.normal_start = !(thetas[i0] > 0);
+    if (i0 > 0) {
+        n.prev = true;
+        n.hp = thetas[i0] - thetas[i0 - 1];
+        n.incidence[0] = incidence(i0 - 1);
+        n.entry[0] = d.find(leaf, n.incidence[0]);
+    }
+    if (i1 + 1 < thetas.size()) {
+        n.next = true;
+        n.hn = thetas[i1 + 1] - thetas[i1];
+        n.incidence[3] = incidence(i1 + 1);
+        n.entry[3] = d.find(leaf, n.incidence[3]);
+    }
+    return n;
+}
+
+/// The monotone cubic at t in [0, 1] through yp (if prev), y0, y1, yn (if next). Interior knots
+/// take Fritsch-Carlson slopes; normal incidence is a knot of zero slope (a sheet is the same
+/// under a half turn -- fibres are lines, not arrows -- so f is even in theta through the pole);
+/// other ends the limited three-point slope, or the secant when there is a single interval.
+double monotone_cubic(const ThetaNodes& s, double t, const double y[4]) {
+    const double dm = (y[2] - y[1]) / s.h;
+    const double dp = s.prev ? (y[1] - y[0]) / s.hp : dm, dn = s.next ? (y[3] - y[2]) / s.hn : dm;
+    double m0 = 0, m1 = 0;
+    if (s.prev)
+        m0 = monotone_slope(s.hp, dp, s.h, dm);
+    else if (!s.normal_start)
+        m0 = s.next ? end_slope(s.h, dm, s.hn, dn) : dm;
+    if (s.next)
+        m1 = monotone_slope(s.h, dm, s.hn, dn);
+    else
+        m1 = s.prev ? end_slope(s.h, dm, s.hp, dp) : dm;
+    return hermite(t, y[1], y[2], m0 * s.h, m1 * s.h);
+}
+
 }  // namespace
 
 void BrdfTable::interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
-    const size_t W = m_data.wavelength_count(), P = m_phis.size(), T = m_thetas.size();
-    // The entry of the leaf for sampled theta i at phi column j, or -1 (nothing captured: 0).
-    const auto entry = [&](size_t i, size_t j) {
-        return d.find(leaf, static_cast<uint16_t>(m_grid[i * P + j]));
-    };
-    const auto value = [&](int64_t e, size_t l) {
-        return e < 0 ? 0.0 : d.value[static_cast<size_t>(e) * W + l];
-    };
+    const size_t W = m_data.wavelength_count();
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
-        const size_t j = q.j[c];
-        const size_t i0 = q.i0, i1 = q.i1;
-        const int64_t e0 = entry(i0, j);
-        if (i0 == i1) {
-            for (size_t l = 0; l < W; ++l)
-                out.v[l] += q.wphi[c] * value(e0, l);
-            continue;
-        }
-        const int64_t e1 = entry(i1, j);
-        const int64_t ep = i0 > 0 ? entry(i0 - 1, j) : -1, en = i1 + 1 < T ? entry(i1 + 1, j) : -1;
-        const double h = m_thetas[i1] - m_thetas[i0];
-        const double hp = i0 > 0 ? m_thetas[i0] - m_thetas[i0 - 1] : 0;
-        const double hn = i1 + 1 < T ? m_thetas[i1 + 1] - m_thetas[i1] : 0;
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid, d, leaf);
         for (size_t l = 0; l < W; ++l) {
-            const double y0 = value(e0, l), y1 = value(e1, l), dm = (y1 - y0) / h;
-            const double dp = i0 > 0 ? (y0 - value(ep, l)) / hp : dm;
-            const double dn = i1 + 1 < T ? (value(en, l) - y1) / hn : dm;
-            // Interior knots: Fritsch-Carlson. Normal incidence is a knot of zero slope: the sheet
-            // is the same under a half turn (fibres are lines, not arrows), so f is even in theta
-            // through the pole. Other ends: the limited three-point slope (the secant when there
-            // is a single interval).
-            double m0 = 0, m1 = 0;
-            if (i0 > 0)
-                m0 = monotone_slope(hp, dp, h, dm);
-            else if (m_thetas[i0] > 0)
-                m0 = i1 + 1 < T ? end_slope(h, dm, hn, dn) : dm;
-            if (i1 + 1 < T)
-                m1 = monotone_slope(h, dm, hn, dn);
-            else
-                m1 = i0 > 0 ? end_slope(h, dm, hp, dp) : dm;
-            out.v[l] += q.wphi[c] * std::max(0.0, hermite(q.t, y0, y1, m0 * h, m1 * h));
+            double y[4];
+            for (int k = 0; k < 4; ++k)
+                y[k] = n.entry[k] < 0 ? 0.0 : d.value[static_cast<size_t>(n.entry[k]) * W + l];
+            const double v = n.bracket ? monotone_cubic(n, q.t, y) : y[1];
+            out.v[l] += q.wphi[c] * std::max(0.0, v);
         }
     }
 }
@@ -288,22 +316,45 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     const Query q = query(wi);
     const TaggedDome& d = m_data.reflection;
     const int32_t leaf = d.dome.locate(to_frame(q, wo));
-    for (int c = 0; c < q.count; ++c) {
-        const uint16_t k = q.n[c].incidence;
-        const int64_t e = d.find(leaf, k);
-        if (e < 0) {
-            // No ray of k reached the leaf: its value is 0 with the resolution of one ray,
-            // 1 / (N Op), not with no error at all.
-            const double omega_p = projected_solid_angle(k, leaf);
-            const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
-            const double s = omega_p > 0 ? q.n[c].weight / (rays * omega_p) : 0.0;
-            for (size_t l = 0; l < W; ++l)
-                out.v[l] += s * s;
-            continue;
-        }
+    const auto value = [&](int64_t e, size_t l) {
+        return e < 0 ? 0.0 : d.value[static_cast<size_t>(e) * W + l];
+    };
+    // A node's error: its entry's, or, where no ray of it reached the leaf, the resolution of one
+    // ray, 1 / (N Op), not no error at all.
+    const auto sigma = [&](uint16_t k, int64_t e, size_t l) {
+        if (e >= 0) return d.stderr_[static_cast<size_t>(e) * W + l];
+        const double omega_p = projected_solid_angle(k, leaf);
+        const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
+        return omega_p > 0 ? 1.0 / (rays * omega_p) : 0.0;
+    };
+    // f is interpolated from independent estimates: var f = sum_k (df/dy_k)^2 sigma_k^2, the
+    // derivatives of the (data-dependent) monotone cubic taken by central differences.
+    for (int c = 0; c < 2; ++c) {
+        if (!(q.wphi[c] > 0)) continue;
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid, d, leaf);
         for (size_t l = 0; l < W; ++l) {
-            const double s = q.n[c].weight * d.stderr_[static_cast<size_t>(e) * W + l];
-            out.v[l] += s * s;
+            if (!n.bracket) {
+                const double s = q.wphi[c] * sigma(n.incidence[1], n.entry[1], l);
+                out.v[l] += s * s;
+                continue;
+            }
+            double y[4];
+            for (int k = 0; k < 4; ++k)
+                y[k] = value(n.entry[k], l);
+            for (int k = 0; k < 4; ++k) {
+                if ((k == 0 && !n.prev) || (k == 3 && !n.next)) continue;
+                const double sk = sigma(n.incidence[k], n.entry[k], l);
+                if (!(sk > 0)) continue;
+                const double step = 1e-6 * std::max(std::fabs(y[k]), sk);
+                double up[4], down[4];
+                std::copy(y, y + 4, up);
+                std::copy(y, y + 4, down);
+                up[k] += step;
+                down[k] -= step;
+                const double slope = (monotone_cubic(n, q.t, up) - monotone_cubic(n, q.t, down)) / (2 * step);
+                const double s = q.wphi[c] * slope * sk;
+                out.v[l] += s * s;
+            }
         }
     }
     for (size_t l = 0; l < W; ++l)

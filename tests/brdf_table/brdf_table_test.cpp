@@ -182,6 +182,39 @@ TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
     }
 }
 
+// The reported standard error of f between sampled incidences is the spread of f over
+// independent captures: 40 seeds of a Lambert + GGX capture, f and f_stderr at interpolated
+// incidences and a spread of exits; the ratio of the observed spread to the mean reported error,
+// pooled over the points, lies within 15 % of 1 (40 seeds resolve a spread to about 11 % each).
+TEST(BrdfTable, StandardErrorBetweenSampledIncidencesIsTheSpreadOverSeeds) {
+    const test::AnalyticBrdf brdf;
+    const std::vector<double> thetas = {0, 20, 40, 60, 80};
+    std::vector<BrdfTable> tables;
+    for (uint64_t seed = 1; seed <= 40; ++seed)
+        tables.emplace_back(test::capture_analytic(brdf, thetas, {0}, 20000, seed));
+    double ratio2 = 0;
+    int points = 0;
+    for (double theta_i : {10.0, 30.0, 50.0, 70.0})
+        for (double theta_o : {10.0, 35.0, 60.0})
+            for (double phi_o : {0.0, 90.0}) {
+                const Vec3 wi = direction_deg(theta_i, 0), wo = direction_deg(theta_o, phi_o);
+                double sum = 0, sum2 = 0, sigma2 = 0;
+                for (const BrdfTable& t : tables) {
+                    const double f = t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
+                    sum += f;
+                    sum2 += f * f;
+                    sigma2 += s * s;
+                }
+                const double n = static_cast<double>(tables.size()), mean = sum / n;
+                const double spread2 = (sum2 - n * mean * mean) / (n - 1);
+                ratio2 += spread2 / (sigma2 / n);
+                ++points;
+            }
+    const double ratio = std::sqrt(ratio2 / points);
+    std::printf("observed spread / reported error between sampled incidences: %.3f\n", ratio);
+    EXPECT_NEAR(ratio, 1.0, 0.15);
+}
+
 TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
     const BrdfTable& t = anisotropic_table();
     Spectrum f0, f1, f2;

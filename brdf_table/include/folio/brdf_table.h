@@ -14,7 +14,8 @@
 // (-7.7 %), the monotone cubic -2.5 %. Fritsch-Carlson slopes keep the interpolant between its
 // two bracketing values wherever the data are monotone and flat at their local extrema, so it
 // overshoots nowhere and never turns negative. The linear (bilinear) weights of neighbours()
-// remain what sampling mixes and what f_stderr propagates.
+// remain what sampling mixes; f_stderr propagates the errors of the nodes the cubic uses, through
+// its own derivatives.
 //
 // The table is indexed by the light's incidence and samples exits, as the capture made it:
 // sample_exit(wi) picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of
@@ -89,9 +90,10 @@ class BrdfTable {
 
   private:
     struct Query {
-        SpecularFrame frame;              // M_q
-        double rot_cos = 1, rot_sin = 0;  // isotropic tables: turn the query's azimuth onto the stored one
-        Neighbour n[4];                   // the bilinear neighbours and weights (sampling, errors)
+        SpecularFrame frame;  // M_q
+        double rot_cos = 1,
+               rot_sin = 0;  // isotropic tables: turn the query's azimuth onto the stored one
+        Neighbour n[4];      // the bilinear neighbours and weights (sampling, errors)
         int count = 0;
         // The theta bracket [i0, i1] (i0 == i1 at a sampled or clamped theta), the query's
         // position t in it, and the phi bracket with its weights.
