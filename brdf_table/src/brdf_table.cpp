@@ -269,6 +269,12 @@ double monotone_cubic(const ThetaNodes& s, double t, const double y[4]) {
     return hermite(t, y[1], y[2], m0 * s.h, m1 * s.h);
 }
 
+/// The four nodes' values at wavelength l (0 where nothing was captured, or no such node).
+void node_values(const ThetaNodes& n, const TaggedDome& d, size_t W, size_t l, double y[4]) {
+    for (int k = 0; k < 4; ++k)
+        y[k] = n.entry[k] < 0 ? 0.0 : d.value[static_cast<size_t>(n.entry[k]) * W + l];
+}
+
 }  // namespace
 
 void BrdfTable::interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
@@ -278,8 +284,7 @@ void BrdfTable::interpolate(const Query& q, const TaggedDome& d, int32_t leaf, S
         const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid, d, leaf);
         for (size_t l = 0; l < W; ++l) {
             double y[4];
-            for (int k = 0; k < 4; ++k)
-                y[k] = n.entry[k] < 0 ? 0.0 : d.value[static_cast<size_t>(n.entry[k]) * W + l];
+            node_values(n, d, W, l, y);
             const double v = n.bracket ? monotone_cubic(n, q.t, y) : y[1];
             out.v[l] += q.wphi[c] * std::max(0.0, v);
         }
@@ -316,9 +321,6 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     const Query q = query(wi);
     const TaggedDome& d = m_data.reflection;
     const int32_t leaf = d.dome.locate(to_frame(q, wo));
-    const auto value = [&](int64_t e, size_t l) {
-        return e < 0 ? 0.0 : d.value[static_cast<size_t>(e) * W + l];
-    };
     // A node's error: its entry's, or, where no ray of it reached the leaf, the resolution of one
     // ray, 1 / (N Op), not no error at all.
     const auto sigma = [&](uint16_t k, int64_t e, size_t l) {
@@ -339,8 +341,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
                 continue;
             }
             double y[4];
-            for (int k = 0; k < 4; ++k)
-                y[k] = value(n.entry[k], l);
+            node_values(n, d, W, l, y);
             for (int k = 0; k < 4; ++k) {
                 if ((k == 0 && !n.prev) || (k == 3 && !n.next)) continue;
                 const double sk = sigma(n.incidence[k], n.entry[k], l);

@@ -63,15 +63,13 @@ namespace {
 /// explains (var S = s_+^2 + s_-^2 + 4 s_0^2). The Monte Carlo errors propagate:
 ///   var = s_0^2 + (o / 2h)^2 (s_+^2 + s_-^2) + max(0, S^2 - var S) ((o^2 / h^2 + 1/4) / 2)^2.
 struct PointEstimate {
-    std::vector<double> value, sigma, plus, minus, s_plus, s_minus;
-    explicit PointEstimate(size_t W) : value(W), sigma(W), plus(W), minus(W), s_plus(W), s_minus(W) {}
+    Spectrum value, sigma;
 
     void at(const BrdfTable& table, const Vec3& wi, const Vec3& wo) {
-        value = table.f(wi, wo).to_vector();
-        sigma = table.f_stderr(wi, wo).to_vector();
-        const std::vector<double> f0 = value, s0 = sigma;
-        for (double& s : sigma)
-            s *= s;
+        value = table.f(wi, wo);
+        sigma = table.f_stderr(wi, wo);
+        const Spectrum f0 = value, s0 = sigma;
+        sigma *= s0;
         const GeodesicDome& dome = table.data().reflection.dome;
         const Vec3 v = table.dome_direction(wi, wo);
         const auto& corners = dome.leaf(dome.locate(v)).v;
@@ -85,13 +83,11 @@ struct PointEstimate {
             const Vec3 wp = table.sheet_direction(wi, normalize(c * std::cos(h) + e * std::sin(h)));
             const Vec3 wm = table.sheet_direction(wi, normalize(c * std::cos(h) - e * std::sin(h)));
             if (!(wp.z > 0) || !(wm.z > 0)) continue;
-            plus = table.f(wi, wp).to_vector();
-            minus = table.f(wi, wm).to_vector();
-            s_plus = table.f_stderr(wi, wp).to_vector();
-            s_minus = table.f_stderr(wi, wm).to_vector();
+            const Spectrum plus = table.f(wi, wp), minus = table.f(wi, wm);
+            const Spectrum s_plus = table.f_stderr(wi, wp), s_minus = table.f_stderr(wi, wm);
             const double o = dot(v - c, e) / std::sin(h);  // offset in units of h
             const double second = (o * o + 0.25) / 2;
-            for (size_t l = 0; l < value.size(); ++l) {
+            for (int l = 0; l < value.n; ++l) {
                 const double noise_pm = s_plus[l] * s_plus[l] + s_minus[l] * s_minus[l];
                 value[l] += 0.5 * o * (plus[l] - minus[l]);
                 const double S = plus[l] + minus[l] - 2 * f0[l];
@@ -99,10 +95,10 @@ struct PointEstimate {
                 sigma[l] += 0.25 * o * o * noise_pm + bias2 * second * second;
             }
         }
-        for (double& x : value)
-            x = std::max(0.0, x);
-        for (double& s : sigma)
-            s = std::sqrt(s);
+        for (int l = 0; l < value.n; ++l) {
+            value[l] = std::max(0.0, value[l]);
+            sigma[l] = std::sqrt(sigma[l]);
+        }
     }
 };
 
@@ -111,7 +107,7 @@ struct PointEstimate {
 ReciprocityCheck check_reciprocity(const BrdfTable& table) {
     const TableData& d = table.data();
     const size_t W = d.wavelength_count();
-    PointEstimate ea(W), eb(W);
+    PointEstimate ea, eb;
     // The pairs to compare: every two sampled incidence directions, and each with the other's
     // mirror side. An isotropic table is the same at every azimuth, so a pair turned about the
     // normal is the same pair: there only the first direction's stored azimuth is taken.
@@ -138,10 +134,10 @@ ReciprocityCheck check_reciprocity(const BrdfTable& table) {
         // wavelengths, with the mean of the errors (exact for fully correlated errors).
         double fa = 0, fb = 0, sa = 0, sb = 0;
         for (size_t l = 0; l < W; ++l) {
-            fa += ea.value[l] / static_cast<double>(W);
-            fb += eb.value[l] / static_cast<double>(W);
-            sa += ea.sigma[l] / static_cast<double>(W);
-            sb += eb.sigma[l] / static_cast<double>(W);
+            fa += ea.value.v[l] / static_cast<double>(W);
+            fb += eb.value.v[l] / static_cast<double>(W);
+            sa += ea.sigma.v[l] / static_cast<double>(W);
+            sb += eb.sigma.v[l] / static_cast<double>(W);
         }
         const double mean = 0.5 * (fa + fb);
         if (!(mean > 0)) continue;
