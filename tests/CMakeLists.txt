@@ -18,6 +18,7 @@ endfunction()
 folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/geodesic_dome_test.cpp
   brdf_table/dome_mesh_test.cpp
+  brdf_table/dome_reconstruction_test.cpp
   brdf_table/spherical_polygon_test.cpp
   brdf_table/gbrdf_format_test.cpp
   brdf_table/brdf_table_test.cpp

@@ -16,16 +16,9 @@ Vec3 rotate_z(const Vec3& w, double c, double s) {
     return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
 }
 
-double mean_over_wavelengths(const double* v, size_t W) {
-    double s = 0;
-    for (size_t l = 0; l < W; ++l)
-        s += v[l];
-    return s / static_cast<double>(W);
-}
-
 }  // namespace
 
-BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::move(data)) {
+BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup lookup) : m_data(std::move(data)) {
     const size_t W = m_data.wavelength_count();
     const size_t I = m_data.incidences.size();
     // The incidences must form a (theta x phi) grid.
@@ -36,8 +29,18 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
         m_frames.push_back(SpecularFrame::reflection(t, p));
     }
     std::sort(m_thetas.begin(), m_thetas.end());
+    for (double t : m_thetas) {
+        m_theta_sin.push_back(std::sin(t));
+        m_theta_cos.push_back(std::cos(t));
+    }
     std::sort(m_phis.begin(), m_phis.end());
+    for (double p : m_phis) {
+        m_phi_sin.push_back(std::sin(p));
+        m_phi_cos.push_back(std::cos(p));
+    }
     m_grid.assign(m_thetas.size() * m_phis.size(), -1);
+    m_theta_index.assign(I, 0);
+    m_phi_index.assign(I, 0);
     for (size_t k = 0; k < I; ++k) {
         const size_t i = static_cast<size_t>(
             std::lower_bound(m_thetas.begin(), m_thetas.end(), radians(m_data.incidences[k].theta_deg)) -
@@ -45,6 +48,8 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
         const size_t j = static_cast<size_t>(
             std::lower_bound(m_phis.begin(), m_phis.end(), radians(m_data.incidences[k].phi_deg)) -
             m_phis.begin());
+        m_theta_index[k] = i;
+        m_phi_index[k] = j;
         if (m_grid[i * m_phis.size() + j] >= 0)
             throw Error(where + ": incidence " + std::to_string(k) + " appears twice");
         m_grid[i * m_phis.size() + j] = static_cast<int32_t>(k);
@@ -57,30 +62,34 @@ BrdfTable::BrdfTable(TableData data, const std::string& where) : m_data(std::mov
     m_phi0_sin = std::sin(m_phis[0]);
 
     const TaggedDome& d = m_data.reflection;
+    std::vector<uint64_t> rays(I);
+    std::vector<Vec3> up(I), down(I);
+    for (size_t k = 0; k < I; ++k) {
+        rays[k] = m_data.incidences[k].rays;
+        up[k] = m_frames[k].normal();
+        down[k] = SpecularFrame::transmission(radians(m_data.incidences[k].theta_deg),
+                                              radians(m_data.incidences[k].phi_deg))
+                      .to_frame(Vec3{0, 0, -1});
+    }
+    m_reflection = DomeReconstruction(d, up, rays, W, lookup);
+    if (m_data.has_transmission)
+        m_transmission = DomeReconstruction(m_data.transmission, down, rays, W, lookup);
     const int32_t leaves = d.dome.leaf_count();
-    m_leaf_solid_angle.resize(static_cast<size_t>(leaves));
-    m_entry_energy.assign(d.entries(), 0.0);
-    m_entry_omega_p.assign(d.entries(), 0.0);
     m_incidence_energy.assign(I, 0.0);
-    m_cdf_entries.assign(I, {});
+    m_cdf_leaves.assign(I, {});
     m_cdf.assign(I, {});
-    for (int32_t l = 0; l < leaves; ++l) {
-        m_leaf_solid_angle[l] = d.dome.solid_angle(l);
-        const auto& v = d.dome.leaf(l).v;
-        for (uint32_t e = d.leaf_begin[l]; e < d.leaf_begin[l + 1]; ++e) {
-            const uint16_t k = d.tag[e];
-            const double omega_p = projected_solid_angle_above(v[0], v[1], v[2], m_frames[k].normal());
-            m_entry_omega_p[e] = omega_p;
-            m_entry_energy[e] = mean_over_wavelengths(&d.value[e * W], W) * omega_p;
-            m_incidence_energy[k] += m_entry_energy[e];
-            m_cdf_entries[k].push_back(e);
+    for (size_t k = 0; k < I; ++k)
+        for (int32_t l = 0; l < leaves; ++l) {
+            const double e = m_reflection.leaf_energy(static_cast<uint16_t>(k), l);
+            if (!(e > 0)) continue;
+            m_incidence_energy[k] += e;
+            m_cdf_leaves[k].push_back(l);
             m_cdf[k].push_back(m_incidence_energy[k]);
         }
-    }
 }
 
-BrdfTable BrdfTable::load(const std::string& path) {
-    return BrdfTable(read_gbrdf(path), path);
+BrdfTable BrdfTable::load(const std::string& path, TableLookup lookup) {
+    return BrdfTable(read_gbrdf(path), path, lookup);
 }
 
 BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
@@ -137,10 +146,28 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     q.i0 = i0;
     q.i1 = i1;
     q.t = t;
+    q.theta = theta;
+    q.normal = q.frame.normal();
+    const double nxy = std::sqrt(q.normal.x * q.normal.x + q.normal.y * q.normal.y);
+    if (nxy > 1e-12) {
+        q.normal_u[0] = q.normal.x / nxy;
+        q.normal_u[1] = q.normal.y / nxy;
+    } else {
+        q.normal_u[0] = std::cos(phi);
+        q.normal_u[1] = std::sin(phi);
+    }
     q.j[0] = j0;
     q.j[1] = j1;
     q.wphi[0] = 1 - s;
     q.wphi[1] = s;
+    // Each phi column is looked up with the query turned about the normal onto its azimuth (in
+    // the frame: a turn about the pole by phi_j - phi).
+    if (P > 1)
+        for (int c = 0; c < 2; ++c) {
+            const size_t j = q.j[c];  // cos and sin of phi_j - phi
+            q.turn_cos[c] = m_phi_cos[j] * cos_p + m_phi_sin[j] * sin_p;
+            q.turn_sin[c] = m_phi_sin[j] * cos_p - m_phi_cos[j] * sin_p;
+        }
     const size_t is[2] = {i0, i1};
     const size_t js[2] = {j0, j1};
     const double wt[2] = {1 - t, t}, ws[2] = {1 - s, s};
@@ -177,11 +204,89 @@ Vec3 BrdfTable::from_frame(const Query& q, const Vec3& v) const {
     return m_data.isotropic ? rotate_z(w, q.rot_cos, -q.rot_sin) : w;
 }
 
+namespace {
+
+/// The cone about the mirror direction that the interpolation across theta turns rigidly with
+/// the mirror (at most half the distance to either horizon).
+constexpr double kMirrorConeRad = 15.0 * kPi / 180.0;
+
+/// The angular distance from the pole of a specular frame to the sheet's horizon n . v = 0 (n the
+/// normal in that frame) along the azimuth (ca, sa): on v = (sin rho ca, sin rho sa, cos rho),
+/// n . v = 0 gives tan rho = -n_z / (n_x ca + n_y sa).
+double horizon_distance(const Vec3& n, double ca, double sa) {
+    return std::atan2(n.z, -(n.x * ca + n.y * sa));
+}
+
+}  // namespace
+
+BrdfTable::WarpFrom BrdfTable::warp_from(const Query& q, const Vec3& v) const {
+    WarpFrom w;
+    w.v = v;
+    const double sxy = std::sqrt(v.x * v.x + v.y * v.y);
+    w.rho = std::atan2(sxy, v.z);
+    w.ca = sxy > 0 ? v.x / sxy : 1.0;
+    w.sa = sxy > 0 ? v.y / sxy : 0.0;
+    // The horizon along alpha: tan D = -n_z / (n_x ca + n_y sa), the normal of the frame at
+    // theta_k (the query's azimuth) being (sin theta_k u, cos theta_k), u the horizontal
+    // direction of the query's own normal.
+    w.c = w.ca * q.normal_u[0] + w.sa * q.normal_u[1];
+    w.d_q = horizon_distance(q.normal, w.ca, w.sa);
+    return w;
+}
+
+Vec3 BrdfTable::warp(const Query& q, const WarpFrom& w, size_t theta_index, double* jacobian,
+                     bool inverse) const {
+    if (jacobian) *jacobian = 1;
+    if (m_thetas[theta_index] == q.theta) return w.v;
+    // From the query's frame (distance rho from the pole at azimuth alpha) to k's: the mirror
+    // cone turned rigidly, beyond it rho stretched linearly so that the query's horizon lands on
+    // k's.
+    const double d_k = std::atan2(m_theta_cos[theta_index], -m_theta_sin[theta_index] * w.c);
+    const double d_from = inverse ? d_k : w.d_q, d_to = inverse ? w.d_q : d_k;
+    const double cone = std::min(kMirrorConeRad, 0.5 * std::min(d_from, d_to));
+    if (w.rho <= cone) return w.v;
+    const double stretch = (d_to - cone) / (d_from - cone);
+    const double rho_k = cone + (w.rho - cone) * stretch, sin_k = std::sin(rho_k);
+    // d omega_k / d omega = stretch sin(rho_k) / sin(rho) (the shear of rho(alpha) adds no
+    // determinant).
+    if (jacobian) *jacobian = stretch * sin_k / std::sin(w.rho);
+    return {sin_k * w.ca, sin_k * w.sa, std::cos(rho_k)};
+}
+
+BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& wo) const {
+    SlotPoints out;
+    const Vec3 v = to_frame(q, wo);
+    const GeodesicDome& dome = m_data.reflection.dome;
+    const bool bracket = q.i0 != q.i1;
+    const bool exists[4] = {bracket && q.i0 > 0, true, bracket, bracket && q.i1 + 1 < m_thetas.size()};
+    const size_t index[4] = {q.i0 > 0 ? q.i0 - 1 : 0, q.i0, q.i1, q.i1 + 1};
+    Vec3 warped[4];
+    double jacobian[4] = {1, 1, 1, 1};
+    const WarpFrom from = warp_from(q, v);
+    for (int k = 0; k < 4; ++k)
+        if (exists[k]) warped[k] = warp(q, from, index[k], &jacobian[k]);
+    for (int c = 0; c < 2; ++c) {
+        if (!(q.wphi[c] > 0)) continue;
+        for (int k = 0; k < 4; ++k) {
+            if (!exists[k]) continue;
+            out.v[c][k] = rotate_z(warped[k], q.turn_cos[c], q.turn_sin[c]);
+            out.jacobian[c][k] = jacobian[k];
+            out.p[c][k] = m_reflection.point(dome.locate(out.v[c][k]), out.v[c][k]);
+        }
+    }
+    return out;
+}
+
+void BrdfTable::slot_of(const Query& q, uint16_t incidence, int& column, int& slot) const {
+    column = m_phi_index[incidence] == q.j[0] && q.wphi[0] > 0 ? 0 : 1;
+    slot = m_theta_index[incidence] == q.i0 ? 1 : 2;
+}
+
 Spectrum BrdfTable::f(const Vec3& wi, const Vec3& wo) const {
     Spectrum out(wavelength_count());
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    interpolate(q, m_data.reflection, m_data.reflection.dome.locate(to_frame(q, wo)), out);
+    interpolate(q, m_reflection, slot_points(q, wo), out);
     return out;
 }
 
@@ -210,12 +315,11 @@ double hermite(double t, double y0, double y1, double m0, double m1) {
     return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * m0 + (3 * t2 - 2 * t3) * y1 + (t3 - t2) * m1;
 }
 
-/// The sampled incidences across theta that the interpolation at one phi column uses for a
-/// leaf: [0] before the bracket, [1] and [2] its ends, [3] after it (entry -1: nothing captured
-/// there, or no such node); the bracket's width h and the widths before and after it.
+/// The sampled incidences across theta that the interpolation at one phi column uses: [0] before
+/// the bracket, [1] and [2] its ends, [3] after it; the bracket's width h and the widths before
+/// and after it.
 struct ThetaNodes {
     uint16_t incidence[4] = {0, 0, 0, 0};
-    int64_t entry[4] = {-1, -1, -1, -1};
     bool bracket = false;  // false: a sampled (or clamped) theta, node [1] alone
     bool prev = false, next = false;
     bool normal_start = false;  // the bracket starts at normal incidence
@@ -224,28 +328,24 @@ struct ThetaNodes {
 
 /// The nodes of the bracket [i0, i1] of `thetas` at phi column j (grid: incidence of (i, j)).
 ThetaNodes theta_nodes(size_t i0, size_t i1, size_t j, const std::vector<double>& thetas, size_t phis,
-                       const std::vector<int32_t>& grid, const TaggedDome& d, int32_t leaf) {
+                       const std::vector<int32_t>& grid) {
     const auto incidence = [&](size_t i) { return static_cast<uint16_t>(grid[i * phis + j]); };
     ThetaNodes n;
     n.incidence[1] = incidence(i0);
-    n.entry[1] = d.find(leaf, n.incidence[1]);
     if (i0 == i1) return n;
     n.bracket = true;
     n.incidence[2] = incidence(i1);
-    n.entry[2] = d.find(leaf, n.incidence[2]);
     n.h = thetas[i1] - thetas[i0];
     n.normal_start = !(thetas[i0] > 0);
     if (i0 > 0) {
         n.prev = true;
         n.hp = thetas[i0] - thetas[i0 - 1];
         n.incidence[0] = incidence(i0 - 1);
-        n.entry[0] = d.find(leaf, n.incidence[0]);
     }
     if (i1 + 1 < thetas.size()) {
         n.next = true;
         n.hn = thetas[i1 + 1] - thetas[i1];
         n.incidence[3] = incidence(i1 + 1);
-        n.entry[3] = d.find(leaf, n.incidence[3]);
     }
     return n;
 }
@@ -269,24 +369,35 @@ double monotone_cubic(const ThetaNodes& s, double t, const double y[4]) {
     return hermite(t, y[1], y[2], m0 * s.h, m1 * s.h);
 }
 
-/// The four nodes' values at wavelength l (0 where nothing was captured, or no such node).
-void node_values(const ThetaNodes& n, const TaggedDome& d, size_t W, size_t l, double y[4]) {
-    for (int k = 0; k < 4; ++k)
-        y[k] = n.entry[k] < 0 ? 0.0 : d.value[static_cast<size_t>(n.entry[k]) * W + l];
+/// The four nodes' values at their points p[k], wavelength l (0 for a node that does not exist).
+void node_values(const ThetaNodes& n, const DomeReconstruction& r, const DomeReconstruction::Point p[4],
+                 size_t l, double y[4]) {
+    for (int k = 0; k < 4; ++k) {
+        const bool exists = k == 1 || (k == 2 && n.bracket) || (k == 0 && n.prev) || (k == 3 && n.next);
+        y[k] = exists ? r.value(n.incidence[k], p[k], l) : 0.0;
+    }
 }
 
 }  // namespace
 
-void BrdfTable::interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const {
+void BrdfTable::interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p,
+                            Spectrum& out) const {
     const size_t W = m_data.wavelength_count();
+    double node[4][kMaxWavelengths];
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
-        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid, d, leaf);
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
+        const bool exists[4] = {n.prev, true, n.bracket, n.next};
+        for (int k = 0; k < 4; ++k)
+            if (exists[k]) r.values(n.incidence[k], p.p[c][k], node[k]);
         for (size_t l = 0; l < W; ++l) {
-            double y[4];
-            node_values(n, d, W, l, y);
-            const double v = n.bracket ? monotone_cubic(n, q.t, y) : y[1];
-            out.v[l] += q.wphi[c] * std::max(0.0, v);
+            if (!n.bracket) {
+                out.v[l] += q.wphi[c] * node[1][l];
+                continue;
+            }
+            const double y[4] = {n.prev ? node[0][l] : 0.0, node[1][l], node[2][l],
+                                 n.next ? node[3][l] : 0.0};
+            out.v[l] += q.wphi[c] * std::max(0.0, monotone_cubic(n, q.t, y));
         }
     }
 }
@@ -319,32 +430,25 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     Spectrum out(wavelength_count());
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    const TaggedDome& d = m_data.reflection;
-    const int32_t leaf = d.dome.locate(to_frame(q, wo));
-    // A node's error: its entry's, or, where no ray of it reached the leaf, the resolution of one
-    // ray, 1 / (N Op), not no error at all.
-    const auto sigma = [&](uint16_t k, int64_t e, size_t l) {
-        if (e >= 0) return d.stderr_[static_cast<size_t>(e) * W + l];
-        const double omega_p = projected_solid_angle(k, leaf);
-        const double rays = static_cast<double>(std::max<uint64_t>(1, m_data.incidences[k].rays));
-        return omega_p > 0 ? 1.0 / (rays * omega_p) : 0.0;
-    };
+    const SlotPoints p = slot_points(q, wo);
+    // A node's error: the reconstruction's at p (a leaf no ray of a node reached counts with the
+    // resolution of one ray, 1 / (N Op), not no error at all).
     // f is interpolated from independent estimates: var f = sum_k (df/dy_k)^2 sigma_k^2, the
     // derivatives of the (data-dependent) monotone cubic taken by central differences.
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
-        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid, d, leaf);
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {
-                const double s = q.wphi[c] * sigma(n.incidence[1], n.entry[1], l);
+                const double s = q.wphi[c] * m_reflection.value_stderr(n.incidence[1], p.p[c][1], l);
                 out.v[l] += s * s;
                 continue;
             }
             double y[4];
-            node_values(n, d, W, l, y);
+            node_values(n, m_reflection, p.p[c], l, y);
             for (int k = 0; k < 4; ++k) {
                 if ((k == 0 && !n.prev) || (k == 3 && !n.next)) continue;
-                const double sk = sigma(n.incidence[k], n.entry[k], l);
+                const double sk = m_reflection.value_stderr(n.incidence[k], p.p[c][k], l);
                 if (!(sk > 0)) continue;
                 const double step = 1e-6 * std::max(std::fabs(y[k]), sk);
                 double up[4], down[4];
@@ -370,10 +474,12 @@ Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
     const SpecularFrame frame = SpecularFrame::transmission_towards(
         normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
-    const TaggedDome& d = m_data.transmission;
-    const int32_t leaf =
-        d.dome.locate(frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo));
-    interpolate(q, d, leaf, out);
+    const Vec3 v = frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
+    SlotPoints p;  // every node at the same point: the transmission dome is not warped (yet)
+    for (auto& column : p.p)
+        for (auto& at : column)
+            at = m_transmission.point(m_data.transmission.dome.locate(v), v);
+    interpolate(q, m_transmission, p, out);
     return out;
 }
 
@@ -397,27 +503,24 @@ std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, doub
     const int chosen = sample_discrete(p, q.count, uc, nullptr, &u_leaf);
     const uint16_t k = q.n[chosen].incidence;
     const std::vector<double>& cdf = m_cdf[k];
+    if (cdf.empty()) return std::nullopt;
     const size_t pick = std::min(
         cdf.size() - 1,
         static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
-    const uint32_t entry = m_cdf_entries[k][pick];
-    const TaggedDome& d = m_data.reflection;
-    const int32_t leaf =
-        static_cast<int32_t>(std::upper_bound(d.leaf_begin.begin(), d.leaf_begin.end(), entry) -
-                             d.leaf_begin.begin()) -
-        1;
-    const auto& v = d.dome.leaf(leaf).v;
-    const Vec3 dir = sample_spherical_triangle(v[0], v[1], v[2], m_leaf_solid_angle[leaf], u1, u2);
+    const Vec3 dir = m_reflection.sample_in_leaf(k, m_cdf_leaves[k][pick], u1, u2);
     ExitSample out;
-    out.wo = from_frame(q, dir);
+    int column = 0, slot = 1;
+    slot_of(q, k, column, slot);
+    out.wo = from_frame(q, warp(q, warp_from(q, rotate_z(dir, q.turn_cos[column], -q.turn_sin[column])),
+                                m_theta_index[k], nullptr, true));
     if (!(out.wo.z > 0)) return std::nullopt;
-    // The leaf holding the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly
-    // even for a direction on a facet's edge.
-    const int32_t at = d.dome.locate(to_frame(q, out.wo));
+    // The point of the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly even
+    // for a direction on a facet's edge.
+    const SlotPoints at = slot_points(q, out.wo);
     out.pdf = density(q, at, total);
     if (!(out.pdf > 0)) return std::nullopt;
     out.f = Spectrum(wavelength_count());
-    interpolate(q, d, at, out.f);
+    interpolate(q, m_reflection, at, out.f);
     return out;
 }
 
@@ -426,44 +529,47 @@ double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
     const Query q = query(wi);
     const double total = mixture_total(q);
     if (!(total > 0)) return 0;
-    return density(q, m_data.reflection.dome.locate(to_frame(q, wo)), total);
+    return density(q, slot_points(q, wo), total);
 }
 
 BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
     BsdfEval out{Spectrum(wavelength_count()), 0};
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    const int32_t leaf = m_data.reflection.dome.locate(to_frame(q, wo));
-    interpolate(q, m_data.reflection, leaf, out.f);
+    const SlotPoints at = slot_points(q, wo);
+    interpolate(q, m_reflection, at, out.f);
     const double total = mixture_total(q);
-    out.pdf = total > 0 ? density(q, leaf, total) : 0.0;
+    out.pdf = total > 0 ? density(q, at, total) : 0.0;
     return out;
 }
 
-double BrdfTable::density(const Query& q, int32_t leaf, double total) const {
-    const TaggedDome& d = m_data.reflection;
-    double p = 0;
+double BrdfTable::density(const Query& q, const SlotPoints& p, double total) const {
+    double density = 0;
     for (int c = 0; c < q.count; ++c) {
         const uint16_t k = q.n[c].incidence;
-        const int64_t e = d.find(leaf, k);
-        if (e < 0 || !(m_incidence_energy[k] > 0)) continue;
-        // P_k (E_kL / E_k) with P_k = w_k E_k / total: the E_k cancel.
-        p += q.n[c].weight * m_entry_energy[static_cast<size_t>(e)] / total;
+        int column = 0, slot = 1;
+        slot_of(q, k, column, slot);
+        const DomeReconstruction::Point& at = p.p[column][slot];
+        const double e = m_reflection.leaf_energy(k, at.leaf);
+        if (!(e > 0)) continue;
+        // P_k (E_kL / E_k) g_kL(v_k) |d omega_k / d omega| with P_k = w_k E_k / total: the E_k
+        // cancel.
+        density += q.n[c].weight * e / total * m_reflection.density_in_leaf(k, at, p.v[column][slot]) *
+                   p.jacobian[column][slot];
     }
-    return p / m_leaf_solid_angle[leaf];
+    return density;
 }
 
 double BrdfTable::table_albedo(uint16_t k, int wavelength) const {
-    const size_t W = m_data.wavelength_count();
     double a = 0;
-    for (uint32_t e : m_cdf_entries[k])
-        a += m_data.reflection.value[e * W + static_cast<size_t>(wavelength)] * m_entry_omega_p[e];
+    for (int32_t l = 0; l < m_data.reflection.dome.leaf_count(); ++l)
+        a += m_reflection.leaf_value(k, l, static_cast<size_t>(wavelength)) *
+             m_reflection.leaf_projected_solid_angle(k, l);
     return a;
 }
 
 double BrdfTable::projected_solid_angle(uint16_t k, int32_t leaf) const {
-    const auto& v = m_data.reflection.dome.leaf(leaf).v;
-    return projected_solid_angle_above(v[0], v[1], v[2], m_frames[k].normal());
+    return m_reflection.leaf_projected_solid_angle(k, leaf);
 }
 
 }  // namespace folio

@@ -104,7 +104,13 @@ struct PointEstimate {
 
 }  // namespace
 
-ReciprocityCheck check_reciprocity(const BrdfTable& table) {
+ReciprocityCheck check_reciprocity(const BrdfTable& smooth_or_stored) {
+    // Reciprocity is a property of what the capture stored: the check reads the leaf averages as
+    // stored (no smoothing, whose bias would correlate the two sides), with the point estimate
+    // above.
+    const BrdfTable table = smooth_or_stored.lookup() == TableLookup::Facets
+                                ? smooth_or_stored
+                                : BrdfTable(smooth_or_stored.data(), "table", TableLookup::Facets);
     const TableData& d = table.data();
     const size_t W = d.wavelength_count();
     PointEstimate ea, eb;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -97,8 +98,9 @@ int info(const std::string& path, bool json) {
     return 0;
 }
 
-int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json) {
-    const folio::BrdfTable table = folio::BrdfTable::load(path);
+int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json,
+         folio::TableLookup lookup) {
+    const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
     const std::vector<double> f = table.f(wi, wo).to_vector(), s = table.f_stderr(wi, wo).to_vector();
     if (json) {
@@ -110,9 +112,10 @@ int eval(const std::string& path, const std::string& wi_text, const std::string&
     return 0;
 }
 
-int slice(const std::string& path, const std::string& wi_text, double step, const std::string& out_path) {
+int slice(const std::string& path, const std::string& wi_text, double step, const std::string& out_path,
+          folio::TableLookup lookup) {
     if (!(step > 0 && step <= 90)) throw folio::Error("--step must lie in (0, 90] degrees");
-    const folio::BrdfTable table = folio::BrdfTable::load(path);
+    const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi");
     const double phi_i = folio::degrees(folio::phi_of(wi));
     std::ostringstream csv;
@@ -176,6 +179,13 @@ int main(int argc, char** argv) {
     std::string file, wi, wo, out, second;
     bool json = false;
     double step = 1.0;
+    std::string lookup_name = "smooth";
+    const std::map<std::string, folio::TableLookup> lookups = {{"smooth", folio::TableLookup::Smooth},
+                                                               {"continuous", folio::TableLookup::Continuous},
+                                                               {"facets", folio::TableLookup::Facets}};
+    const char* lookup_help =
+        "smooth (default: noise-aware, continuous), continuous (over the stored averages) or facets (the "
+        "stored averages)";
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
     c_info->add_option("file", file, "table (.gbrdf)")->required();
@@ -185,11 +195,15 @@ int main(int argc, char** argv) {
     c_eval->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
     c_eval->add_option("--wo", wo, "towards the viewer: THETA,PHI (deg)")->required();
     c_eval->add_flag("--json", json, "as JSON");
+    c_eval->add_option("--lookup", lookup_name, lookup_help)
+        ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
     CLI::App* c_slice = app.add_subcommand("slice", "the in-plane curve, exit angle -90..90 deg, as CSV");
     c_slice->add_option("file", file, "table (.gbrdf)")->required();
     c_slice->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
     c_slice->add_option("--step", step, "exit angle step (deg)");
     c_slice->add_option("-o,--output", out, "CSV file (default stdout)");
+    c_slice->add_option("--lookup", lookup_name, lookup_help)
+        ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
     CLI::App* c_merge = app.add_subcommand("merge", "merge two tables of one model (different seeds)");
@@ -198,8 +212,9 @@ int main(int argc, char** argv) {
     c_merge->add_option("-o,--output", out, "merged table")->required();
     return folio::tool_main("folio-table", app, argc, argv, [&] {
         if (c_info->parsed()) return info(file, json);
-        if (c_eval->parsed()) return eval(file, wi, wo, json);
-        if (c_slice->parsed()) return slice(file, wi, step, out);
+        const folio::TableLookup lookup = lookups.at(lookup_name);
+        if (c_eval->parsed()) return eval(file, wi, wo, json, lookup);
+        if (c_slice->parsed()) return slice(file, wi, step, out, lookup);
         if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(file, second, out);
         return 0;

@@ -7,7 +7,10 @@
 //  3. the RMS relative error at random direction pairs below 80 deg of a quick capture;
 //  4. a Lambert + GGX capture against the analytic BRDF at 10^4 random pairs below 80 deg, for
 //     3, 5, 7 and 10 sampled incidences and two ray counts.
-// The mirror spike's facet is left out of 1-3 (the closed form there is a delta).
+// The mirror spike's facet is left out of 1-3 (the closed form there is a delta). Each capture is
+// looked up the three ways a table can reconstruct (TableLookup): the stored leaf averages
+// ("facets"), continuous over them ("continuous"), and noise-aware smoothed and continuous
+// ("smooth", the default) -- before and after, from the same rays.
 //   folio_table_accuracy [--quick]    (--quick: 10x fewer rays, for the smoke test)
 #include <algorithm>
 #include <chrono>
@@ -33,7 +36,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-BrdfTable slab_table(int64_t rays) {
+const TableLookup kLookups[] = {TableLookup::Facets, TableLookup::Continuous, TableLookup::Smooth};
+
+const char* name_of(TableLookup l) {
+    return l == TableLookup::Facets ? "facets" : l == TableLookup::Continuous ? "continuous" : "smooth";
+}
+
+TableData slab_capture(int64_t rays) {
     ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
     m.theta_deg = {0, 30, 60, 80};
     SimOptions o;
@@ -43,7 +52,7 @@ BrdfTable slab_table(int64_t rays) {
     const Report r = simulate(m, o);
     std::printf("slab capture: 4 incidences x %lld rays, %.1f s\n", static_cast<long long>(rays),
                 seconds_since(t0));
-    return BrdfTable(*r.table, "slab");
+    return *r.table;
 }
 
 double closed_form(const Vec3& wi, const Vec3& wo) {
@@ -72,7 +81,8 @@ struct Errors {
 };
 
 void slab_at_incidences(const BrdfTable& t) {
-    std::printf("\n1. slab diffuse against the closed form at the query (exits 0-85 deg, 5 deg steps)\n");
+    std::printf("\n1. slab diffuse against the closed form at the query (exits 0-85 deg, 5 deg steps), %s\n",
+                name_of(t.lookup()));
     std::printf("   theta_i   kind          points  RMS rel   max rel   outside 4sigma+3%%\n");
     for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {
         const bool sampled = theta_i == 0 || theta_i == 30 || theta_i == 60 || theta_i == 80;
@@ -91,8 +101,9 @@ void slab_at_incidences(const BrdfTable& t) {
 }
 
 void slab_slice_steps(const BrdfTable& t) {
-    std::printf(
-        "\n2. in-plane slice at theta_i 45 deg, 0.5 deg steps: largest step beyond the closed form's\n");
+    std::printf("\n2. in-plane slice at theta_i 45 deg, 0.5 deg steps, %s: largest step beyond the closed "
+                "form's\n",
+                name_of(t.lookup()));
     const Vec3 wi = direction_deg(45, 0);
     double worst = 0, at = 0;
     for (double e = -85; e < 85; e += 0.5) {
@@ -120,13 +131,14 @@ void slab_random_pairs(const BrdfTable& t, int64_t rays) {
         e.add(t.f(wi, wo)[0], t.f_stderr(wi, wo)[0], closed_form(wi, wo));
     }
     std::printf(
-        "\n3. slab at %lld rays per incidence, %d random pairs below 80 deg: RMS rel %.2f %%, max %.1f %%\n",
-        static_cast<long long>(rays), e.n, 100 * e.rms(), 100 * e.max_rel);
+        "\n3. slab at %lld rays per incidence, %d random pairs below 80 deg, %s: RMS rel %.2f %%, max "
+        "%.1f %%, outside 4sigma+3%% %d\n",
+        static_cast<long long>(rays), e.n, name_of(t.lookup()), 100 * e.rms(), 100 * e.max_rel, e.outside);
 }
 
 void lambert_ggx(bool quick) {
     std::printf("\n4. Lambert + GGX capture against the analytic BRDF, 10^4 random pairs below 80 deg\n");
-    std::printf("   incidences  rays/incidence  RMS rel   capture s\n");
+    std::printf("   incidences  rays/incidence  RMS rel: facets  continuous  smooth    capture s\n");
     const test::AnalyticBrdf brdf;
     for (int count : {3, 5, 7, 10}) {
         std::vector<double> thetas;
@@ -135,23 +147,27 @@ void lambert_ggx(bool quick) {
         for (int64_t rays : {int64_t(30000), int64_t(300000)}) {
             const int64_t r = quick ? rays / 10 : rays;
             const auto t0 = std::chrono::steady_clock::now();
-            const BrdfTable t(test::capture_analytic(brdf, thetas, {0}, r, 11));
+            const TableData data = test::capture_analytic(brdf, thetas, {0}, r, 11);
             const double secs = seconds_since(t0);
-            Rng rng(9, 2);
-            double sum = 0;
-            int n = 0;
-            for (int i = 0; i < 10000; ++i) {
-                const double ci = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
-                const double co = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
-                const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
-                const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
-                const double truth = brdf.f(wi, wo);
-                const double rel = (t.f(wi, wo)[0] - truth) / truth;
-                sum += rel * rel;
-                ++n;
+            std::printf("   %2d           %7lld        ", count, static_cast<long long>(r));
+            for (TableLookup lookup : kLookups) {
+                const BrdfTable t(data, "lambert-ggx", lookup);
+                Rng rng(9, 2);
+                double sum = 0;
+                int n = 0;
+                for (int i = 0; i < 10000; ++i) {
+                    const double ci = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+                    const double co = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+                    const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
+                    const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
+                    const double truth = brdf.f(wi, wo);
+                    const double rel = (t.f(wi, wo)[0] - truth) / truth;
+                    sum += rel * rel;
+                    ++n;
+                }
+                std::printf("  %6.2f %%  ", 100 * std::sqrt(sum / n));
             }
-            std::printf("   %2d           %7lld         %6.2f %%   %.2f\n", count, static_cast<long long>(r),
-                        100 * std::sqrt(sum / n), secs);
+            std::printf("  %.2f\n", secs);
         }
     }
 }
@@ -162,10 +178,13 @@ void lambert_ggx(bool quick) {
 int main(int argc, char** argv) {
     const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
     const int64_t rays = quick ? 100000 : 1000000, quick_rays = quick ? 3000 : 30000;
-    const folio::BrdfTable slab = folio::slab_table(rays);
-    folio::slab_at_incidences(slab);
-    folio::slab_slice_steps(slab);
-    folio::slab_random_pairs(folio::slab_table(quick_rays), quick_rays);
+    const folio::TableData slab = folio::slab_capture(rays), quick_slab = folio::slab_capture(quick_rays);
+    for (folio::TableLookup lookup : folio::kLookups) {
+        const folio::BrdfTable t(slab, "slab", lookup);
+        folio::slab_at_incidences(t);
+        folio::slab_slice_steps(t);
+        folio::slab_random_pairs(folio::BrdfTable(quick_slab, "slab", lookup), quick_rays);
+    }
     folio::lambert_ggx(quick);
     return 0;
 }

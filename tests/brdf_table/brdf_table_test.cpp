@@ -160,7 +160,7 @@ TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
     const BrdfTable t(d);
     const Vec3 wo = direction_deg(20, 90);
     for (double theta : thetas)
-        EXPECT_DOUBLE_EQ(t.f(direction_deg(theta, 0), wo)[0], g(theta)) << theta;
+        EXPECT_NEAR(t.f(direction_deg(theta, 0), wo)[0], g(theta), 1e-12) << theta;
     double previous = t.f(direction_deg(0, 0), wo)[0];
     for (double theta = 0.25; theta <= 80; theta += 0.25) {
         const double f = t.f(direction_deg(theta, 0), wo)[0];
@@ -218,16 +218,20 @@ TEST(BrdfTable, StandardErrorBetweenSampledIncidencesIsTheSpreadOverSeeds) {
 TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
     const BrdfTable& t = anisotropic_table();
     Spectrum f0, f1, f2;
-    // At a sampled incidence the lookup is the stored value of the leaf holding M_k wo.
+    // At a sampled incidence the lookup is that incidence's reconstruction at M_k wo.
     const Vec3 wi = direction_deg(30, 90), wo = direction_deg(40, 250);
     BrdfTable::Neighbour n[4];
     ASSERT_EQ(t.neighbours(wi, n), 1);
     EXPECT_DOUBLE_EQ(n[0].weight, 1.0);
     f0 = t.f(wi, wo);
-    const int32_t leaf = t.data().reflection.dome.locate(t.dome_direction(wi, wo));
+    const Vec3 v = t.dome_direction(wi, wo);
+    const int32_t leaf = t.data().reflection.dome.locate(v);
+    EXPECT_EQ(f0[0], t.reflection().value(n[0].incidence, t.reflection().point(leaf, v), 0));
+    // ... which, looking up the stored averages, is the leaf's stored value.
+    const BrdfTable stored(t.data(), "anisotropic", TableLookup::Facets);
     const int64_t e = t.data().reflection.find(leaf, n[0].incidence);
     ASSERT_GE(e, 0);
-    EXPECT_EQ(f0[0], t.data().reflection.value[static_cast<size_t>(e)]);
+    EXPECT_EQ(stored.f(wi, wo)[0], t.data().reflection.value[static_cast<size_t>(e)]);
     // Weights: non-negative, summing to 1, for arbitrary incidences.
     std::mt19937_64 gen(3);
     std::uniform_real_distribution<double> u(0, 1);
@@ -258,40 +262,59 @@ TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
 }
 
 TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
-    // Cells are the dome's leaves as seen from the query (pdf is constant on each), clipped to the
-    // sheet's upper hemisphere; expected counts are exact. Sampled and interpolated incidences.
+    // Cells finer than the leaves: each leaf's four children (split at its edges' arc midpoints)
+    // as seen from the query, clipped to the sheet's upper hemisphere. The pdf varies inside a
+    // leaf (the continuous reconstruction), so each cell's expected count integrates it over the
+    // clipped cell: 6 x 6 stratified uniform directions per spherical triangle of its fan.
+    // Sampled and interpolated incidences; the stored-average lookup too.
     struct Case {
         const BrdfTable* table;
         Vec3 wi;
     };
-    const std::vector<Case> cases = {
-        {&isotropic_table(), direction_deg(40, 0)},    {&isotropic_table(), direction_deg(53, 117)},
-        {&isotropic_table(), direction_deg(0, 0)},     {&isotropic_table(), direction_deg(85, 10)},
-        {&anisotropic_table(), direction_deg(30, 90)}, {&anisotropic_table(), direction_deg(47, 222)}};
+    static const BrdfTable facets(isotropic_table().data(), "isotropic", TableLookup::Facets);
+    const std::vector<Case> cases = {{&isotropic_table(), direction_deg(40, 0)},
+                                     {&isotropic_table(), direction_deg(53, 117)},
+                                     {&isotropic_table(), direction_deg(0, 0)},
+                                     {&isotropic_table(), direction_deg(85, 10)},
+                                     {&anisotropic_table(), direction_deg(30, 90)},
+                                     {&anisotropic_table(), direction_deg(47, 222)},
+                                     {&facets, direction_deg(53, 117)}};
     const double alpha = test::sidak(0.01, static_cast<int>(cases.size()));
     for (const Case& c : cases) {
         const BrdfTable& t = *c.table;
         const GeodesicDome& dome = t.data().reflection.dome;
         const Vec3 n = t.dome_normal(c.wi);
         const int samples = 200000;
-        std::vector<double> observed(static_cast<size_t>(dome.leaf_count()), 0), expected(observed.size(), 0);
+        const auto children = [&](int32_t l) {
+            const auto& v = dome.leaf(l).v;
+            const Vec3 m01 = normalize(v[0] + v[1]), m12 = normalize(v[1] + v[2]),
+                       m20 = normalize(v[2] + v[0]);
+            return std::array<std::array<Vec3, 3>, 4>{
+                std::array<Vec3, 3>{v[0], m01, m20}, std::array<Vec3, 3>{m01, v[1], m12},
+                std::array<Vec3, 3>{m20, m12, v[2]}, std::array<Vec3, 3>{m01, m12, m20}};
+        };
+        const size_t cells = static_cast<size_t>(dome.leaf_count()) * 4;
+        std::vector<double> observed(cells, 0), expected(cells, 0);
         double total_probability = 0;
         for (int32_t l = 0; l < dome.leaf_count(); ++l) {
-            // The part of the leaf above the sheet, its solid angle (fan of spherical triangles)
-            // and the pdf there (constant over the leaf), asked at its centre.
-            const auto& v = dome.leaf(l).v;
-            const std::vector<Vec3> above = clip_to_hemisphere({v[0], v[1], v[2]}, n);
-            if (above.empty()) continue;
-            double area = 0;
-            Vec3 centre;
-            for (size_t i = 1; i + 1 < above.size(); ++i)
-                area += spherical_triangle_solid_angle(above[0], above[i], above[i + 1]);
-            for (const Vec3& p : above)
-                centre += p;
-            const Vec3 wo = t.sheet_direction(c.wi, normalize(centre));
-            ASSERT_EQ(dome.locate(t.dome_direction(c.wi, wo)), l);
-            expected[l] = t.exit_pdf(c.wi, wo) * area * samples;
-            total_probability += expected[l] / samples;
+            const auto kids = children(l);
+            for (size_t q = 0; q < 4; ++q) {
+                const std::vector<Vec3> above = clip_to_hemisphere({kids[q][0], kids[q][1], kids[q][2]}, n);
+                double integral = 0;
+                for (size_t i = 1; i + 1 < above.size(); ++i) {
+                    const double area = spherical_triangle_solid_angle(above[0], above[i], above[i + 1]);
+                    if (!(area > 0)) continue;
+                    for (int a = 0; a < 6; ++a)
+                        for (int b = 0; b < 6; ++b) {
+                            const Vec3 v = sample_spherical_triangle(above[0], above[i], above[i + 1], area,
+                                                                     (a + 0.5) / 6, (b + 0.5) / 6);
+                            const Vec3 wo = t.sheet_direction(c.wi, v);
+                            if (wo.z > 0) integral += t.exit_pdf(c.wi, wo) * area / 36;
+                        }
+                }
+                expected[static_cast<size_t>(l) * 4 + q] = integral * samples;
+                total_probability += integral;
+            }
         }
         std::mt19937_64 gen(17);
         std::uniform_real_distribution<double> u(0, 1);
@@ -305,10 +328,18 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
             }
             ASSERT_TRUE(is_finite(s->wo));
             ASSERT_EQ(t.exit_pdf(c.wi, s->wo), s->pdf);  // exit_pdf(sample.wo) == sample.pdf
-            observed[dome.locate(t.dome_direction(c.wi, s->wo))] += 1;
+            const Vec3 v = t.dome_direction(c.wi, s->wo);
+            const int32_t l = dome.locate(v);
+            const auto kids = children(l);
+            size_t q = 3;
+            for (size_t k = 0; k < 3; ++k) {
+                const auto b = spherical_barycentric(v, kids[k]);
+                if (b[0] >= 0 && b[1] >= 0 && b[2] >= 0) q = k;
+            }
+            observed[static_cast<size_t>(l) * 4 + q] += 1;
         }
-        // The pdf integrates to the probability of a valid sample.
-        EXPECT_LE(total_probability, 1.0 + 1e-9);
+        // The pdf integrates to the probability of a valid sample (to the quadrature's accuracy).
+        EXPECT_LE(total_probability, 1.0 + 2e-3);
         EXPECT_NEAR(total_probability, 1.0 - static_cast<double>(failures) / samples, 0.005);
         const test::Chi2Result r = test::chi2_test(observed, expected);
         std::printf("chi2: %d dof, statistic %.1f, p %.3f, %d failed samples\n", r.dof, r.statistic,

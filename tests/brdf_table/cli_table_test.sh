@@ -26,6 +26,19 @@ PY
 [[ $(head -1 "$tmp/slice.csv") == "exit_deg,brdf_550" ]] || fail "slice header: $(head -1 "$tmp/slice.csv")"
 [[ $(wc -l < "$tmp/slice.csv") == 38 ]] || fail "slice rows: $(wc -l < "$tmp/slice.csv")"
 [[ $(sed -n 2p "$tmp/slice.csv" | cut -d, -f1) == "-90" && $(tail -1 "$tmp/slice.csv" | cut -d, -f1) == "90" ]] || fail "slice range"
+# The three lookups: the stored averages are constant over a facet, the default is continuous.
+for l in smooth continuous facets; do
+  "$table" slice "$tmp/a.gbrdf" --wi 30,0 --step 0.5 --lookup $l -o "$tmp/slice_$l.csv" || fail "slice --lookup $l"
+done
+/usr/bin/python3 - "$tmp" <<'PY' || fail "slice --lookup: facets repeat values, smooth does not"
+import csv, sys
+def curve(name):
+    rows = list(csv.reader(open(f"{sys.argv[1]}/slice_{name}.csv")))[1:]
+    return [float(r[1]) for r in rows if -60 <= float(r[0]) <= 20]
+f, s = curve("facets"), curve("smooth")
+repeats = lambda c: sum(1 for a, b in zip(c, c[1:]) if a == b)
+assert repeats(f) > len(f) // 2 and repeats(s) == 0, (repeats(f), repeats(s), len(f))
+PY
 "$table" check "$tmp/a.gbrdf" > "$tmp/check.txt" || fail "check of a good table: $(cat "$tmp/check.txt")"
 "$table" merge "$tmp/a.gbrdf" "$tmp/b.gbrdf" -o "$tmp/m.gbrdf" > /dev/null || fail "merge"
 "$table" info "$tmp/m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['incidences'][0]['rays']==40000, d['incidences'][0]" || fail "merged ray count"
@@ -52,6 +65,7 @@ sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [600]/' "$model" > "$tmp/othe
 "$sim" run "$tmp/other.json" -o "$tmp/c.gbrdf" --rays 5000 --quiet
 expect 1 "cannot merge tables of different models: the wavelengths differ" merge "$tmp/a.gbrdf" "$tmp/c.gbrdf" -o "$tmp/x.gbrdf"
 expect 2 "" eval "$tmp/a.gbrdf"
+expect 2 "--lookup: nearest not in {smooth,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
 expect 2 "" frobnicate
 echo "$fails failed"
 [[ $fails == 0 ]]

@@ -7,21 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "support/uneven_dome.h"
+
 namespace folio {
 namespace {
-
-// A dome refined unevenly (leaves split at random up to depth 5), so that leaves of several
-// depths meet and T-junctions hang vertices on coarse edges, some on edges of edges.
-GeodesicDome uneven_dome(uint64_t seed) {
-    GeodesicDome dome(1);
-    std::mt19937_64 gen(seed);
-    for (int round = 0; round < 4; ++round) {
-        std::vector<int32_t> nodes = dome.leaves();
-        for (int32_t node : nodes)
-            if (std::uniform_real_distribution<double>(0, 1)(gen) < 0.3) dome.split(node);
-    }
-    return dome;
-}
 
 double interpolate(const GeodesicDome& dome, const DomeMesh& mesh, const std::vector<double>& values,
                    const Vec3& w) {
@@ -36,22 +25,8 @@ double interpolate(const GeodesicDome& dome, const DomeMesh& mesh, const std::ve
 // The largest jump of the interpolant across any leaf edge, probed 1e-7 rad either side of
 // nine points of every edge.
 double largest_jump(const GeodesicDome& dome, const DomeMesh& mesh, const std::vector<double>& values) {
-    double worst = 0;
-    for (int32_t l = 0; l < dome.leaf_count(); ++l) {
-        const auto& v = dome.leaf(l).v;
-        for (size_t e = 0; e < 3; ++e) {
-            const Vec3 a = v[e], b = v[(e + 1) % 3], side = normalize(cross(a, b));
-            const double arc = std::acos(std::clamp(dot(a, b), -1.0, 1.0));
-            for (int k = 1; k <= 9; ++k) {
-                const double t = arc * k / 10;
-                const Vec3 p = normalize(a * std::sin(arc - t) + b * std::sin(t));
-                const double inside = interpolate(dome, mesh, values, normalize(p + side * 1e-7));
-                const double outside = interpolate(dome, mesh, values, normalize(p - side * 1e-7));
-                worst = std::max(worst, std::fabs(inside - outside));
-            }
-        }
-    }
-    return worst;
+    return test::largest_jump_across_edges(
+        dome, [&](const Vec3& w) { return interpolate(dome, mesh, values, w); }, 1e-7);
 }
 
 TEST(DomeMesh, UniformDomeSharesEveryVertexAndHangsNone) {
@@ -68,7 +43,7 @@ TEST(DomeMesh, UniformDomeSharesEveryVertexAndHangsNone) {
 }
 
 TEST(DomeMesh, HangingVerticesAreArcMidpointsOfCoarseEdges) {
-    const GeodesicDome dome = uneven_dome(4);
+    const GeodesicDome dome = test::uneven_dome(4);
     const DomeMesh mesh(dome);
     ASSERT_GT(mesh.hanging().size(), 20u);
     for (const DomeMesh::Hanging& h : mesh.hanging()) {
@@ -89,7 +64,7 @@ TEST(DomeMesh, HangingVerticesAreArcMidpointsOfCoarseEdges) {
 
 TEST(DomeMesh, InterpolationIsContinuousAcrossEveryEdge) {
     for (uint64_t seed : {4u, 9u, 21u}) {
-        const GeodesicDome dome = uneven_dome(seed);
+        const GeodesicDome dome = test::uneven_dome(seed);
         const DomeMesh mesh(dome);
         std::mt19937_64 gen(seed);
         std::vector<double> values(static_cast<size_t>(mesh.vertex_count()));

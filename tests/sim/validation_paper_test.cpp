@@ -152,6 +152,54 @@ TEST(ValidationPaper, Figure9SpheresPeakAtTheRetroDirection) {
     }
 }
 
+// The noise-aware smoothing keeps the peaks a user reads: the ~3 deg retro peak of the Fig. 9
+// sphere pack at the capture's own 30 000 rays. Per sampled incidence, the smoothed average of
+// the leaf holding the retro direction against the stored one, and its contrast against the
+// leaves 20-25 deg away on the same side.
+TEST(ValidationPaper, SmoothingKeepsTheRetroPeakOfASpherePack) {
+    const Json spheres = {{"type", "spheres"},
+                          {"radius_um", 0.5},
+                          {"volume_fraction", 0.3},
+                          {"thickness_um", 15},
+                          {"material", "calcite"}};
+    SimOptions o;
+    o.rays = 30000;
+    o.threads = 2;
+    o.capture_table = true;
+    const Report r =
+        simulate(parse_model(paper_model(Json::array({spheres}), 30, {45}), "spheres.model.json"), o);
+    const BrdfTable t(*r.table, "spheres");
+    ASSERT_EQ(t.lookup(), TableLookup::Smooth);
+    const GeodesicDome& dome = t.data().reflection.dome;
+    for (uint16_t k = 0; k < t.data().incidences.size(); ++k) {
+        const TableIncidence& inc = t.data().incidences[k];
+        const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
+        const auto leaf_of = [&](double exit) {
+            const Vec3 wo = direction_deg(std::fabs(exit), exit < 0 ? inc.phi_deg : inc.phi_deg + 180);
+            return dome.locate(t.dome_direction(wi, wo));
+        };
+        const int32_t retro = leaf_of(-inc.theta_deg);
+        const int64_t e = t.data().reflection.find(retro, k);
+        ASSERT_GE(e, 0);
+        const double stored = t.data().reflection.value[static_cast<size_t>(e)];
+        const double sigma = t.data().reflection.stderr_[static_cast<size_t>(e)];
+        const double smoothed = t.reflection().leaf_value(k, retro, 0);
+        double side_stored = 0, side_smoothed = 0;
+        for (double exit :
+             {-inc.theta_deg - 25, -inc.theta_deg - 20, -inc.theta_deg + 20, -inc.theta_deg + 25}) {
+            const int32_t l = leaf_of(exit);
+            const int64_t f = t.data().reflection.find(l, k);
+            side_stored += (f < 0 ? 0.0 : t.data().reflection.value[static_cast<size_t>(f)]) / 4;
+            side_smoothed += t.reflection().leaf_value(k, l, 0) / 4;
+        }
+        std::printf(
+            "incidence %u (phi %g): retro leaf smoothed %.4f, stored %.4f +- %.4f; contrast %.3f vs %.3f\n",
+            k, inc.phi_deg, smoothed, stored, sigma, smoothed / side_smoothed, stored / side_stored);
+        EXPECT_NEAR(smoothed, stored, 4 * sigma) << k;
+        EXPECT_GT(smoothed / side_smoothed, 0.9 * stored / side_stored) << k;
+    }
+}
+
 // Fig. 10: the coating over a web gives a specular and a retro peak; the same web uncoated has
 // no retro peak.
 TEST(ValidationPaper, Figure10CoatingAddsARetroPeak) {

@@ -86,49 +86,53 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingAlbedoIsOne) {
     }
 }
 
+// The table at 300 000 rays per incidence against the closed form at the query itself, sampled
+// (0/30/60/80) and interpolated (15/45/70) incidences, exits 5-85 deg at 30 deg azimuth steps:
+// RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 10 of 1499, at the
+// horizon, where a leaf spans the steep fall-off, and at 70 deg, between the two most grazing
+// incidences) and none beyond 4 sigma + 15 %. The mirror leaf (a delta there) and leaves too
+// few rays reach for a normal error (slivers at the horizon) are left out.
 TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
     const BrdfTable& t = slab_table();
     int checked = 0, outside = 0;
-    double worst = 0;
+    double worst = 0, sum_rel2 = 0, beyond = 0;
     for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {  // sampled, then interpolated
         for (double phi_i : {0.0, 140.0}) {
             const Vec3 wi = direction_deg(theta_i, phi_i);
             for (double theta_o = 5; theta_o < 86; theta_o += 10) {
                 for (double phi_o = 0; phi_o < 360; phi_o += 30) {
-                    // At a sampled incidence the table holds the leaf's mean exactly (up to
-                    // noise); between them the interpolation across theta is allowed 3 %. There
-                    // the grazing exits are not yet right: each neighbour's dome is turned into the
-                    // query's specular frame, which turns its horizon fall-off too (13-28 % low
-                    // beyond 60 deg; folio_table_accuracy measures it), so they are left out.
-                    const bool sampled = theta_i == 0 || theta_i == 30 || theta_i == 60 || theta_i == 80;
-                    if (!sampled && theta_o > 60) continue;
+                    // f against the closed form at (wi, wo) itself, within 4 sigma + 3 %: the
+                    // reconstruction is continuous over the dome and across theta.
                     const Vec3 wo = direction_deg(theta_o, phi_o);
                     const LeafTruth truth = closed_form_over_leaf(t, wi, wo);
                     if (truth.specular || !truth.resolved) continue;
                     const double f = t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
-                    ++checked;
-                    const double allowance = sampled ? 2e-3 : 0.03;
-                    const double dev = std::fabs(f - truth.mean);
-                    worst = std::max(worst, dev / s);
-                    if (dev > 4 * s + allowance * truth.mean) {
-                        ++outside;
-                        ADD_FAILURE_AT(__FILE__, __LINE__)
-                            << "wi " << theta_i << "," << phi_i << " wo " << theta_o << "," << phi_o
-                            << ": table " << f << " +- " << s << ", closed form over the leaf " << truth.mean;
-                    }
-                    // The point value: the facet is constant, so the table lies within the leaf's own
-                    // range of the closed form, with the same allowances.
                     const double point =
                         kSlab.diffuse_brdf(radians(theta_i), radians(theta_o), Polarization::Unpolarized);
-                    EXPECT_GE(f, truth.lo - 4 * s - allowance * point) << theta_i << " " << theta_o;
-                    EXPECT_LE(f, truth.hi + 4 * s + allowance * point) << theta_i << " " << theta_o;
+                    ++checked;
+                    const double dev = std::fabs(f - point);
+                    worst = std::max(worst, dev / s);
+                    sum_rel2 += (dev / point) * (dev / point);
+                    beyond = std::max(beyond, (dev - 4 * s) / point);
+                    if (dev > 4 * s + 0.03 * point) {
+                        ++outside;
+                        std::printf("beyond 4 sigma + 3 %%: wi %g,%g wo %g,%g: table %.4f +- %.4f, closed "
+                                    "form %.4f\n",
+                                    theta_i, phi_i, theta_o, phi_o, f, s, point);
+                    }
+                    EXPECT_LE(dev, 4 * s + 0.15 * point)
+                        << "wi " << theta_i << "," << phi_i << " wo " << theta_o << "," << phi_o;
                 }
             }
         }
     }
-    std::printf("clear slab on white: %d table values, %d beyond 4 sigma, worst %.2f sigma\n", checked,
-                outside, worst);
-    EXPECT_GT(checked, 1000);
+    std::printf("clear slab on white: %d table values, %d beyond 4 sigma + 3 %%, worst %.2f sigma (4 sigma + "
+                "%.1f %%), "
+                "RMS %.2f %%\n",
+                checked, outside, worst, 100 * beyond, 100 * std::sqrt(sum_rel2 / checked));
+    EXPECT_GT(checked, 1400);
+    EXPECT_LE(outside, checked / 100);  // at most 1 % beyond 4 sigma + 3 %, all within 4 sigma + 15 %
+    EXPECT_LT(std::sqrt(sum_rel2 / checked), 0.06);
 }
 
 TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {
@@ -147,6 +151,24 @@ TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {
         const double diffuse = kSlab.diffuse_brdf(theta, theta, Polarization::Unpolarized) * omega_p;
         const double expected = kSlab.specular(theta, Polarization::Unpolarized) + diffuse;
         EXPECT_NEAR(energy, expected, 4 * sigma + 0.02 * diffuse + 1e-3) << k;
+    }
+}
+
+// The smoothing leaves the mirror spike of the smooth slab where it is: the pole leaf of every
+// sampled incidence keeps its stored value (its neighbours lie hundreds of standard errors below).
+TEST(ValidationTable, SmoothingKeepsTheMirrorSpike) {
+    const BrdfTable& t = slab_table();
+    ASSERT_EQ(t.lookup(), TableLookup::Smooth);
+    const GeodesicDome& dome = t.data().reflection.dome;
+    const int32_t pole = dome.locate({0, 0, 1});
+    for (size_t k = 0; k < t.data().incidences.size(); ++k) {
+        const int64_t e = t.data().reflection.find(pole, static_cast<uint16_t>(k));
+        ASSERT_GE(e, 0);
+        const double stored = t.data().reflection.value[static_cast<size_t>(e)];
+        EXPECT_NEAR(t.reflection().leaf_value(static_cast<uint16_t>(k), pole, 0), stored, 1e-3 * stored) << k;
+        // And the continuous reconstruction keeps the spike's energy in its leaf.
+        const Vec3 wi = direction_deg(t.data().incidences[k].theta_deg, 0);
+        EXPECT_GT(t.f(wi, mirror_direction(wi))[0], 0.5 * stored) << k;
     }
 }
 

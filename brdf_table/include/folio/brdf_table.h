@@ -4,9 +4,26 @@
 // f(wi, wo) interpolates the sampled incidences around wi: across theta by monotone piecewise
 // cubic Hermite interpolation (Fritsch & Carlson 1980, "Monotone piecewise cubic
 // interpolation") through the sampled thetas of each bracketing phi, then linearly across phi
-// (periodic, no seam at 0/360); exact at sampled incidences and continuous in wi. Each
-// incidence is looked up in the leaf holding M_q(wo), M_q the specular-aligned frame of the
-// query's own incidence (frame.h), so specular peaks line up instead of smearing.
+// (periodic, no seam at 0/360); exact at sampled incidences and continuous in wi. Each sampled
+// incidence's dome is its reconstruction (dome_reconstruction.h: continuous, noise-aware).
+//
+// Where each sampled incidence k looks wo up. The mirror peak must stay aligned (the reason for
+// the specular-aligned frame M, frame.h) while what is fixed to the surface -- diffuse light, the
+// horizon fall-off -- must stay fixed to the surface. Turning every neighbour's dome rigidly into
+// the query's frame (v = M_q wo) aligns the mirror but turns the horizon by theta_q - theta_k:
+// up to half the incidence spacing, where the diffuse light falls fastest (a clear slab came out
+// 13-28 % low beyond 60 deg between incidences 30 deg apart). So, in the query's frame, with rho
+// the angle from the pole (the mirror) and alpha the azimuth about it:
+//   rho_k = rho                                                  (rho <= c: the mirror cone)
+//   rho_k = c + (rho - c) (D_k(alpha) - c) / (D_q(alpha) - c)    (beyond),
+// D(alpha) the distance from the pole to the sheet's horizon along alpha (tan D = -n_z /
+// (n_x cos alpha + n_y sin alpha), n the frame's normal), c = min(15 deg, half of either D): the
+// cone about the mirror turns rigidly with it and the query's horizon lands on k's, continuously
+// in between; the identity at a sampled theta. Across phi, each column is looked up with the
+// query turned about the normal onto its azimuth (a turn of the frame about the pole by
+// phi_k - phi_q), so that every neighbour sees the query's plane of incidence as its own, and
+// its horizon where it has it, instead of the sheet's axes held still. The transmission dome is
+// still looked up rigidly in the query's transmission frame.
 //
 // Why cubic in theta: near grazing a sheet's BRDF changes with theta_i mostly through Fresnel
 // terms, which are strongly convex there. A clear slab's diffuse share 1 - R(theta_i) is 0.911
@@ -19,9 +36,11 @@
 //
 // The table is indexed by the light's incidence and samples exits, as the capture made it:
 // sample_exit(wi) picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of
-// k, averaged over wavelengths), a leaf by its share of E_k, and a direction uniformly inside
-// the leaf's spherical triangle, mapped back by M_q^-1. The density is the exact mixture
-//   exit_pdf(wi, wo) = sum_k P_k (E_kL / E_k) / Omega(L),  L the leaf of M_q(wo);
+// k, averaged over wavelengths), a leaf by its share of E_k, a direction inside the leaf by the
+// reconstruction's own density g_kL (dome_reconstruction.h), and maps it back through the warp
+// and M_q^-1. The density is the exact mixture
+//   exit_pdf(wi, wo) = sum_k P_k (E_kL / E_k) g_kL(v_k) |d omega_k / d omega|,
+// v_k the lookup of k and L its leaf, the warp's Jacobian stretch sin(rho_k) / sin(rho);
 // directions that land below the sheet are returned as failures, so it integrates to <= 1.
 // TableBsdf (table_bsdf.h) presents a table in the convention of bsdf.h.
 #include <cstdint>
@@ -30,6 +49,7 @@
 #include <vector>
 
 #include "folio/bsdf.h"
+#include "folio/dome_reconstruction.h"
 #include "folio/frame.h"
 #include "folio/gbrdf_format.h"
 
@@ -44,10 +64,14 @@ struct ExitSample {
 
 class BrdfTable {
   public:
-    explicit BrdfTable(TableData data, const std::string& where = "table");
-    static BrdfTable load(const std::string& path);
+    explicit BrdfTable(TableData data, const std::string& where = "table",
+                       TableLookup lookup = TableLookup::Smooth);
+    static BrdfTable load(const std::string& path, TableLookup lookup = TableLookup::Smooth);
 
     const TableData& data() const { return m_data; }
+    TableLookup lookup() const { return m_reflection.lookup(); }
+    /// The reconstruction of each sampled incidence over the reflection dome.
+    const DomeReconstruction& reflection() const { return m_reflection; }
     int wavelength_count() const { return static_cast<int>(m_data.wavelength_count()); }
 
     /// f(wi, wo) for light from wi: the blend of wi's neighbouring incidences.
@@ -101,28 +125,57 @@ class BrdfTable {
         double t = 0;
         size_t j[2] = {0, 0};
         double wphi[2] = {1, 0};
+        double theta = 0;             // the query's theta (radians, clamped to [0, pi / 2])
+        Vec3 normal;                  // the sheet normal in the query's frame
+        double normal_u[2] = {1, 0};  // its horizontal direction
+        double turn_cos[2] = {1, 1}, turn_sin[2] = {0, 0};  // per phi column: the turn onto it
     };
     Query query(const Vec3& wi) const;
-    /// Adds the interpolated value of `leaf` of dome d (reflection or transmission) into out.
-    void interpolate(const Query& q, const TaggedDome& d, int32_t leaf, Spectrum& out) const;
+    /// Where the sampled incidences the interpolation uses look wo up: per phi column and slot
+    /// (0 before the theta bracket, 1 and 2 its ends, 3 after it) the dome direction warped to
+    /// that incidence, its point and the warp's Jacobian d omega_k / d omega.
+    struct SlotPoints {
+        DomeReconstruction::Point p[2][4];
+        Vec3 v[2][4];
+        double jacobian[2][4] = {{1, 1, 1, 1}, {1, 1, 1, 1}};
+    };
+    SlotPoints slot_points(const Query& q, const Vec3& wo) const;
+    /// The phi column (0 or 1) and theta slot (1 or 2) of a bilinear neighbour.
+    void slot_of(const Query& q, uint16_t incidence, int& column, int& slot) const;
+    /// What the warp of one dome direction v shares between the sampled thetas: its distance
+    /// rho from the pole, its azimuth (ca, sa), the cosine c of that azimuth to the normal's
+    /// and the distance d_q from the pole to the query's horizon along it.
+    struct WarpFrom {
+        Vec3 v;
+        double rho = 0, ca = 1, sa = 0, c = 0, d_q = 0;
+    };
+    WarpFrom warp_from(const Query& q, const Vec3& v) const;
+    /// The dome direction of the query as looked up at the sampled theta m_thetas[theta_index]
+    /// (or, inverse, back), and d omega_k / d omega.
+    Vec3 warp(const Query& q, const WarpFrom& w, size_t theta_index, double* jacobian,
+              bool inverse = false) const;
+    /// Adds the interpolated value at the points p of reconstruction r (reflection or
+    /// transmission) into out.
+    void interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p, Spectrum& out) const;
     /// sum_k w_k E_k: the normalisation of the sampling mixture (0 when nothing was captured).
     double mixture_total(const Query& q) const;
-    /// The mixture density on `leaf`; total = sum_k w_k E_k.
-    double density(const Query& q, int32_t leaf, double total) const;
+    /// The mixture density at the slot points p; total = sum_k w_k E_k.
+    double density(const Query& q, const SlotPoints& p, double total) const;
     Vec3 to_frame(const Query& q, const Vec3& wo) const;
     Vec3 from_frame(const Query& q, const Vec3& v) const;
 
     TableData m_data;
-    std::vector<double> m_thetas, m_phis;              // distinct sampled values (radians), sorted
-    double m_phi0_cos = 1, m_phi0_sin = 0;             // the stored azimuth of an isotropic table
-    std::vector<int32_t> m_grid;                       // incidence index of (theta i, phi j): i * phis + j
-    std::vector<SpecularFrame> m_frames;               // reflection frame per incidence
-    std::vector<double> m_entry_energy;                // per reflection entry: mean_l f * Omega_p
-    std::vector<double> m_entry_omega_p;               // per reflection entry: projected solid angle
-    std::vector<double> m_incidence_energy;            // per incidence: sum of entry energies
-    std::vector<std::vector<uint32_t>> m_cdf_entries;  // per incidence: its entries, leaf order
-    std::vector<std::vector<double>> m_cdf;            // per incidence: cumulative energies
-    std::vector<double> m_leaf_solid_angle;
+    std::vector<double> m_thetas, m_phis;            // distinct sampled values (radians), sorted
+    std::vector<double> m_theta_sin, m_theta_cos;    // of m_thetas
+    std::vector<double> m_phi_sin, m_phi_cos;        // of m_phis
+    double m_phi0_cos = 1, m_phi0_sin = 0;           // the stored azimuth of an isotropic table
+    std::vector<int32_t> m_grid;                     // incidence index of (theta i, phi j): i * phis + j
+    std::vector<size_t> m_theta_index, m_phi_index;  // per incidence: its i and j
+    std::vector<SpecularFrame> m_frames;             // reflection frame per incidence
+    DomeReconstruction m_reflection, m_transmission;
+    std::vector<double> m_incidence_energy;          // per incidence: sum of leaf energies
+    std::vector<std::vector<int32_t>> m_cdf_leaves;  // per incidence: its lit leaves, in order
+    std::vector<std::vector<double>> m_cdf;          // per incidence: cumulative energies
 };
 
 }  // namespace folio
