@@ -148,14 +148,6 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
     q.t = t;
     q.theta = theta;
     q.normal = q.frame.normal();
-    const double nxy = std::sqrt(q.normal.x * q.normal.x + q.normal.y * q.normal.y);
-    if (nxy > 1e-12) {
-        q.normal_u[0] = q.normal.x / nxy;
-        q.normal_u[1] = q.normal.y / nxy;
-    } else {
-        q.normal_u[0] = std::cos(phi);
-        q.normal_u[1] = std::sin(phi);
-    }
     q.j[0] = j0;
     q.j[1] = j1;
     q.wphi[0] = 1 - s;
@@ -219,7 +211,7 @@ double horizon_distance(const Vec3& n, double ca, double sa) {
 
 }  // namespace
 
-BrdfTable::WarpFrom BrdfTable::warp_from(const Query& q, const Vec3& v) const {
+BrdfTable::WarpFrom BrdfTable::warp_from(const Vec3& normal, const Vec3& v) const {
     WarpFrom w;
     w.v = v;
     const double sxy = std::sqrt(v.x * v.x + v.y * v.y);
@@ -228,9 +220,10 @@ BrdfTable::WarpFrom BrdfTable::warp_from(const Query& q, const Vec3& v) const {
     w.sa = sxy > 0 ? v.y / sxy : 0.0;
     // The horizon along alpha: tan D = -n_z / (n_x ca + n_y sa), the normal of the frame at
     // theta_k (the query's azimuth) being (sin theta_k u, cos theta_k), u the horizontal
-    // direction of the query's own normal.
-    w.c = w.ca * q.normal_u[0] + w.sa * q.normal_u[1];
-    w.d_q = horizon_distance(q.normal, w.ca, w.sa);
+    // direction of the query's own normal (any at normal incidence, where no theta is warped).
+    const double nxy = std::sqrt(normal.x * normal.x + normal.y * normal.y);
+    w.c = nxy > 0 ? (w.ca * normal.x + w.sa * normal.y) / nxy : 0.0;
+    w.d_q = horizon_distance(normal, w.ca, w.sa);
     return w;
 }
 
@@ -254,24 +247,34 @@ Vec3 BrdfTable::warp(const Query& q, const WarpFrom& w, size_t theta_index, doub
 }
 
 BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& wo) const {
+    return slot_points(q, to_frame(q, wo), q.normal, false, m_reflection, m_data.reflection.dome);
+}
+
+BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& v_in, const Vec3& normal, bool flip,
+                                             const DomeReconstruction& r, const GeodesicDome& dome) const {
+    // Transmission frames put the straight-through direction at the south pole: mirrored through
+    // the frame's x-y plane it is the pole the warp works about, and the normal (n_x, n_y, -n_z)
+    // mirrored and turned to the side the light leaves on, (-n_x, -n_y, n_z).
+    const auto mirror = [&](const Vec3& u) { return flip ? Vec3{u.x, u.y, -u.z} : u; };
     SlotPoints out;
-    const Vec3 v = to_frame(q, wo);
-    const GeodesicDome& dome = m_data.reflection.dome;
+    const Vec3 v = mirror(v_in);
     const bool bracket = q.i0 != q.i1;
     const bool exists[4] = {bracket && q.i0 > 0, true, bracket, bracket && q.i1 + 1 < m_thetas.size()};
     const size_t index[4] = {q.i0 > 0 ? q.i0 - 1 : 0, q.i0, q.i1, q.i1 + 1};
     Vec3 warped[4];
     double jacobian[4] = {1, 1, 1, 1};
-    const WarpFrom from = warp_from(q, v);
+    const WarpFrom from = warp_from(flip ? Vec3{-normal.x, -normal.y, normal.z} : normal, v);
     for (int k = 0; k < 4; ++k)
         if (exists[k]) warped[k] = warp(q, from, index[k], &jacobian[k]);
+    int32_t hint = -1;  // the slots' directions lie close together: try the last one's leaf first
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
         for (int k = 0; k < 4; ++k) {
             if (!exists[k]) continue;
-            out.v[c][k] = rotate_z(warped[k], q.turn_cos[c], q.turn_sin[c]);
+            out.v[c][k] = mirror(rotate_z(warped[k], q.turn_cos[c], q.turn_sin[c]));
             out.jacobian[c][k] = jacobian[k];
-            out.p[c][k] = m_reflection.point(dome.locate(out.v[c][k]), out.v[c][k]);
+            hint = dome.locate(out.v[c][k], hint);
+            out.p[c][k] = r.point(hint, out.v[c][k]);
         }
     }
     return out;
@@ -475,11 +478,8 @@ Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     const SpecularFrame frame = SpecularFrame::transmission_towards(
         normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
     const Vec3 v = frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
-    SlotPoints p;  // every node at the same point: the transmission dome is not warped (yet)
-    for (auto& column : p.p)
-        for (auto& at : column)
-            at = m_transmission.point(m_data.transmission.dome.locate(v), v);
-    interpolate(q, m_transmission, p, out);
+    interpolate(q, m_transmission,
+                slot_points(q, v, frame.normal(), true, m_transmission, m_data.transmission.dome), out);
     return out;
 }
 
@@ -511,8 +511,9 @@ std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, doub
     ExitSample out;
     int column = 0, slot = 1;
     slot_of(q, k, column, slot);
-    out.wo = from_frame(q, warp(q, warp_from(q, rotate_z(dir, q.turn_cos[column], -q.turn_sin[column])),
-                                m_theta_index[k], nullptr, true));
+    out.wo =
+        from_frame(q, warp(q, warp_from(q.normal, rotate_z(dir, q.turn_cos[column], -q.turn_sin[column])),
+                           m_theta_index[k], nullptr, true));
     if (!(out.wo.z > 0)) return std::nullopt;
     // The point of the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly even
     // for a direction on a facet's edge.

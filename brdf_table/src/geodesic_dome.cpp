@@ -106,6 +106,15 @@ int32_t GeodesicDome::locate(const Vec3& w) const {
     return m_nodes[node].leaf_index;
 }
 
+int32_t GeodesicDome::locate(const Vec3& w, int32_t hint) const {
+    if (hint >= 0 && hint < leaf_count()) {
+        const auto& v = leaf(hint).v;
+        if (dot(cross(v[0], v[1]), w) > 0 && dot(cross(v[1], v[2]), w) > 0 && dot(cross(v[2], v[0]), w) > 0)
+            return hint;
+    }
+    return locate(w);
+}
+
 std::vector<bool> GeodesicDome::split_bits() const {
     std::vector<bool> bits;
     std::vector<int32_t> stack;

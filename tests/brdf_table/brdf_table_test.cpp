@@ -182,6 +182,86 @@ TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
     }
 }
 
+// Transmission between sampled incidences keeps its horizon fall-off: a synthetic sheet whose
+// BTDF depends on the exit alone, g(wo) = sqrt(-wo.z) (every incidence the same, falling to 0 at
+// the horizon), stored as each incidence's exact leaf averages on a depth-4 dome. At the
+// interpolated 15/45/70 deg the table, looked up through the warp about the straight-through
+// direction, follows g out to 85 deg exits (RMS 0.6-1.5 %, worst 3.3 %); the rigid turn it
+// replaced tilts each neighbour's horizon by the incidence spacing (RMS 9-10 %, worst 35-46 %).
+TEST(BrdfTable, TransmissionBetweenIncidencesKeepsTheHorizonFallOff) {
+    const std::vector<double> thetas = {0, 30, 60, 80};
+    const auto g = [](const Vec3& w) { return std::sqrt(std::max(0.0, -w.z)); };
+    TableData d;
+    d.name = "translucent";
+    d.isotropic = true;
+    d.has_transmission = true;
+    d.wavelengths_nm = {550};
+    d.max_depth = 4;
+    for (double t : thetas) {
+        TableIncidence inc;
+        inc.theta_deg = t;
+        inc.rays = 1000000;
+        inc.albedo = {0.2};
+        inc.albedo_stderr = {0.001};
+        inc.transmittance = {0.5};
+        inc.transmittance_stderr = {0.001};
+        d.incidences.push_back(inc);
+    }
+    const size_t K = thetas.size();
+    d.reflection.dome = GeodesicDome(1);
+    for (int32_t l = 0; l <= d.reflection.dome.leaf_count(); ++l)
+        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
+    for (int32_t l = 0; l < d.reflection.dome.leaf_count(); ++l)
+        for (size_t k = 0; k < K; ++k) {
+            d.reflection.tag.push_back(static_cast<uint16_t>(k));
+            d.reflection.value.push_back(0.06);
+            d.reflection.stderr_.push_back(1e-5);
+        }
+    TaggedDome& tr = d.transmission;
+    tr.dome = GeodesicDome(4);
+    tr.leaf_begin.push_back(0);
+    for (int32_t l = 0; l < tr.dome.leaf_count(); ++l) {
+        const auto& v = tr.dome.leaf(l).v;
+        const double omega = tr.dome.solid_angle(l);
+        for (size_t k = 0; k < K; ++k) {
+            const SpecularFrame frame = SpecularFrame::transmission(radians(thetas[k]), 0);
+            double num = 0, den = 0;
+            for (int i = 0; i < 24; ++i)
+                for (int j = 0; j < 24; ++j) {
+                    const Vec3 w = frame.to_sheet(
+                        sample_spherical_triangle(v[0], v[1], v[2], omega, (i + 0.5) / 24, (j + 0.5) / 24));
+                    if (!(w.z < 0)) continue;
+                    num += g(w) * -w.z;
+                    den += -w.z;
+                }
+            if (!(den > 0)) continue;
+            tr.tag.push_back(static_cast<uint16_t>(k));
+            tr.value.push_back(num / den);
+            tr.stderr_.push_back(1e-5);
+        }
+        tr.leaf_begin.push_back(static_cast<uint32_t>(tr.tag.size()));
+    }
+    const BrdfTable t(d, "translucent");
+    for (double theta_i : {15.0, 45.0, 70.0}) {
+        double sum2 = 0, worst = 0;
+        int n = 0;
+        for (double theta_o = 5; theta_o <= 85; theta_o += 10)
+            for (double phi_o : {0.0, 60.0, 120.0, 180.0, 240.0, 300.0}) {
+                const Vec3 wo = -direction_deg(theta_o, phi_o);
+                const double f = t.f_transmission(direction_deg(theta_i, 0), wo)[0], truth = g(wo);
+                ASSERT_TRUE(std::isfinite(f));
+                const double rel = std::fabs(f - truth) / truth;
+                sum2 += rel * rel;
+                worst = std::max(worst, rel);
+                ++n;
+            }
+        std::printf("transmission at %g deg: RMS %.2f %%, worst %.2f %%\n", theta_i,
+                    100 * std::sqrt(sum2 / n), 100 * worst);
+        EXPECT_LT(std::sqrt(sum2 / n), 0.03) << theta_i;
+        EXPECT_LT(worst, 0.15) << theta_i;
+    }
+}
+
 // The reported standard error of f between sampled incidences is the spread of f over
 // independent captures: 40 seeds of a Lambert + GGX capture, f and f_stderr at interpolated
 // incidences and a spread of exits; the ratio of the observed spread to the mean reported error,

@@ -41,6 +41,28 @@ TEST(GeodesicDome, LocateFindsTheFacetHoldingTheDirection) {
     }
 }
 
+// With a hint the answer is the same leaf as without one, for hints that hold the direction,
+// hints that do not, and no hint, on an unevenly refined dome.
+TEST(GeodesicDome, LocateWithAHintAgreesWithoutOne) {
+    GeodesicDome dome(2);
+    std::mt19937_64 gen(5);
+    std::normal_distribution<double> n;
+    for (int round = 0; round < 3; ++round) {
+        const std::vector<int32_t> nodes = dome.leaves();
+        for (int32_t node : nodes)
+            if (std::uniform_real_distribution<double>(0, 1)(gen) < 0.3) dome.split(node);
+    }
+    dome.renumber_leaves_depth_first();
+    for (int k = 0; k < 20000; ++k) {
+        const Vec3 w = normalize(Vec3{n(gen), n(gen), n(gen)});
+        const Vec3 near = normalize(w + Vec3{n(gen), n(gen), n(gen)} * 0.02);
+        const int32_t leaf = dome.locate(w);
+        EXPECT_EQ(dome.locate(w, dome.locate(near)), leaf);
+        EXPECT_EQ(dome.locate(w, leaf), leaf);
+        EXPECT_EQ(dome.locate(w, -1), leaf);
+    }
+}
+
 TEST(GeodesicDome, PolesAxesAndHorizonLocate) {
     const GeodesicDome dome(4);
     for (const Vec3& w : {Vec3{0, 0, 1}, Vec3{0, 0, -1}, Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{-1, 0, 0},

@@ -23,7 +23,7 @@
 // query turned about the normal onto its azimuth (a turn of the frame about the pole by
 // phi_k - phi_q), so that every neighbour sees the query's plane of incidence as its own, and
 // its horizon where it has it, instead of the sheet's axes held still. The transmission dome is
-// still looked up rigidly in the query's transmission frame.
+// warped the same way about the straight-through direction.
 //
 // Why cubic in theta: near grazing a sheet's BRDF changes with theta_i mostly through Fresnel
 // terms, which are strongly convex there. A clear slab's diffuse share 1 - R(theta_i) is 0.911
@@ -125,9 +125,8 @@ class BrdfTable {
         double t = 0;
         size_t j[2] = {0, 0};
         double wphi[2] = {1, 0};
-        double theta = 0;             // the query's theta (radians, clamped to [0, pi / 2])
-        Vec3 normal;                  // the sheet normal in the query's frame
-        double normal_u[2] = {1, 0};  // its horizontal direction
+        double theta = 0;  // the query's theta (radians, clamped to [0, pi / 2])
+        Vec3 normal;       // the sheet normal in the query's frame
         double turn_cos[2] = {1, 1}, turn_sin[2] = {0, 0};  // per phi column: the turn onto it
     };
     Query query(const Vec3& wi) const;
@@ -140,6 +139,10 @@ class BrdfTable {
         double jacobian[2][4] = {{1, 1, 1, 1}, {1, 1, 1, 1}};
     };
     SlotPoints slot_points(const Query& q, const Vec3& wo) const;
+    /// The same for the frame direction v of dome `dome` (reconstruction r) whose frame has the
+    /// given normal; flip: a transmission frame (its lobe at the south pole).
+    SlotPoints slot_points(const Query& q, const Vec3& v, const Vec3& normal, bool flip,
+                           const DomeReconstruction& r, const GeodesicDome& dome) const;
     /// The phi column (0 or 1) and theta slot (1 or 2) of a bilinear neighbour.
     void slot_of(const Query& q, uint16_t incidence, int& column, int& slot) const;
     /// What the warp of one dome direction v shares between the sampled thetas: its distance
@@ -149,7 +152,7 @@ class BrdfTable {
         Vec3 v;
         double rho = 0, ca = 1, sa = 0, c = 0, d_q = 0;
     };
-    WarpFrom warp_from(const Query& q, const Vec3& v) const;
+    WarpFrom warp_from(const Vec3& normal, const Vec3& v) const;
     /// The dome direction of the query as looked up at the sampled theta m_thetas[theta_index]
     /// (or, inverse, back), and d omega_k / d omega.
     Vec3 warp(const Query& q, const WarpFrom& w, size_t theta_index, double* jacobian,

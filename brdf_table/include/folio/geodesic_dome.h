@@ -44,6 +44,9 @@ class GeodesicDome {
 
     /// Index (into leaves()) of the leaf facet containing the unit direction w.
     int32_t locate(const Vec3& w) const;
+    /// The same, trying `hint` first (a leaf holding a nearby direction): w is in a leaf when it
+    /// lies on the inner side of the great circles through each of its edges.
+    int32_t locate(const Vec3& w, int32_t hint) const;
 
     const std::vector<Node>& nodes() const { return m_nodes; }
     /// Node indices of the leaves, in leaf_index order.
