@@ -2,6 +2,7 @@
 #include "folio/brdf_table.h"
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -122,42 +123,49 @@ double fresnel_unpolarized(double cos_i, double n) {
     return 0.5 * (rs * rs + rp * rp);
 }
 
+// A one-wavelength isotropic table sampled at `thetas` whose reflection dome (uniform, `depth`)
+// holds reflection(theta_k) in every leaf for incidence k, with standard error 1e-4.
+TableData synthetic_table(const std::string& name, const std::vector<double>& thetas, int depth,
+                          const std::function<double(double)>& reflection, double albedo,
+                          double transmittance) {
+    TableData d;
+    d.name = name;
+    d.isotropic = true;
+    d.wavelengths_nm = {550};
+    d.max_depth = depth;
+    for (double t : thetas) {
+        TableIncidence inc;
+        inc.theta_deg = t;
+        inc.rays = 1000000;
+        inc.albedo = {albedo};
+        inc.albedo_stderr = {0.001};
+        inc.transmittance = {transmittance};
+        inc.transmittance_stderr = {transmittance > 0 ? 0.001 : 0.0};
+        d.incidences.push_back(inc);
+    }
+    d.reflection.dome = GeodesicDome(depth);
+    const int32_t leaves = d.reflection.dome.leaf_count();
+    for (int32_t l = 0; l <= leaves; ++l)
+        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * thetas.size()));
+    for (int32_t l = 0; l < leaves; ++l)
+        for (size_t k = 0; k < thetas.size(); ++k) {
+            d.reflection.tag.push_back(static_cast<uint16_t>(k));
+            d.reflection.value.push_back(reflection(thetas[k]));
+            d.reflection.stderr_.push_back(1e-4);
+        }
+    return d;
+}
+
 // A table whose every facet holds g(theta_i) = 1 - R(theta_i), the diffuse share of a clear
 // n = 1.5 slab: across theta the table must follow Fresnel's convex fall towards grazing
 // (the linear blend is 7.7 % low at 70 deg between 60 and 80), never overshoot, and stay exact
 // at the sampled incidences.
 TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
     const std::vector<double> thetas = {0, 30, 60, 80};
-    TableData d;
-    d.name = "fresnel";
-    d.isotropic = true;
-    d.wavelengths_nm = {550};
-    d.max_depth = 2;
     const auto g = [](double theta_deg) {
         return 1 - fresnel_unpolarized(std::cos(radians(theta_deg)), 1.5);
     };
-    for (double t : thetas) {
-        TableIncidence inc;
-        inc.theta_deg = t;
-        inc.rays = 1000000;
-        inc.albedo = {0.5};
-        inc.albedo_stderr = {0.001};
-        inc.transmittance = {0};
-        inc.transmittance_stderr = {0};
-        d.incidences.push_back(inc);
-    }
-    d.reflection.dome = GeodesicDome(2);
-    const int32_t leaves = d.reflection.dome.leaf_count();
-    const size_t K = thetas.size();
-    for (int32_t l = 0; l <= leaves; ++l)
-        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
-    for (int32_t l = 0; l < leaves; ++l)
-        for (size_t k = 0; k < K; ++k) {
-            d.reflection.tag.push_back(static_cast<uint16_t>(k));
-            d.reflection.value.push_back(g(thetas[k]));
-            d.reflection.stderr_.push_back(1e-4);
-        }
-    const BrdfTable t(d);
+    const BrdfTable t(synthetic_table("fresnel", thetas, 2, g, 0.5, 0));
     const Vec3 wo = direction_deg(20, 90);
     for (double theta : thetas)
         EXPECT_NEAR(t.f(direction_deg(theta, 0), wo)[0], g(theta), 1e-12) << theta;
@@ -191,32 +199,11 @@ TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
 TEST(BrdfTable, TransmissionBetweenIncidencesKeepsTheHorizonFallOff) {
     const std::vector<double> thetas = {0, 30, 60, 80};
     const auto g = [](const Vec3& w) { return std::sqrt(std::max(0.0, -w.z)); };
-    TableData d;
-    d.name = "translucent";
-    d.isotropic = true;
+    TableData d = synthetic_table(
+        "translucent", thetas, 1, [](double) { return 0.06; }, 0.2, 0.5);
     d.has_transmission = true;
-    d.wavelengths_nm = {550};
     d.max_depth = 4;
-    for (double t : thetas) {
-        TableIncidence inc;
-        inc.theta_deg = t;
-        inc.rays = 1000000;
-        inc.albedo = {0.2};
-        inc.albedo_stderr = {0.001};
-        inc.transmittance = {0.5};
-        inc.transmittance_stderr = {0.001};
-        d.incidences.push_back(inc);
-    }
     const size_t K = thetas.size();
-    d.reflection.dome = GeodesicDome(1);
-    for (int32_t l = 0; l <= d.reflection.dome.leaf_count(); ++l)
-        d.reflection.leaf_begin.push_back(static_cast<uint32_t>(static_cast<size_t>(l) * K));
-    for (int32_t l = 0; l < d.reflection.dome.leaf_count(); ++l)
-        for (size_t k = 0; k < K; ++k) {
-            d.reflection.tag.push_back(static_cast<uint16_t>(k));
-            d.reflection.value.push_back(0.06);
-            d.reflection.stderr_.push_back(1e-5);
-        }
     TaggedDome& tr = d.transmission;
     tr.dome = GeodesicDome(4);
     tr.leaf_begin.push_back(0);
