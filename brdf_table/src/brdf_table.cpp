@@ -372,13 +372,20 @@ double monotone_cubic(const ThetaNodes& s, double t, const double y[4]) {
     return hermite(t, y[1], y[2], m0 * s.h, m1 * s.h);
 }
 
-/// The four nodes' values at their points p[k], wavelength l (0 for a node that does not exist).
-void node_values(const ThetaNodes& n, const DomeReconstruction& r, const DomeReconstruction::Point p[4],
-                 size_t l, double y[4]) {
-    for (int k = 0; k < 4; ++k) {
-        const bool exists = k == 1 || (k == 2 && n.bracket) || (k == 0 && n.prev) || (k == 3 && n.next);
-        y[k] = exists ? r.value(n.incidence[k], p[k], l) : 0.0;
-    }
+/// The nodes' values at their points p[k], every wavelength, into node[k] (nodes that exist).
+void node_spectra(const ThetaNodes& n, const DomeReconstruction& r, const DomeReconstruction::Point p[4],
+                  double node[4][kMaxWavelengths]) {
+    const bool exists[4] = {n.prev, true, n.bracket, n.next};
+    for (int k = 0; k < 4; ++k)
+        if (exists[k]) r.values(n.incidence[k], p[k], node[k]);
+}
+
+/// The four nodes' values at wavelength l (0 for a node that does not exist).
+void node_values(const ThetaNodes& n, const double node[4][kMaxWavelengths], size_t l, double y[4]) {
+    y[0] = n.prev ? node[0][l] : 0.0;
+    y[1] = node[1][l];
+    y[2] = n.bracket ? node[2][l] : 0.0;
+    y[3] = n.next ? node[3][l] : 0.0;
 }
 
 }  // namespace
@@ -390,16 +397,14 @@ void BrdfTable::interpolate(const Query& q, const DomeReconstruction& r, const S
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
         const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
-        const bool exists[4] = {n.prev, true, n.bracket, n.next};
-        for (int k = 0; k < 4; ++k)
-            if (exists[k]) r.values(n.incidence[k], p.p[c][k], node[k]);
+        node_spectra(n, r, p.p[c], node);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {
                 out.v[l] += q.wphi[c] * node[1][l];
                 continue;
             }
-            const double y[4] = {n.prev ? node[0][l] : 0.0, node[1][l], node[2][l],
-                                 n.next ? node[3][l] : 0.0};
+            double y[4];
+            node_values(n, node, l, y);
             out.v[l] += q.wphi[c] * std::max(0.0, monotone_cubic(n, q.t, y));
         }
     }
@@ -434,6 +439,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
     const SlotPoints p = slot_points(q, wo);
+    double node[4][kMaxWavelengths];
     // A node's error: the reconstruction's at p (a leaf no ray of a node reached counts with the
     // resolution of one ray, 1 / (N Op), not no error at all).
     // f is interpolated from independent estimates: var f = sum_k (df/dy_k)^2 sigma_k^2, the
@@ -441,6 +447,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
         const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
+        if (n.bracket) node_spectra(n, m_reflection, p.p[c], node);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {
                 const double s = q.wphi[c] * m_reflection.value_stderr(n.incidence[1], p.p[c][1], l);
@@ -448,7 +455,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
                 continue;
             }
             double y[4];
-            node_values(n, m_reflection, p.p[c], l, y);
+            node_values(n, node, l, y);
             for (int k = 0; k < 4; ++k) {
                 if ((k == 0 && !n.prev) || (k == 3 && !n.next)) continue;
                 const double sk = m_reflection.value_stderr(n.incidence[k], p.p[c][k], l);

@@ -140,8 +140,8 @@ DomeReconstruction::DomeReconstruction(const TaggedDome& d, const std::vector<Ve
                     m_stderr[(k * L + l) * W + w] = one_ray;
         }
 
-    m_raw_stderr = m_stderr;
     if (lookup == TableLookup::Smooth) {
+        m_raw_stderr = m_stderr;
         // The ring of each leaf: the leaves sharing a corner with it (itself included).
         m_ring_begin.assign(L + 1, 0);
         for (size_t l = 0; l < L; ++l) {

@@ -253,14 +253,16 @@ TEST(BrdfTable, TransmissionBetweenIncidencesKeepsTheHorizonFallOff) {
         for (double theta_o : {0.0, 1e-7, 30.0, 89.9999, 90.0})
             for (double phi_o : {0.0, 90.0, 180.0}) {
                 const Vec3 wi = direction_deg(theta_i, 10), wo = direction_deg(theta_o, phi_o);
-                const double r = t.f(wi, wo)[0], tr = t.f_transmission(wi, -wo)[0], pdf = t.exit_pdf(wi, wo);
-                EXPECT_TRUE(std::isfinite(r) && r >= 0 && std::isfinite(tr) && tr >= 0 &&
+                const double r = t.f(wi, wo)[0], through = t.f_transmission(wi, -wo)[0],
+                             pdf = t.exit_pdf(wi, wo);
+                EXPECT_TRUE(std::isfinite(r) && r >= 0 && std::isfinite(through) && through >= 0 &&
                             std::isfinite(pdf) && pdf >= 0)
                     << theta_i << " " << theta_o << " " << phi_o;
                 const std::optional<ExitSample> s = t.sample_exit(wi, 0.37, theta_o / 90, phi_o / 360);
-                if (s)
+                if (s) {
                     EXPECT_TRUE(std::isfinite(s->pdf) && s->pdf > 0 && is_finite(s->wo) &&
                                 std::isfinite(s->f[0]));
+                }
             }
 }
 

@@ -91,11 +91,8 @@ class DomeReconstruction {
     void values(uint16_t k, const Point& p, double* out) const;
     /// Its standard error (the errors of the corner values and the leaf, propagated).
     double value_stderr(uint16_t k, const Point& p, size_t l) const;
-    /// The average over the leaf (smoothed under TableLookup::Smooth) and its standard error.
+    /// The average over the leaf (smoothed under TableLookup::Smooth).
     double leaf_value(uint16_t k, int32_t leaf, size_t l) const { return m_value[index(k, leaf) * m_W + l]; }
-    double leaf_stderr(uint16_t k, int32_t leaf, size_t l) const {
-        return m_stderr[index(k, leaf) * m_W + l];
-    }
     /// The leaf's energy for incidence k: the wavelength mean of its value times Op.
     double leaf_energy(uint16_t k, int32_t leaf) const { return m_energy[index(k, leaf)]; }
     /// The leaf's projected solid angle (sr) for incidence k, exact.
@@ -136,8 +133,8 @@ class DomeReconstruction {
     std::vector<std::array<double, 3>> m_bubble_drop;  // (k, leaf): m_i / m_B
     std::vector<double> m_vertex;                      // (k, vertex, l)
     std::vector<double> m_unit;                        // per vertex: u
-    // What value_stderr propagates: the stored errors, the smoothing's rings (the leaves sharing a
-    // corner with each leaf, flat: leaf l's at [m_ring_begin[l], m_ring_begin[l + 1])) and their
+    // What value_stderr propagates under smoothing: the stored errors, the smoothing's rings (the leaves
+    // sharing a corner with each leaf, flat: leaf l's at [m_ring_begin[l], m_ring_begin[l + 1])) and their
     // shares per incidence, its albedo scale per (k, l), the corner
     // weights per incidence over each vertex's leaves_at (flat likewise), the hanging vertices.
     std::vector<double> m_raw_stderr;
