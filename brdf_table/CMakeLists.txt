@@ -5,6 +5,7 @@ add_library(folio_table STATIC
   src/frame.cpp
   src/geodesic_dome.cpp
   src/dome_mesh.cpp
+  src/dome_locator.cpp
   src/dome_reconstruction.cpp
   src/spherical_polygon.cpp
   src/gbrdf_format.cpp

@@ -17,6 +17,7 @@ endfunction()
 # a renderer plugin takes is tested on its own.
 folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/geodesic_dome_test.cpp
+  brdf_table/dome_locator_test.cpp
   brdf_table/dome_mesh_test.cpp
   brdf_table/dome_reconstruction_test.cpp
   brdf_table/spherical_polygon_test.cpp

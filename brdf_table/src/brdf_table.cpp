@@ -246,12 +246,12 @@ Vec3 BrdfTable::warp(const Query& q, const WarpFrom& w, size_t theta_index, doub
     return {sin_k * w.ca, sin_k * w.sa, std::cos(rho_k)};
 }
 
-BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& wo) const {
-    return slot_points(q, to_frame(q, wo), q.normal, false, m_reflection, m_data.reflection.dome);
+BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& wo, bool jacobians) const {
+    return slot_points(q, to_frame(q, wo), q.normal, false, m_reflection, jacobians);
 }
 
 BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& v_in, const Vec3& normal, bool flip,
-                                             const DomeReconstruction& r, const GeodesicDome& dome) const {
+                                             const DomeReconstruction& r, bool jacobians) const {
     // Transmission frames put the straight-through direction at the south pole: mirrored through
     // the frame's x-y plane it is the pole the warp works about, and the normal (n_x, n_y, -n_z)
     // mirrored and turned to the side the light leaves on, (-n_x, -n_y, n_z).
@@ -265,7 +265,7 @@ BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& v_in, c
     double jacobian[4] = {1, 1, 1, 1};
     const WarpFrom from = warp_from(flip ? Vec3{-normal.x, -normal.y, normal.z} : normal, v);
     for (int k = 0; k < 4; ++k)
-        if (exists[k]) warped[k] = warp(q, from, index[k], &jacobian[k]);
+        if (exists[k]) warped[k] = warp(q, from, index[k], jacobians ? &jacobian[k] : nullptr);
     int32_t hint = -1;  // the slots' directions lie close together: try the last one's leaf first
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
@@ -273,7 +273,7 @@ BrdfTable::SlotPoints BrdfTable::slot_points(const Query& q, const Vec3& v_in, c
             if (!exists[k]) continue;
             out.v[c][k] = mirror(rotate_z(warped[k], q.turn_cos[c], q.turn_sin[c]));
             out.jacobian[c][k] = jacobian[k];
-            hint = dome.locate(out.v[c][k], hint);
+            hint = r.locate(out.v[c][k], hint);
             out.p[c][k] = r.point(hint, out.v[c][k]);
         }
     }
@@ -485,8 +485,7 @@ Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     const SpecularFrame frame = SpecularFrame::transmission_towards(
         normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
     const Vec3 v = frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
-    interpolate(q, m_transmission,
-                slot_points(q, v, frame.normal(), true, m_transmission, m_data.transmission.dome), out);
+    interpolate(q, m_transmission, slot_points(q, v, frame.normal(), true, m_transmission, false), out);
     return out;
 }
 
@@ -524,7 +523,7 @@ std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, doub
     if (!(out.wo.z > 0)) return std::nullopt;
     // The point of the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly even
     // for a direction on a facet's edge.
-    const SlotPoints at = slot_points(q, out.wo);
+    const SlotPoints at = slot_points(q, out.wo, true);
     out.pdf = density(q, at, total);
     if (!(out.pdf > 0)) return std::nullopt;
     out.f = Spectrum(wavelength_count());
@@ -537,14 +536,14 @@ double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
     const Query q = query(wi);
     const double total = mixture_total(q);
     if (!(total > 0)) return 0;
-    return density(q, slot_points(q, wo), total);
+    return density(q, slot_points(q, wo, true), total);
 }
 
 BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
     BsdfEval out{Spectrum(wavelength_count()), 0};
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    const SlotPoints at = slot_points(q, wo);
+    const SlotPoints at = slot_points(q, wo, true);
     interpolate(q, m_reflection, at, out.f);
     const double total = mixture_total(q);
     out.pdf = total > 0 ? density(q, at, total) : 0.0;

@@ -86,11 +86,12 @@ DomeReconstruction::DomeReconstruction(const TaggedDome& d, const std::vector<Ve
                                        const std::vector<uint64_t>& rays, size_t wavelengths,
                                        TableLookup lookup)
     : m_lookup(lookup), m_W(wavelengths), m_leaves(static_cast<size_t>(d.dome.leaf_count())),
-      m_incidences(up.size()), m_mesh(d.dome) {
+      m_incidences(up.size()), m_mesh(d.dome), m_locator(d.dome) {
     m_vertices = static_cast<size_t>(m_mesh.vertex_count());
     const size_t L = m_leaves, W = m_W, I = m_incidences;
     m_solid_angle.resize(L);
     m_corner.resize(L);
+    m_dual.resize(L);
     m_plane_normal.resize(L);
     m_plane_distance.resize(L);
     m_area.resize(L);
@@ -99,6 +100,9 @@ DomeReconstruction::DomeReconstruction(const TaggedDome& d, const std::vector<Ve
         m_centre[l] = d.dome.centre(static_cast<int32_t>(l));
         const auto& v = d.dome.leaf(static_cast<int32_t>(l)).v;
         m_corner[l] = v;
+        // b_0 = det(v, v1, v2) / det(v0, v1, v2) = v . (v1 x v2) / det, and so on round.
+        const double det = dot(v[0], cross(v[1], v[2]));
+        m_dual[l] = {cross(v[1], v[2]) / det, cross(v[2], v[0]) / det, cross(v[0], v[1]) / det};
         m_solid_angle[l] = d.dome.solid_angle(static_cast<int32_t>(l));
         const Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
         m_area[l] = 0.5 * length(n);
@@ -471,7 +475,8 @@ DomeReconstruction::Point DomeReconstruction::point(int32_t leaf, const Vec3& v)
     Point p;
     p.leaf = leaf;
     if (m_lookup == TableLookup::Facets) return p;
-    p.b = spherical_barycentric(v, m_corner[static_cast<size_t>(leaf)]);
+    const auto& dual = m_dual[static_cast<size_t>(leaf)];
+    p.b = {dot(dual[0], v), dot(dual[1], v), dot(dual[2], v)};
     for (double& b : p.b)
         b = std::max(0.0, b);  // a direction located on an edge may fall a rounding outside
     const auto& corner = m_mesh.corners(leaf);

@@ -132,17 +132,18 @@ class BrdfTable {
     Query query(const Vec3& wi) const;
     /// Where the sampled incidences the interpolation uses look wo up: per phi column and slot
     /// (0 before the theta bracket, 1 and 2 its ends, 3 after it) the dome direction warped to
-    /// that incidence, its point and the warp's Jacobian d omega_k / d omega.
+    /// that incidence, its point and (when asked for: sampling densities) the warp's Jacobian
+    /// d omega_k / d omega.
     struct SlotPoints {
         DomeReconstruction::Point p[2][4];
         Vec3 v[2][4];
         double jacobian[2][4] = {{1, 1, 1, 1}, {1, 1, 1, 1}};
     };
-    SlotPoints slot_points(const Query& q, const Vec3& wo) const;
-    /// The same for the frame direction v of dome `dome` (reconstruction r) whose frame has the
-    /// given normal; flip: a transmission frame (its lobe at the south pole).
+    SlotPoints slot_points(const Query& q, const Vec3& wo, bool jacobians = false) const;
+    /// The same for the frame direction v of reconstruction r whose frame has the given normal;
+    /// flip: a transmission frame (its lobe at the south pole).
     SlotPoints slot_points(const Query& q, const Vec3& v, const Vec3& normal, bool flip,
-                           const DomeReconstruction& r, const GeodesicDome& dome) const;
+                           const DomeReconstruction& r, bool jacobians) const;
     /// The phi column (0 or 1) and theta slot (1 or 2) of a bilinear neighbour.
     void slot_of(const Query& q, uint16_t incidence, int& column, int& slot) const;
     /// What the warp of one dome direction v shares between the sampled thetas: its distance

@@ -53,6 +53,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "folio/dome_locator.h"
 #include "folio/dome_mesh.h"
 #include "folio/gbrdf_format.h"
 
@@ -76,6 +77,8 @@ class DomeReconstruction {
 
     TableLookup lookup() const { return m_lookup; }
 
+    /// The leaf holding the dome direction v (the dome's own answer), trying `hint` first.
+    int32_t locate(const Vec3& v, int32_t hint = -1) const { return m_locator.locate(v, hint); }
     /// Where inside leaf `leaf` the dome direction v lies: its spherical barycentric coordinates.
     struct Point {
         int32_t leaf = 0;
@@ -120,8 +123,10 @@ class DomeReconstruction {
     TableLookup m_lookup = TableLookup::Facets;
     size_t m_W = 0, m_leaves = 0, m_vertices = 0, m_incidences = 0;
     DomeMesh m_mesh{GeodesicDome(0)};
-    std::vector<double> m_solid_angle;                 // per leaf
-    std::vector<std::array<Vec3, 3>> m_corner;         // per leaf
+    std::vector<double> m_solid_angle;          // per leaf
+    std::vector<std::array<Vec3, 3>> m_corner;  // per leaf
+    std::vector<std::array<Vec3, 3>> m_dual;    // per leaf: b_i = dual_i . v
+    DomeLocator m_locator;
     std::vector<Vec3> m_centre;                        // per leaf
     std::vector<Vec3> m_visible_centre;                // (k, leaf): of the part above the horizon
     std::vector<Vec3> m_plane_normal;                  // per leaf: unit normal of the flat triangle
