@@ -50,7 +50,8 @@ folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_stokes_test.cpp
   sim/validation_kubelka_munk_test.cpp
   sim/validation_table_test.cpp
-  sim/validation_paper_test.cpp)
+  sim/validation_paper_test.cpp
+  sim/validation_two_sided_test.cpp)
 
 if(FOLIO_WITH_FIT)
   folio_gtest(folio_fit_tests unit LIBRARIES folio_fit Ceres::ceres SOURCES

@@ -86,6 +86,7 @@ BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup looku
             m_cdf_leaves[k].push_back(l);
             m_cdf[k].push_back(m_incidence_energy[k]);
         }
+    if (m_data.back) m_back = std::make_shared<const BrdfTable>(*m_data.back, where + " (back side)", lookup);
 }
 
 BrdfTable BrdfTable::load(const std::string& path, TableLookup lookup) {
@@ -434,11 +435,14 @@ Spectrum BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, Spectrum* stderr_
 }
 
 Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return Spectrum(wavelength_count());
+    const Query q = query(wi);
+    return stderr_at(q, m_reflection, slot_points(q, wo));
+}
+
+Spectrum BrdfTable::stderr_at(const Query& q, const DomeReconstruction& r, const SlotPoints& p) const {
     const size_t W = m_data.wavelength_count();
     Spectrum out(wavelength_count());
-    if (!(wi.z > 0) || !(wo.z > 0)) return out;
-    const Query q = query(wi);
-    const SlotPoints p = slot_points(q, wo);
     double node[4][kMaxWavelengths];
     // A node's error: the reconstruction's at p (a leaf no ray of a node reached counts with the
     // resolution of one ray, 1 / (N Op), not no error at all).
@@ -447,10 +451,10 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
         const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
-        if (n.bracket) node_spectra(n, m_reflection, p.p[c], node);
+        if (n.bracket) node_spectra(n, r, p.p[c], node);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {
-                const double s = q.wphi[c] * m_reflection.value_stderr(n.incidence[1], p.p[c][1], l);
+                const double s = q.wphi[c] * r.value_stderr(n.incidence[1], p.p[c][1], l);
                 out.v[l] += s * s;
                 continue;
             }
@@ -458,7 +462,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
             node_values(n, node, l, y);
             for (int k = 0; k < 4; ++k) {
                 if ((k == 0 && !n.prev) || (k == 3 && !n.next)) continue;
-                const double sk = m_reflection.value_stderr(n.incidence[k], p.p[c][k], l);
+                const double sk = r.value_stderr(n.incidence[k], p.p[c][k], l);
                 if (!(sk > 0)) continue;
                 const double step = 1e-6 * std::max(std::fabs(y[k]), sk);
                 double up[4], down[4];
@@ -477,16 +481,38 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     return out;
 }
 
-Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
-    Spectrum out(wavelength_count());
-    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return out;
-    const Query q = query(wi);
+BrdfTable::SlotPoints BrdfTable::transmission_points(const Query& q, const Vec3& wi, const Vec3& wo) const {
     const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
     const SpecularFrame frame = SpecularFrame::transmission_towards(
         normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
     const Vec3 v = frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
-    interpolate(q, m_transmission, slot_points(q, v, frame.normal(), true, m_transmission, false), out);
+    return slot_points(q, v, frame.normal(), true, m_transmission, false);
+}
+
+Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
+    Spectrum out(wavelength_count());
+    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return out;
+    const Query q = query(wi);
+    interpolate(q, m_transmission, transmission_points(q, wi, wo), out);
     return out;
+}
+
+Spectrum BrdfTable::f_transmission_stderr(const Vec3& wi, const Vec3& wo) const {
+    if (!m_data.has_transmission || !(wi.z > 0) || !(wo.z < 0)) return Spectrum(wavelength_count());
+    const Query q = query(wi);
+    return stderr_at(q, m_transmission, transmission_points(q, wi, wo));
+}
+
+Spectrum BrdfTable::bsdf(const Vec3& wi, const Vec3& wo) const {
+    if (wi.z > 0) return wo.z > 0 ? f(wi, wo) : f_transmission(wi, wo);
+    if (!m_back || !(wi.z < 0)) return Spectrum(wavelength_count());
+    return m_back->bsdf(flip_side(wi), flip_side(wo));
+}
+
+Spectrum BrdfTable::bsdf_stderr(const Vec3& wi, const Vec3& wo) const {
+    if (wi.z > 0) return wo.z > 0 ? f_stderr(wi, wo) : f_transmission_stderr(wi, wo);
+    if (!m_back || !(wi.z < 0)) return Spectrum(wavelength_count());
+    return m_back->bsdf_stderr(flip_side(wi), flip_side(wo));
 }
 
 double BrdfTable::mixture_total(const Query& q) const {

@@ -185,12 +185,20 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     check_dome_consistency(t.reflection, W, t.incidences.size(), where + " (reflection)");
     if (t.has_transmission)
         check_dome_consistency(t.transmission, W, t.incidences.size(), where + " (transmission)");
+    std::vector<uint8_t> back;
+    if (t.back) {
+        if (t.back->back) throw Error(where + ": the back side of a table cannot have a back side");
+        if (t.back->wavelengths_nm != t.wavelengths_nm || t.back->polarization != t.polarization)
+            throw Error(where + ": the back side needs the front's wavelengths and polarisation");
+        back = encode_gbrdf(*t.back);
+    }
 
     Writer w;
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
-    w.put<uint32_t>(kGbrdfVersion);
+    w.put<uint32_t>(t.format_version());
     w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) |
-                    (t.isotropy_assumed ? 4u : 0u) | (polarization_code(t.polarization) << 8));
+                    (t.isotropy_assumed ? 4u : 0u) | (t.back ? 8u : 0u) |
+                    (polarization_code(t.polarization) << 8));
     w.put<uint32_t>(static_cast<uint32_t>(W));
     w.put<uint32_t>(static_cast<uint32_t>(t.incidences.size()));
     for (const TaggedDome* d : {&t.reflection, &t.transmission}) {
@@ -216,6 +224,10 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
     }
     put_dome(w, t.reflection, W);
     if (t.has_transmission) put_dome(w, t.transmission, W);
+    if (t.back) {
+        w.put<uint64_t>(back.size());
+        w.bytes.insert(w.bytes.end(), back.begin(), back.end());
+    }
     w.put<uint32_t>(crc32(w.bytes.data(), w.bytes.size()));
     return w.bytes;
 }
@@ -232,11 +244,14 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     if (std::memcmp(data, kMagic, 8) != 0) r.fail("not a .gbrdf file (wrong magic)");
     r.skip(8);
     const uint32_t version = r.get<uint32_t>();
-    if (version != kGbrdfVersion)
-        r.fail("unknown format version " + std::to_string(version) + " (this reader knows version " +
+    if (version < 1 || version > kGbrdfVersion)
+        r.fail("unknown format version " + std::to_string(version) + " (this reader knows versions 1 to " +
                std::to_string(kGbrdfVersion) + ")");
     const uint32_t flags = r.get<uint32_t>();
-    if (flags & ~0x307u) r.fail("unknown flags");
+    if (flags & ~0x30Fu) r.fail("unknown flags");
+    const bool has_back = flags & 8u;
+    if (has_back != (version == 2))
+        r.fail(has_back ? "a back side in a version-1 file" : "a version-2 file without a back side");
     if ((flags & 4u) && !(flags & 1u)) r.fail("isotropy assumed on an anisotropic table");
     const uint32_t W = r.get<uint32_t>(), I = r.get<uint32_t>();
     uint32_t counts[2][3];
@@ -266,6 +281,14 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
             r.fail("impossible tree counts (nodes " + std::to_string(nodes) + ", leaves " +
                    std::to_string(leaves) + ")");
         expected += dome_bytes(nodes, leaves, entries, W);
+    }
+    const uint64_t front_bytes = expected;
+    uint64_t back_bytes = 0;
+    if (has_back) {
+        if (front_bytes + 8 > size) r.fail("truncated before the back side");
+        std::memcpy(&back_bytes, data + front_bytes, 8);
+        if (back_bytes > size) r.fail("the back side is longer than the file");
+        expected += 8 + back_bytes;
     }
     expected += 4;
     if (expected != size)
@@ -321,6 +344,14 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     if (transmission)
         t.transmission = get_dome(r, counts[1][0], counts[1][1], counts[1][2], W, I, t.max_depth,
                                   name + " (transmission dome)");
+    if (has_back) {
+        auto back = std::make_shared<TableData>(
+            decode_gbrdf(data + front_bytes + 8, static_cast<size_t>(back_bytes), name + " (back side)"));
+        if (back->back) r.fail("the back side has a back side");
+        if (back->wavelengths_nm != t.wavelengths_nm || back->polarization != t.polarization)
+            r.fail("the back side's wavelengths or polarisation differ from the front's");
+        t.back = std::move(back);
+    }
     return t;
 }
 

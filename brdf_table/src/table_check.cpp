@@ -8,26 +8,49 @@
 
 namespace folio {
 
-EnergyCheck check_energy(const BrdfTable& table) {
+namespace {
+
+/// One side's incidences: the albedo, the table's own integral of it and, with transmission,
+/// R + T, each at most 1 within 4 sigma.
+void check_energy_of_side(const BrdfTable& table, const char* side, EnergyCheck& c) {
     const TableData& d = table.data();
-    EnergyCheck c;
-    char line[200];
+    char line[240];
     for (size_t k = 0; k < d.incidences.size(); ++k) {
+        const TableIncidence& inc = d.incidences[k];
         for (size_t l = 0; l < d.wavelength_count(); ++l) {
-            const double a = d.incidences[k].albedo[l], s = d.incidences[k].albedo_stderr[l];
+            const double a = inc.albedo[l], s = inc.albedo_stderr[l];
             const double integral = table.table_albedo(static_cast<uint16_t>(k), static_cast<int>(l));
             c.largest_albedo = std::max(c.largest_albedo, a);
             if (a - 4 * s > 1.0) {
-                std::snprintf(line, sizeof line, "incidence %zu (theta %.1f) albedo %.5f +- %.5f above 1", k,
-                              d.incidences[k].theta_deg, a, s);
+                std::snprintf(line, sizeof line, "%sincidence %zu (theta %.1f) albedo %.5f +- %.5f above 1",
+                              side, k, inc.theta_deg, a, s);
                 c.failures.push_back(line);
             }
             if (integral - 4 * s > 1.0 + 1e-3) {
-                std::snprintf(line, sizeof line, "incidence %zu the table integrates to %.5f", k, integral);
+                std::snprintf(line, sizeof line, "%sincidence %zu the table integrates to %.5f", side, k,
+                              integral);
+                c.failures.push_back(line);
+            }
+            if (!d.has_transmission) continue;
+            const double rt = a + inc.transmittance[l];
+            const double s_rt = std::hypot(s, inc.transmittance_stderr[l]);
+            c.largest_reflected_and_transmitted = std::max(c.largest_reflected_and_transmitted, rt);
+            if (rt - 4 * s_rt > 1.0) {
+                std::snprintf(line, sizeof line,
+                              "%sincidence %zu (theta %.1f) R + T = %.5f + %.5f above 1 (+- %.5f)", side, k,
+                              inc.theta_deg, a, inc.transmittance[l], s_rt);
                 c.failures.push_back(line);
             }
         }
     }
+}
+
+}  // namespace
+
+EnergyCheck check_energy(const BrdfTable& table) {
+    EnergyCheck c;
+    check_energy_of_side(table, "", c);
+    if (table.back()) check_energy_of_side(*table.back(), "back: ", c);
     return c;
 }
 
@@ -102,6 +125,44 @@ struct PointEstimate {
     }
 };
 
+/// The reciprocity statistics over direction pairs: one z per pair. The wavelengths share their
+/// rays, so their errors are strongly correlated and would count one deviation W times: the mean
+/// over wavelengths, with the mean of the errors (exact for fully correlated errors).
+struct ZTally {
+    ReciprocityCheck c;
+    std::vector<double> relative;
+
+    void add(const Spectrum& a, const Spectrum& b, const Spectrum& sigma_a, const Spectrum& sigma_b) {
+        const double W = a.n;
+        double fa = 0, fb = 0, sa = 0, sb = 0;
+        for (int l = 0; l < a.n; ++l) {
+            fa += a[l] / W;
+            fb += b[l] / W;
+            sa += sigma_a[l] / W;
+            sb += sigma_b[l] / W;
+        }
+        const double mean = 0.5 * (fa + fb);
+        if (!(mean > 0)) return;
+        ++c.pairs;
+        const double diff = std::fabs(fa - fb);
+        relative.push_back(diff / mean);
+        const double sigma = std::hypot(sa, sb);
+        const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
+        c.largest_z = std::max(c.largest_z, z);
+        if (z > 4) ++c.beyond_4_sigma;
+        if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
+    }
+    ReciprocityCheck finish() {
+        if (!relative.empty()) {
+            std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2),
+                             relative.end());
+            c.median_relative_deviation = relative[relative.size() / 2];
+        }
+        c.p_value = binomial_upper_tail(c.beyond_4_sigma, c.pairs, kReciprocityTailProbability);
+        return c;
+    }
+};
+
 }  // namespace
 
 ReciprocityCheck check_reciprocity(const BrdfTable& smooth_or_stored) {
@@ -130,39 +191,43 @@ ReciprocityCheck check_reciprocity(const BrdfTable& smooth_or_stored) {
     for (size_t i = 0; i < dirs.size(); i += d.isotropic ? 2 : 1)
         for (size_t j = d.isotropic ? i + 2 : i + 1; j < dirs.size(); ++j)
             pairs.push_back({dirs[i], dirs[j]});
-    ReciprocityCheck c;
-    std::vector<double> relative;
+    ZTally z;
     for (const Pair& p : pairs) {
         ea.at(table, p.a, p.b);
         eb.at(table, p.b, p.a);
-        // One statistic per direction pair: the wavelengths share their rays, so their errors
-        // are strongly correlated and would count one deviation W times. The mean over
-        // wavelengths, with the mean of the errors (exact for fully correlated errors).
-        double fa = 0, fb = 0, sa = 0, sb = 0;
-        for (size_t l = 0; l < W; ++l) {
-            fa += ea.value.v[l] / static_cast<double>(W);
-            fb += eb.value.v[l] / static_cast<double>(W);
-            sa += ea.sigma.v[l] / static_cast<double>(W);
-            sb += eb.sigma.v[l] / static_cast<double>(W);
-        }
-        const double mean = 0.5 * (fa + fb);
-        if (!(mean > 0)) continue;
-        ++c.pairs;
-        const double diff = std::fabs(fa - fb);
-        relative.push_back(diff / mean);
-        const double sigma = std::hypot(sa, sb);
-        const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
-        c.largest_z = std::max(c.largest_z, z);
-        if (z > 4) ++c.beyond_4_sigma;
-        if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
+        z.add(ea.value, eb.value, ea.sigma, eb.sigma);
     }
-    if (!relative.empty()) {
-        std::nth_element(relative.begin(), relative.begin() + static_cast<long>(relative.size() / 2),
-                         relative.end());
-        c.median_relative_deviation = relative[relative.size() / 2];
-    }
-    c.p_value = binomial_upper_tail(c.beyond_4_sigma, c.pairs, kReciprocityTailProbability);
+    ReciprocityCheck c = z.finish();
     return c;
+}
+
+ReciprocityCheck check_transmission_reciprocity(const BrdfTable& table) {
+    const BrdfTable* back = table.back();
+    if (!back || !table.data().has_transmission || !back->data().has_transmission) return {};
+    // Light from a above, leaving towards w below, runs backwards from w to a: in the back's frame
+    // the incidence flip_side(w) and the exit flip_side(a). The pairs: every front incidence a
+    // with every back incidence b (w = flip_side(b)) and its mirror side, so both lookups sit on
+    // sampled incidences; read through the continuous reconstruction of the stored averages (no
+    // smoothing, whose bias would correlate neighbouring pairs).
+    const auto continuous = [](const BrdfTable& t) {
+        return t.lookup() == TableLookup::Continuous ? t
+                                                     : BrdfTable(t.data(), "table", TableLookup::Continuous);
+    };
+    const BrdfTable front_table = continuous(table), back_table = continuous(*back);
+    ZTally z;
+    for (const TableIncidence& fi : table.data().incidences) {
+        const Vec3 a = direction_deg(fi.theta_deg, fi.phi_deg);
+        for (const TableIncidence& bi : back->data().incidences)
+            for (double turn : {0.0, 180.0}) {
+                if (turn > 0 && bi.theta_deg <= 0) continue;
+                const Vec3 b = direction_deg(bi.theta_deg, bi.phi_deg + turn);
+                const Vec3 w = flip_side(b);
+                z.add(front_table.f_transmission(a, w), back_table.f_transmission(b, flip_side(a)),
+                      front_table.f_transmission_stderr(a, w),
+                      back_table.f_transmission_stderr(b, flip_side(a)));
+            }
+    }
+    return z.finish();
 }
 
 }  // namespace folio

@@ -63,6 +63,7 @@ TaggedDome merge_dome(const TaggedDome& a, const TaggedDome& b, const std::vecto
 
 TableData merge_tables(const TableData& a, const TableData& b) {
     const std::string why = "cannot merge tables of different models: ";
+    if ((a.back != nullptr) != (b.back != nullptr)) throw Error(why + "one is two-sided, the other not");
     if (a.wavelengths_nm != b.wavelengths_nm) throw Error(why + "the wavelengths differ");
     if (a.incidences.size() != b.incidences.size()) throw Error(why + "the incidences differ");
     if (a.polarization != b.polarization) throw Error(why + "the polarisations differ");
@@ -91,6 +92,7 @@ TableData merge_tables(const TableData& a, const TableData& b) {
     }
     m.reflection = merge_dome(a.reflection, b.reflection, wa, wb, W, I);
     if (a.has_transmission) m.transmission = merge_dome(a.transmission, b.transmission, wa, wb, W, I);
+    if (a.back) m.back = std::make_shared<const TableData>(merge_tables(*a.back, *b.back));
     return m;
 }
 

@@ -26,17 +26,58 @@ using Json = nlohmann::json;
 
 namespace {
 
-/// "theta,phi" in degrees.
+/// "theta,phi" in degrees; theta in (90, 180] is below the sheet (the back's side).
 folio::Vec3 parse_direction(const std::string& text, const std::string& flag) {
     double theta = 0, phi = 0;
     char comma = 0;
     std::istringstream in(text);
     if (!(in >> theta >> comma >> phi) || comma != ',' || !(in >> std::ws).eof())
         throw folio::Error(flag + ": expected THETA,PHI in degrees, got '" + text + "'");
-    if (!(theta >= 0 && theta <= 90) || !std::isfinite(phi))
+    if (!(theta >= 0 && theta <= 180) || theta == 90 || !std::isfinite(phi))
         throw folio::Error(flag +
-                           ": theta must lie in [0, 90] degrees (directions point away from the sheet)");
+                           ": theta must lie in [0, 90) (above the sheet) or (90, 180] (below it) degrees; "
+                           "directions point away from the sheet");
     return folio::direction_deg(theta, phi);
+}
+
+/// What the table holds for light from wi leaving towards wo, or an error naming what is missing.
+void require_part(const folio::BrdfTable& table, const std::string& path, const folio::Vec3& wi,
+                  const folio::Vec3& wo) {
+    const folio::BrdfTable* side = wi.z > 0 ? &table : table.back();
+    if (!side)
+        throw folio::Error(path + ": --wi below the sheet (theta > 90) needs a two-sided table "
+                                  "(capture.sides \"both\"); this one has only the front");
+    if ((wi.z > 0) != (wo.z > 0) && !side->data().has_transmission)
+        throw folio::Error(path + ": --wo on the other side of the sheet needs a transmission dome "
+                                  "(capture.transmission true)");
+}
+
+/// One side's incidences for `info`.
+Json incidences_json(const folio::TableData& d) {
+    Json incs = Json::array();
+    for (const folio::TableIncidence& inc : d.incidences)
+        incs.push_back({{"theta_deg", inc.theta_deg},
+                        {"phi_deg", inc.phi_deg},
+                        {"rays", inc.rays},
+                        {"albedo", inc.albedo},
+                        {"albedo_stderr", inc.albedo_stderr},
+                        {"transmittance", inc.transmittance},
+                        {"transmittance_stderr", inc.transmittance_stderr}});
+    return incs;
+}
+
+void print_incidences(const folio::TableData& d) {
+    for (const folio::TableIncidence& inc : d.incidences) {
+        std::printf("  theta %5.1f phi %5.1f  albedo", inc.theta_deg, inc.phi_deg);
+        for (size_t l = 0; l < inc.albedo.size(); ++l)
+            std::printf(" %.4f+-%.4f", inc.albedo[l], inc.albedo_stderr[l]);
+        if (d.has_transmission) {
+            std::printf("  transmittance");
+            for (size_t l = 0; l < inc.transmittance.size(); ++l)
+                std::printf(" %.4f+-%.4f", inc.transmittance[l], inc.transmittance_stderr[l]);
+        }
+        std::printf("  (%llu rays)\n", static_cast<unsigned long long>(inc.rays));
+    }
 }
 
 size_t file_size(const std::string& path) {
@@ -48,7 +89,7 @@ int info(const std::string& path, bool json) {
     const folio::BrdfTable table = folio::BrdfTable::load(path);
     const folio::TableData& d = table.data();
     Json j;
-    j["format_version"] = folio::kGbrdfVersion;
+    j["format_version"] = d.format_version();
     j["name"] = d.name;
     j["wavelengths_nm"] = d.wavelengths_nm;
     j["isotropic"] = d.isotropic;
@@ -62,22 +103,19 @@ int info(const std::string& path, bool json) {
     j["bytes"] = file_size(path);
     j["seed"] = d.seed;
     j["quantization_max_relative_error"] = folio::LogQuantizer::max_relative_error();
-    Json incs = Json::array();
-    for (size_t k = 0; k < d.incidences.size(); ++k) {
-        const folio::TableIncidence& inc = d.incidences[k];
-        incs.push_back({{"theta_deg", inc.theta_deg},
-                        {"phi_deg", inc.phi_deg},
-                        {"rays", inc.rays},
-                        {"albedo", inc.albedo},
-                        {"albedo_stderr", inc.albedo_stderr},
-                        {"transmittance", inc.transmittance}});
-    }
-    j["incidences"] = incs;
+    j["incidences"] = incidences_json(d);
+    j["two_sided"] = d.back != nullptr;
+    if (d.back)
+        j["back"] = {{"facets", d.back->reflection.dome.leaf_count()},
+                     {"entries", d.back->reflection.entries()},
+                     {"transmission_facets", d.back->transmission.dome.leaf_count()},
+                     {"max_leaf_depth", d.back->reflection.dome.max_leaf_depth()},
+                     {"incidences", incidences_json(*d.back)}};
     if (json) {
         std::cout << j.dump(2) << "\n";
         return 0;
     }
-    std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << folio::kGbrdfVersion
+    std::cout << path << ": " << d.name << ", " << j["bytes"] << " bytes, format " << d.format_version()
               << "\n"
               << "  " << d.wavelengths_nm.size() << " wavelengths, " << d.incidences.size() << " incidences, "
               << (d.isotropic
@@ -89,11 +127,11 @@ int info(const std::string& path, bool json) {
               << "  " << d.reflection.dome.leaf_count()
               << " facets (depth <= " << d.reflection.dome.max_leaf_depth() << "), " << d.reflection.entries()
               << " tagged values\n";
-    for (const folio::TableIncidence& inc : d.incidences) {
-        std::printf("  theta %5.1f phi %5.1f  albedo", inc.theta_deg, inc.phi_deg);
-        for (size_t l = 0; l < inc.albedo.size(); ++l)
-            std::printf(" %.4f+-%.4f", inc.albedo[l], inc.albedo_stderr[l]);
-        std::printf("  (%llu rays)\n", static_cast<unsigned long long>(inc.rays));
+    print_incidences(d);
+    if (d.back) {
+        std::printf("  back side (the sheet turned over about x): %d facets, %zu tagged values\n",
+                    d.back->reflection.dome.leaf_count(), d.back->reflection.entries());
+        print_incidences(*d.back);
     }
     return 0;
 }
@@ -102,7 +140,8 @@ int eval(const std::string& path, const std::string& wi_text, const std::string&
          folio::TableLookup lookup) {
     const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
-    const std::vector<double> f = table.f(wi, wo).to_vector(), s = table.f_stderr(wi, wo).to_vector();
+    require_part(table, path, wi, wo);
+    const std::vector<double> f = table.bsdf(wi, wo).to_vector(), s = table.bsdf_stderr(wi, wo).to_vector();
     if (json) {
         std::cout << Json{{"brdf", f}, {"brdf_stderr", s}}.dump() << "\n";
     } else {
@@ -113,10 +152,14 @@ int eval(const std::string& path, const std::string& wi_text, const std::string&
 }
 
 int slice(const std::string& path, const std::string& wi_text, double step, const std::string& out_path,
-          folio::TableLookup lookup) {
+          folio::TableLookup lookup, bool transmitted) {
     if (!(step > 0 && step <= 90)) throw folio::Error("--step must lie in (0, 90] degrees");
     const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi");
+    // The exits on the light's side (reflection) or, transmitted, on the other: the same in-plane
+    // curve through the sheet, exit angles measured from the normal on that side.
+    const bool lower = (wi.z > 0) == transmitted;
+    require_part(table, path, wi, lower ? folio::Vec3{0, 0, -1} : folio::Vec3{0, 0, 1});
     const double phi_i = folio::degrees(folio::phi_of(wi));
     std::ostringstream csv;
     csv << "exit_deg";
@@ -128,7 +171,9 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
         const double exit = -90.0 + i * step;
         // Exactly grazing exits have no solid angle; take the facet just above the horizon.
         const double e = std::clamp(exit, -89.9999, 89.9999);
-        const std::vector<double> f = table.f(wi, folio::in_plane_exit_direction(phi_i, e)).to_vector();
+        folio::Vec3 wo = folio::in_plane_exit_direction(phi_i, e);
+        if (lower) wo.z = -wo.z;
+        const std::vector<double> f = table.bsdf(wi, wo).to_vector();
         csv << exit;
         for (double v : f)
             csv << "," << v;
@@ -142,23 +187,38 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
     return 0;
 }
 
+void print_reciprocity(const char* what, const folio::ReciprocityCheck& r) {
+    std::printf(
+        "%s: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
+        "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f "
+        "sigma; median relative deviation %.3f %s\n",
+        what, r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs),
+        r.p_value, folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma,
+        r.largest_z, r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
+}
+
 int check(const std::string& path) {
     const folio::BrdfTable table = folio::BrdfTable::load(path);  // finite, non-negative, checksummed
     const folio::EnergyCheck energy = folio::check_energy(table);
     for (const std::string& f : energy.failures)
         std::printf("FAIL energy: %s\n", f.c_str());
-    std::printf("energy: largest albedo %.5f %s\n", energy.largest_albedo, energy.passed() ? "(ok)" : "");
+    std::printf("energy: largest albedo %.5f", energy.largest_albedo);
+    if (table.data().has_transmission)
+        std::printf(", largest R + T %.5f", energy.largest_reflected_and_transmitted);
+    std::printf(" %s\n", energy.passed() ? "(ok)" : "");
+    bool passed = energy.passed();
     const folio::ReciprocityCheck r = folio::check_reciprocity(table);
-    std::printf(
-        "reciprocity: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
-        "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f "
-        "sigma; "
-        "median relative deviation %.3f %s\n",
-        r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs),
-        r.p_value, folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma,
-        r.largest_z, r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
+    print_reciprocity(table.back() ? "reciprocity (front reflection)" : "reciprocity", r);
+    passed = passed && r.passed();
+    if (table.back()) {
+        const folio::ReciprocityCheck rb = folio::check_reciprocity(*table.back());
+        print_reciprocity("reciprocity (back reflection)", rb);
+        const folio::ReciprocityCheck rt = folio::check_transmission_reciprocity(table);
+        print_reciprocity("reciprocity (transmission front to back)", rt);
+        passed = passed && rb.passed() && rt.passed();
+    }
     std::printf("values: finite and non-negative (ok)\n");
-    return energy.passed() && r.passed() ? 0 : 1;
+    return passed ? 0 : 1;
 }
 
 int merge(const std::string& a, const std::string& b, const std::string& out) {
@@ -192,8 +252,10 @@ int main(int argc, char** argv) {
     c_info->add_flag("--json", json, "as JSON");
     CLI::App* c_eval = app.add_subcommand("eval", "the BRDF (1/sr) per wavelength");
     c_eval->add_option("file", file, "table (.gbrdf)")->required();
-    c_eval->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
-    c_eval->add_option("--wo", wo, "towards the viewer: THETA,PHI (deg)")->required();
+    c_eval->add_option("--wi", wi, "towards the light: THETA,PHI (deg; THETA > 90: below the sheet)")
+        ->required();
+    c_eval->add_option("--wo", wo, "towards the viewer: THETA,PHI (deg; THETA > 90: below the sheet)")
+        ->required();
     c_eval->add_flag("--json", json, "as JSON");
     c_eval->add_option("--lookup", lookup_name, lookup_help)
         ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
@@ -202,6 +264,8 @@ int main(int argc, char** argv) {
     c_slice->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
     c_slice->add_option("--step", step, "exit angle step (deg)");
     c_slice->add_option("-o,--output", out, "CSV file (default stdout)");
+    bool transmitted = false;
+    c_slice->add_flag("--transmitted", transmitted, "the exits on the far side of the sheet (transmission)");
     c_slice->add_option("--lookup", lookup_name, lookup_help)
         ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
@@ -214,7 +278,7 @@ int main(int argc, char** argv) {
         if (c_info->parsed()) return info(file, json);
         const folio::TableLookup lookup = lookups.at(lookup_name);
         if (c_eval->parsed()) return eval(file, wi, wo, json, lookup);
-        if (c_slice->parsed()) return slice(file, wi, step, out, lookup);
+        if (c_slice->parsed()) return slice(file, wi, step, out, lookup, transmitted);
         if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(file, second, out);
         return 0;

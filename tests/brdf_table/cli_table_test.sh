@@ -43,6 +43,39 @@ PY
 "$table" merge "$tmp/a.gbrdf" "$tmp/b.gbrdf" -o "$tmp/m.gbrdf" > /dev/null || fail "merge"
 "$table" info "$tmp/m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['incidences'][0]['rays']==40000, d['incidences'][0]" || fail "merged ray count"
 
+# A two-sided sheet (capture.sides "both"): two clear walls under a coating, its four parts.
+cat > "$tmp/two.json" <<'JSON'
+{"name": "two", "light": {"wavelengths_nm": [550]}, "incidence": {"theta_deg": [0, 50], "phi_deg": [0]},
+ "rays_per_incidence": 20000, "seed": 1,
+ "materials": {"cellulose": {"ior": 1.56}, "calcite": {"ior": 1.6}, "binder": {"ior": 1.5}},
+ "sample": {"tile_um": [20, 20], "backing": "none", "components": [
+   {"type": "layers", "count": 2, "material": "cellulose", "thickness_um": 5, "gap_um": 5},
+   {"type": "coating", "radius_um": 0.5, "volume_fraction": 0.3, "thickness_um": 6, "pigment": "calcite",
+    "binder": "binder", "binder_fill": 0.6}]},
+ "capture": {"sides": "both", "max_depth": 4}}
+JSON
+"$sim" run "$tmp/two.json" -o "$tmp/two.gbrdf" --quiet || fail "folio-sim sides both"
+"$sim" run "$tmp/two.json" -o "$tmp/two_b.gbrdf" --seed 2 --quiet || fail "folio-sim sides both (seed 2)"
+"$table" info "$tmp/two.gbrdf" --json | /usr/bin/python3 -c "
+import json, sys
+d = json.load(sys.stdin)
+assert d['format_version'] == 2 and d['two_sided'] and d['transmission'], d
+b = d['back']['incidences']
+assert len(b) == 2 and all(i['albedo'][0] + i['transmittance'][0] <= 1 + 1e-6 for i in b), b
+" || fail "info of a two-sided table"
+for pair in "30,0 150,180" "150,0 120,180" "150,0 30,180"; do
+  set -- $pair
+  "$table" eval "$tmp/two.gbrdf" --wi "$1" --wo "$2" --json | /usr/bin/python3 -c "
+import json, sys; b = json.load(sys.stdin)['brdf']; assert 0 < b[0] < 10, b" || fail "eval two-sided --wi $1 --wo $2"
+done
+"$table" slice "$tmp/two.gbrdf" --wi 150,0 --transmitted --step 10 | /usr/bin/python3 -c "
+import csv, sys; rows = list(csv.reader(sys.stdin))[1:]; assert len(rows) == 19 and all(float(r[1]) > 0 for r in rows[1:-1]), rows
+" || fail "slice --transmitted of the back"
+"$table" check "$tmp/two.gbrdf" > "$tmp/check2.txt" || fail "check of a two-sided table: $(cat "$tmp/check2.txt")"
+grep -q "reciprocity (transmission front to back): .*(ok)" "$tmp/check2.txt" || fail "check names the transmission reciprocity: $(cat "$tmp/check2.txt")"
+"$table" merge "$tmp/two.gbrdf" "$tmp/two_b.gbrdf" -o "$tmp/two_m.gbrdf" > /dev/null || fail "merge two-sided"
+"$table" info "$tmp/two_m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['back']['incidences'][1]['rays']==40000, d['back']" || fail "merged back ray count"
+
 expect() {  # expect CODE FRAGMENT ARGS...
   local code=$1 fragment=$2; shift 2
   "$table" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
@@ -60,10 +93,13 @@ cp "$tmp/a.gbrdf" "$tmp/flipped.gbrdf"; printf '\x55' | dd of="$tmp/flipped.gbrd
 expect 1 "checksum mismatch" info "$tmp/flipped.gbrdf"
 expect 1 "cannot open file" info "$tmp/nothing.gbrdf"
 expect 1 "--wi: expected THETA,PHI" eval "$tmp/a.gbrdf" --wi 30 --wo 10,0
-expect 1 "--wo: theta must lie in [0, 90]" eval "$tmp/a.gbrdf" --wi 30,0 --wo 120,0
+expect 1 "--wo: theta must lie in [0, 90)" eval "$tmp/a.gbrdf" --wi 30,0 --wo 190,0
+expect 1 "needs a transmission dome (capture.transmission true)" eval "$tmp/a.gbrdf" --wi 30,0 --wo 120,0
+expect 1 "needs a two-sided table" eval "$tmp/a.gbrdf" --wi 120,0 --wo 30,0
 sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [600]/' "$model" > "$tmp/other.json"
 "$sim" run "$tmp/other.json" -o "$tmp/c.gbrdf" --rays 5000 --quiet
 expect 1 "cannot merge tables of different models: the wavelengths differ" merge "$tmp/a.gbrdf" "$tmp/c.gbrdf" -o "$tmp/x.gbrdf"
+expect 1 "one is two-sided" merge "$tmp/a.gbrdf" "$tmp/two.gbrdf" -o "$tmp/x.gbrdf"
 expect 2 "" eval "$tmp/a.gbrdf"
 expect 2 "--lookup: nearest not in {smooth,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
 expect 2 "" frobnicate

@@ -44,6 +44,7 @@
 // directions that land below the sheet are returned as failures, so it integrates to <= 1.
 // TableBsdf (table_bsdf.h) presents a table in the convention of bsdf.h.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +93,18 @@ class BrdfTable {
     Spectrum f_stderr(const Vec3& wi, const Vec3& wo) const;
     /// Transmission (BTDF, 1/sr, no cosine) for wo below the sheet; 0 without a transmission dome.
     Spectrum f_transmission(const Vec3& wi, const Vec3& wo) const;
+    /// Its standard error per wavelength (as f_stderr).
+    Spectrum f_transmission_stderr(const Vec3& wi, const Vec3& wo) const;
+
+    /// A two-sided table's back (light arriving from below), a table in the frame of the sheet
+    /// turned over (conventions.h, flip_side); null for a one-sided table.
+    const BrdfTable* back() const { return m_back.get(); }
+    /// The sheet's whole BSDF (1/sr, no cosine) in the front's frame, any wi and wo: front
+    /// reflection (both above), front transmission (wi above, wo below), and the back's
+    /// reflection and transmission for wi below -- 0 there for a one-sided table.
+    Spectrum bsdf(const Vec3& wi, const Vec3& wo) const;
+    /// Its standard error per wavelength.
+    Spectrum bsdf_stderr(const Vec3& wi, const Vec3& wo) const;
 
     struct Neighbour {
         uint16_t incidence = 0;
@@ -158,6 +171,10 @@ class BrdfTable {
     /// (or, inverse, back), and d omega_k / d omega.
     Vec3 warp(const Query& q, const WarpFrom& w, size_t theta_index, double* jacobian,
               bool inverse = false) const;
+    /// The transmission dome's slot points of the exit wo (below the sheet).
+    SlotPoints transmission_points(const Query& q, const Vec3& wi, const Vec3& wo) const;
+    /// The standard error of the interpolated value at the points p of reconstruction r.
+    Spectrum stderr_at(const Query& q, const DomeReconstruction& r, const SlotPoints& p) const;
     /// Adds the interpolated value at the points p of reconstruction r (reflection or
     /// transmission) into out.
     void interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p, Spectrum& out) const;
@@ -180,6 +197,7 @@ class BrdfTable {
     std::vector<double> m_incidence_energy;          // per incidence: sum of leaf energies
     std::vector<std::vector<int32_t>> m_cdf_leaves;  // per incidence: its lit leaves, in order
     std::vector<std::vector<double>> m_cdf;          // per incidence: cumulative energies
+    std::shared_ptr<const BrdfTable> m_back;         // the back side, or null
 };
 
 }  // namespace folio

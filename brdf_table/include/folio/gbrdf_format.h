@@ -14,10 +14,15 @@
 //     packed LSB first), u16 entries per leaf [leaves], u16 incidence tag [entries] (strictly
 //     increasing within a leaf), u16 value code [entries x W], u16 stderr code [entries x W]
 //     (LogQuantizer: relative error <= 3.4e-4)
+//   version 2 only (flag bit 3, a two-sided sheet): u64 B, then B bytes: the back side, itself a
+//     complete version-1 encoding (its own header, domes and checksum) in the frame of the sheet
+//     turned over (conventions.h, flip_side), with the front's wavelengths and polarisation
 //   u32 CRC-32 of all the bytes before it.
+// A one-sided table is written as version 1, so readers of version 1 keep reading it.
 // A value is the BRDF (1/sr, no cosine) averaged over the leaf facet, in the specular-aligned
 // frame of its incidence tag (frame.h); its stderr is the Monte Carlo standard error.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,7 +32,7 @@
 
 namespace folio {
 
-inline constexpr uint32_t kGbrdfVersion = 1;
+inline constexpr uint32_t kGbrdfVersion = 2;  ///< the newest this code reads and writes
 inline constexpr uint32_t kGbrdfMaxIncidences = 4096;
 inline constexpr int kGbrdfMaxDepth = 10;
 
@@ -61,8 +66,13 @@ struct TableData {
     std::vector<double> wavelengths_nm;
     std::vector<TableIncidence> incidences;
     TaggedDome reflection, transmission;
+    /// A two-sided sheet's back (reflection and transmission of light arriving from below), in
+    /// the frame of the sheet turned over; null for a one-sided table. Never has a back itself.
+    std::shared_ptr<const TableData> back;
 
     size_t wavelength_count() const { return wavelengths_nm.size(); }
+    /// The format version this table is written in: 2 with a back side, else 1.
+    uint32_t format_version() const { return back ? 2u : 1u; }
 };
 
 /// Serialises (validating as the reader would); throws folio::Error on impossible content.

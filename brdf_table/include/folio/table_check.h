@@ -1,6 +1,7 @@
 #pragma once
-// The checks `folio-table check` runs on a table: energy (the albedo and the table's own
-// integral at most 1 within their errors) and reciprocity judged by the values' standard errors.
+// The checks `folio-table check` runs on a table: energy (the albedo, the table's own integral
+// and R + T at most 1 within their errors, on each side) and reciprocity judged by the values'
+// standard errors (reflection on each side; transmission between the sides).
 //
 // Reciprocity, f(a, b) = f(b, a), over every pair of the sampled incidence directions and their
 // mirror sides (for an isotropic table, pairs that differ by a turn about the normal once):
@@ -29,7 +30,8 @@ inline constexpr double kReciprocityHardLimitSigma = 8.0;      ///< any pair bey
 
 struct EnergyCheck {
     double largest_albedo = 0;
-    std::vector<std::string> failures;  ///< one line per failing incidence and wavelength
+    double largest_reflected_and_transmitted = 0;  ///< R + T (tables with transmission)
+    std::vector<std::string> failures;             ///< one line per failing incidence and wavelength
     bool passed() const { return failures.empty(); }
 };
 
@@ -43,8 +45,13 @@ struct ReciprocityCheck {
     bool passed() const { return beyond_8_sigma == 0 && p_value >= kReciprocitySignificance; }
 };
 
+/// Every side of the table: albedo <= 1, the table's integral <= 1 and R + T <= 1, within 4 sigma.
 EnergyCheck check_energy(const BrdfTable& table);
+/// Reflection reciprocity of one side (a two-sided table's back: check_reciprocity(*t.back())).
 ReciprocityCheck check_reciprocity(const BrdfTable& table);
+/// Transmission reciprocity between the sides of a two-sided table, f_T,front(a, w) =
+/// f_T,back(flip_side(w), flip_side(a)), judged as check_reciprocity; no pairs for a one-sided one.
+ReciprocityCheck check_transmission_reciprocity(const BrdfTable& table);
 
 /// P(X >= k) for X ~ Binomial(n, p), summed in log space (exact, no normal approximation).
 double binomial_upper_tail(size_t k, size_t n, double p);

@@ -10,6 +10,9 @@
 //    indexed by the light's incidence and samples exits; it meets this convention by
 //    reciprocity in one place (table_bsdf.h);
 //  - lengths in micrometres (_um), wavelengths in nanometres (_nm), absorption per micrometre;
+//  - a sheet's back is described in the frame of the sheet turned over about its machine
+//    direction x: flip_side (x, y, z) -> (x, -y, -z) takes a direction between the two frames,
+//    so the back's incidences and exits have z > 0 towards the back's side exactly as the front's;
 //  - in-plane curves: signed exit angle in degrees, positive on the specular side (mirror at
 //    +theta_i), negative on the light's side (retro at -theta_i).
 #include <cmath>
@@ -53,6 +56,11 @@ inline double phi_of(const Vec3& w) {
 /// The mirror direction of wi about the sheet normal: (theta, phi + 180 deg).
 constexpr Vec3 mirror_direction(const Vec3& wi) {
     return {-wi.x, -wi.y, wi.z};
+}
+
+/// A direction in the frame of the sheet turned over about x (the back's frame), or back again.
+constexpr Vec3 flip_side(const Vec3& w) {
+    return {w.x, -w.y, -w.z};
 }
 
 /// In-plane exit direction of a lab sweep for the incidence (theta_i, phi_i): signed exit angle

@@ -190,6 +190,24 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         }
         m.capture.film_tolerance = capture.positive("film_tolerance", m.capture.film_tolerance);
         m.capture.assume_isotropic = capture.boolean("assume_isotropic", false);
+        if (capture.has("sides")) {
+            const std::string sides = capture.string("sides");
+            if (sides == "both")
+                m.capture.both_sides = true;
+            else if (sides != "front")
+                capture.fail("sides", "expected \"front\" or \"both\", got \"" + sides + "\"");
+        }
+        if (m.capture.both_sides) {
+            // A two-sided sheet is its four parts: reflection and transmission from each side.
+            if (capture.has("transmission") && !m.capture.transmission)
+                capture.fail("transmission", "sides \"both\" captures transmission from each side; "
+                                             "remove \"transmission\": false");
+            m.capture.transmission = true;
+            if (m.backing != Backing::None)
+                capture.fail("sides", std::string("sides \"both\" lights the sheet from below, through its "
+                                                  "backing side: use \"backing\": \"none\" (got \"") +
+                                          to_string(m.backing) + "\")");
+        }
         capture.finish();
     }
     top.finish();

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "folio/conventions.h"
+#include "folio/error.h"
 #include "folio/geometry/scene_builder.h"
 #include "folio/parallel.h"
 #include "folio/rng_streams.h"
@@ -121,16 +122,47 @@ class Simulation {
         const Clock::time_point t0 = Clock::now();
         build_sample();
         m_report.build_seconds = seconds_since(t0);
-        set_up_paths();
-        if (m_options.capture_table) pilot_and_refine();
-        capture();
-        collect_results();
+        run_side();
+        if (m_model.capture.both_sides) {
+            // The same sample turned over: every phase again, with its own dome.
+            m_back = true;
+            m_setups.clear();
+            m_table.reset();
+            run_side();
+        }
         m_report.seconds = seconds_since(t0);
         return std::move(m_report);
     }
 
   private:
     int wavelength_count() const { return static_cast<int>(m_model.wavelengths_nm.size()); }
+
+    void run_side() {
+        set_up_paths();
+        if (m_options.capture_table) pilot_and_refine();
+        capture();
+        collect_results();
+    }
+
+    /// The results of the side being captured.
+    std::vector<IncidenceResult>& results() {
+        return m_back ? m_report.back_incidences : m_report.incidences;
+    }
+
+    /// The random stream index of incidence inc: the back's follow every possible front one.
+    uint64_t stream_incidence(size_t inc) const {
+        return static_cast<uint64_t>(inc) + (m_back ? kGbrdfMaxIncidences : 0u);
+    }
+
+    /// Traces one ray of incidence inc. On the back, the light comes from below and the exit is
+    /// told in the frame of the sheet turned over (flip_side): what leaves downwards is the
+    /// back's reflection, so the tally and the table see a front capture of the turned sheet.
+    void trace(size_t inc, int64_t ray, Rng& rng, PathOutcome& o) const {
+        trace_path(*m_scene, m_setups[inc], ray, rng, o);
+        if (!m_back || (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom)) return;
+        o.direction = flip_side(o.direction);
+        o.kind = o.kind == ExitKind::Top ? ExitKind::Bottom : ExitKind::Top;
+    }
 
     /// The components bottom up, each with its own seed; what each realised goes in the report.
     void build_sample() {
@@ -145,6 +177,11 @@ class Simulation {
             m_report.components.push_back(realised);
         }
         m_scene = builder.commit(z);
+        if (m_model.capture.both_sides &&
+            (m_scene->backing() != Backing::None || m_scene->floor_medium() != kAirMedium))
+            throw Error(m_model.file +
+                        ": capture.sides \"both\" lights the sheet from below, through its floor, which "
+                        "must be open to air: use backing \"none\" and no halfspace");
         m_report.primitives = m_scene->primitive_count();
         m_report.z_top_um = z;
         m_report.dispersive = is_dispersive(*m_scene) && !m_options.force_all_wavelengths;
@@ -157,6 +194,11 @@ class Simulation {
             s.wi = direction_deg(inc.theta_deg, inc.phi_deg);
             const double phi = radians(inc.phi_deg);
             s.s_axis = {-std::sin(phi), std::cos(phi), 0.0};
+            if (m_back) {  // the incidence is the turned sheet's: from below in the sample's frame
+                s.wi = flip_side(s.wi);
+                s.s_axis = flip_side(s.s_axis);
+                s.from_below = true;
+            }
             s.incident_stokes = m_model.polarization == Polarization::S   ? optics::kSPolarized
                                 : m_model.polarization == Polarization::P ? optics::kPPolarized
                                                                           : optics::kUnpolarized;
@@ -192,11 +234,12 @@ class Simulation {
                 const size_t inc = static_cast<size_t>(chunk / chunks);
                 const int64_t first = (chunk % chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
-                Rng rng(m_report.seed, streams::pilot_chunk(inc, static_cast<uint64_t>(chunk % chunks)));
+                Rng rng(m_report.seed,
+                        streams::pilot_chunk(stream_incidence(inc), static_cast<uint64_t>(chunk % chunks)));
                 std::vector<PilotExit> exits;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
-                    trace_path(*m_scene, m_setups[inc], first + k, rng, o);
+                    trace(inc, first + k, rng, o);
                     if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
                     double w = 0;
                     for (int i = 0; i < o.wavelength_count; ++i)
@@ -214,11 +257,11 @@ class Simulation {
                 report_progress(std::min(merged * kChunkRays, pilot_rays * m_budget.incidences));
             });
         m_report.pilot_rays_per_incidence = pilot_rays;
-        m_report.pilot_seconds = seconds_since(tp);
+        m_report.pilot_seconds += seconds_since(tp);
         const Clock::time_point tr = Clock::now();
         m_table->set_ray_counts(static_cast<uint64_t>(pilot_rays), static_cast<uint64_t>(m_budget.rays));
         m_table->refine();
-        m_report.refine_seconds = seconds_since(tr);
+        m_report.refine_seconds += seconds_since(tr);
     }
 
     /// An empty tally of incidence inc, with the table's domes when a table is captured.
@@ -237,7 +280,7 @@ class Simulation {
             r.incidence = m_incidences[i];
             r.mode = m_setups[i].mode;
             r.tally = make_tally(i);
-            m_report.incidences.push_back(std::move(r));
+            results().push_back(std::move(r));
         }
         const int64_t chunks = m_budget.main_chunks, rays = m_budget.rays;
         const int64_t done_before = m_budget.pilot_rays * m_budget.incidences;
@@ -249,16 +292,17 @@ class Simulation {
                 const int64_t first = in_inc * kChunkRays;
                 const int64_t count = std::min(kChunkRays, rays - first);
                 IncidenceTally tally = make_tally(inc);
-                Rng rng(m_report.seed, streams::capture_chunk(inc, static_cast<uint64_t>(in_inc)));
+                Rng rng(m_report.seed,
+                        streams::capture_chunk(stream_incidence(inc), static_cast<uint64_t>(in_inc)));
                 PathOutcome outcome;
                 for (int64_t k = 0; k < count; ++k) {
-                    trace_path(*m_scene, m_setups[inc], first + k, rng, outcome);
+                    trace(inc, first + k, rng, outcome);
                     tally.add(outcome);
                 }
                 return tally;
             },
             [&](int64_t chunk, IncidenceTally& tally) {
-                m_report.incidences[static_cast<size_t>(chunk / chunks)].tally.merge(tally);
+                results()[static_cast<size_t>(chunk / chunks)].tally.merge(tally);
             },
             [&](int64_t merged) {
                 report_progress(done_before + std::min(merged * kChunkRays, rays * m_budget.incidences));
@@ -268,8 +312,8 @@ class Simulation {
     /// R, T, A and lost energy per incidence and wavelength, and the finished table.
     void collect_results() {
         const int nl = wavelength_count();
-        for (size_t i = 0; i < m_report.incidences.size(); ++i) {
-            IncidenceResult& r = m_report.incidences[i];
+        for (size_t i = 0; i < results().size(); ++i) {
+            IncidenceResult& r = results()[i];
             for (int l = 0; l < nl; ++l) {
                 r.reflectance.push_back(r.tally.reflectance(l));
                 r.transmittance.push_back(r.tally.transmittance(l));
@@ -280,11 +324,14 @@ class Simulation {
             m_report.segments += r.tally.segments();
             if (m_table) hand_to_table(i, r);
         }
-        if (m_table) {
-            m_report.table = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
-                                             m_model.isotropic(), m_model.isotropy_assumed());
-            m_report.dropped_energy = m_table->dropped_energy();
-        }
+        if (!m_table) return;
+        TableData side = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
+                                         m_model.isotropic(), m_model.isotropy_assumed());
+        m_report.dropped_energy += m_table->dropped_energy();
+        if (m_back)
+            m_report.table->back = std::make_shared<const TableData>(std::move(side));
+        else
+            m_report.table = std::move(side);
     }
 
     void hand_to_table(size_t i, const IncidenceResult& r) {
@@ -308,6 +355,7 @@ class Simulation {
     std::unique_ptr<SampleScene> m_scene;
     std::vector<PathSetup> m_setups;
     std::optional<TableBuilder> m_table;
+    bool m_back = false;  // capturing the back (capture.sides "both", after the front)
 };
 
 }  // namespace
@@ -316,39 +364,12 @@ Report simulate(const ModelSpec& model, const SimOptions& options) {
     return Simulation(model, options).run();
 }
 
-Json Report::to_json() const {
-    Json j;
-    j["model"] = model_name;
-    j["wavelengths_nm"] = wavelengths_nm;
-    j["rays"] = rays;
-    j["segments"] = segments;
-    j["seconds"] = seconds;
-    j["build_seconds"] = build_seconds;
-    j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
-    j["threads"] = threads;
-    j["seed"] = seed;
-    j["primitives"] = primitives;
-    j["sample_height_um"] = z_top_um;
-    j["components"] = components;
-    j["transport"] = {
-        {"dispersive", dispersive},
-        {"note", dispersive ? "refractive indices vary with wavelength: each ray carries one wavelength"
-                            : "all wavelengths share each path"}};
-    if (table) {
-        j["table"] = {{"pilot_rays_per_incidence", pilot_rays_per_incidence},
-                      {"pilot_seconds", pilot_seconds},
-                      {"refine_seconds", refine_seconds},
-                      {"reflection_leaves", table->reflection.dome.leaf_count()},
-                      {"reflection_entries", table->reflection.entries()},
-                      {"max_leaf_depth", table->reflection.dome.max_leaf_depth()},
-                      {"dropped_energy", dropped_energy}};
-        if (table->has_transmission) {
-            j["table"]["transmission_leaves"] = table->transmission.dome.leaf_count();
-            j["table"]["transmission_entries"] = table->transmission.entries();
-        }
-    }
+namespace {
+
+/// The per-incidence entries of the report.
+Json incidence_list(const std::vector<IncidenceResult>& results) {
     Json list = Json::array();
-    for (const IncidenceResult& r : incidences) {
+    for (const IncidenceResult& r : results) {
         Json e;
         e["theta_deg"] = r.incidence.theta_deg;
         e["phi_deg"] = r.incidence.phi_deg;
@@ -388,7 +409,49 @@ Json Report::to_json() const {
         e["segments"] = r.tally.segments();
         list.push_back(e);
     }
-    j["incidences"] = list;
+    return list;
+}
+
+}  // namespace
+
+Json Report::to_json() const {
+    Json j;
+    j["model"] = model_name;
+    j["wavelengths_nm"] = wavelengths_nm;
+    j["rays"] = rays;
+    j["segments"] = segments;
+    j["seconds"] = seconds;
+    j["build_seconds"] = build_seconds;
+    j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
+    j["threads"] = threads;
+    j["seed"] = seed;
+    j["primitives"] = primitives;
+    j["sample_height_um"] = z_top_um;
+    j["components"] = components;
+    j["transport"] = {
+        {"dispersive", dispersive},
+        {"note", dispersive ? "refractive indices vary with wavelength: each ray carries one wavelength"
+                            : "all wavelengths share each path"}};
+    if (table) {
+        j["table"] = {{"pilot_rays_per_incidence", pilot_rays_per_incidence},
+                      {"pilot_seconds", pilot_seconds},
+                      {"refine_seconds", refine_seconds},
+                      {"reflection_leaves", table->reflection.dome.leaf_count()},
+                      {"reflection_entries", table->reflection.entries()},
+                      {"max_leaf_depth", table->reflection.dome.max_leaf_depth()},
+                      {"dropped_energy", dropped_energy}};
+        if (table->has_transmission) {
+            j["table"]["transmission_leaves"] = table->transmission.dome.leaf_count();
+            j["table"]["transmission_entries"] = table->transmission.entries();
+        }
+        if (table->back)
+            j["table"]["back"] = {{"reflection_leaves", table->back->reflection.dome.leaf_count()},
+                                  {"reflection_entries", table->back->reflection.entries()},
+                                  {"transmission_leaves", table->back->transmission.dome.leaf_count()},
+                                  {"transmission_entries", table->back->transmission.entries()}};
+    }
+    j["incidences"] = incidence_list(incidences);
+    if (!back_incidences.empty()) j["back_incidences"] = incidence_list(back_incidences);
     return j;
 }
 

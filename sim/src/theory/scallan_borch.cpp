@@ -25,6 +25,15 @@ LayerRT single_layer(double r, double f) {
     return single_layer(r, f, 1.0 - f);
 }
 
+LayerRT add_layers(const LayerRT& top, const LayerRT& bottom) {
+    const double between = 1.0 - top.reflectance * bottom.reflectance;
+    LayerRT out;
+    out.reflectance = top.reflectance + top.transmittance * top.transmittance * bottom.reflectance / between;
+    out.transmittance = top.transmittance * bottom.transmittance / between;
+    out.absorptance = 1.0 - out.reflectance - out.transmittance;
+    return out;
+}
+
 double layer_count_from_basis_weight(double basis_weight_gsm, double specific_volume_cm3_per_g,
                                      double thickness_um) {
     // V [cm^3/g] * W [g/m^2] = 1e-6 m^3/m^2 = 1 um of solid cell wall per unit area.

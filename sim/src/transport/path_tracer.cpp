@@ -116,6 +116,7 @@ template <bool kStokes> class Tracer {
         // the black backing), so the tally books its energy to them alone.
         out.first_wavelength = c.first;
         out.wavelength_count = c.count;
+        if (m_setup.from_below && !enter_from_below(c, p, d, medium, offset, out)) return;
 
         for (;;) {
             if (out.segments >= m_setup.limits.max_segments || wraps > m_setup.limits.max_wraps) {
@@ -353,6 +354,30 @@ template <bool kStokes> class Tracer {
         const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && m_rng.uniform() < p_reflect);
         weigh(c, sp, reflect, reflect ? p_reflect : 1.0 - p_reflect);
         return redirect(c, p, d, medium, m2, x, sp.e_s, reflect, offset);
+    }
+
+    /// Light from below meets the floor first: the interface from the air below into whatever
+    /// lies on the floor at (x, y) -- found by the first surface straight above, seen from its
+    /// lower side (air when there is none) -- and the floor's film met bottom up. Returns false
+    /// when the light is reflected there: it leaves at once through the bottom.
+    bool enter_from_below(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t& medium, double offset,
+                          PathOutcome& out) {
+        p.z = 0;
+        medium = m_scene.floor_medium();
+        const Vec3 up{0, 0, 1};
+        SurfaceHit above;
+        ++out.segments;
+        const int32_t on_floor = m_scene.intersect(p, up, m_scene.z_top_um() + offset, above)
+                                     ? (dot(up, above.normal) < 0 ? above.front : above.back)
+                                     : kAirMedium;
+        if (fresnel(c, p, d, medium, -up, medium, on_floor, offset, m_scene.floor_film())) {
+            p.z = std::max(p.z, offset);
+            return true;
+        }
+        out.kind = ExitKind::Bottom;
+        out.direction = d;
+        c.copy_to(out);
+        return false;
     }
 
     /// The analytic floor at z = 0. Returns false when the path ended there.

@@ -31,6 +31,9 @@ struct CaptureSpec {
     /// The user asserts that the sheet is isotropic about its normal although a component says
     /// otherwise: a one-azimuth model then writes an isotropic table that records the assumption.
     bool assume_isotropic = false;
+    /// capture.sides "both": the back is captured too (light from below, the sheet open below);
+    /// implies the transmission dome.
+    bool both_sides = false;
 };
 
 struct ModelSpec {

@@ -47,6 +47,8 @@ struct Report {
     double z_top_um = 0;
     Json components = Json::array();  ///< what each component realised
     std::vector<IncidenceResult> incidences;
+    /// capture.sides "both": the back's, in the frame of the sheet turned over (flip_side).
+    std::vector<IncidenceResult> back_incidences;
 
     /// The captured table (capture_table): its data, the pilot's size and what the capture cost.
     std::optional<TableData> table;

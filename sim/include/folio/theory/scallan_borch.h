@@ -21,6 +21,13 @@ struct LayerRT {
 LayerRT single_layer(double r, double f, double one_minus_f);
 LayerRT single_layer(double r, double f);
 
+/// Two layers, each reflecting alike from either side, lit on `top`: the adding equations
+/// (Stokes 1862, "On the intensity of the light reflected from or transmitted through a pile of
+/// plates"), multiple reflections between them summed as a geometric series:
+///   R = R_t + T_t^2 R_b / (1 - R_t R_b),   T = T_t T_b / (1 - R_t R_b).
+/// R depends on which layer is lit; T does not.
+LayerRT add_layers(const LayerRT& top, const LayerRT& bottom);
+
 /// Number of layers from the basis weight (Eq. 3): n = V W / t, with V the specific volume of
 /// the cell-wall material (cm^3/g), W the basis weight (g/m^2) and t the layer thickness (um);
 /// V W is then a thickness in um.

@@ -32,7 +32,7 @@ struct TransportLimits {
 
 /// Everything a path needs that does not change from ray to ray of one incidence.
 struct PathSetup {
-    Vec3 wi;      ///< towards the light (unit, local frame)
+    Vec3 wi;      ///< towards the light (unit, local frame; below the sheet when from_below)
     Vec3 s_axis;  ///< s polarisation axis of the incident light
     optics::Stokes incident_stokes = optics::kUnpolarized;
     PolarizationMode mode = PolarizationMode::Stokes;
@@ -44,6 +44,9 @@ struct PathSetup {
     /// Stokes mode: turn the Stokes vector into each interface's plane of incidence (always, for
     /// physics). False only in the validation test that shows what ignoring the turn costs.
     bool rotate_stokes = true;
+    /// The light arrives from below (wi.z < 0) and enters through the floor, which must be open
+    /// to air (backing none, no halfspace): a capture of the sheet's back.
+    bool from_below = false;
 };
 
 enum class ExitKind { Top, Bottom, Absorbed, Lost };
