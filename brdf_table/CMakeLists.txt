@@ -13,6 +13,7 @@ add_library(folio_table STATIC
   src/table_builder.cpp
   src/table_merge.cpp
   src/table_check.cpp
+  src/table_bsdf.cpp
   src/lobes/ggx.cpp
   src/lobes/fit_model.cpp)
 target_include_directories(folio_table PUBLIC include)

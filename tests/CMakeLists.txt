@@ -75,7 +75,8 @@ if(FOLIO_WITH_RENDERER)
     renderer/gltf_regression_test.cpp)
 
   folio_gtest(folio_render_validation_tests validation LIBRARIES folio_render nlohmann_json::nlohmann_json SOURCES
-    renderer/render_validation_test.cpp)
+    renderer/render_validation_test.cpp
+    renderer/render_translucent_test.cpp)
 
   add_test(NAME cli.folio_render
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/renderer/cli_render_test.sh $<TARGET_FILE:folio-render> ${PROJECT_SOURCE_DIR})

@@ -74,19 +74,22 @@ BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup looku
     m_reflection = DomeReconstruction(d, up, rays, W, lookup);
     if (m_data.has_transmission)
         m_transmission = DomeReconstruction(m_data.transmission, down, rays, W, lookup);
-    const int32_t leaves = d.dome.leaf_count();
-    m_incidence_energy.assign(I, 0.0);
-    m_cdf_leaves.assign(I, {});
-    m_cdf.assign(I, {});
-    for (size_t k = 0; k < I; ++k)
-        for (int32_t l = 0; l < leaves; ++l) {
-            const double e = m_reflection.leaf_energy(static_cast<uint16_t>(k), l);
-            if (!(e > 0)) continue;
-            m_incidence_energy[k] += e;
-            m_cdf_leaves[k].push_back(l);
-            m_cdf[k].push_back(m_incidence_energy[k]);
-        }
+    m_sampling[0] = Sampling(m_reflection, I, d.dome.leaf_count());
+    if (m_data.has_transmission)
+        m_sampling[1] = Sampling(m_transmission, I, m_data.transmission.dome.leaf_count());
     if (m_data.back) m_back = std::make_shared<const BrdfTable>(*m_data.back, where + " (back side)", lookup);
+}
+
+BrdfTable::Sampling::Sampling(const DomeReconstruction& r, size_t incidences, int32_t leaf_count)
+    : energy(incidences, 0.0), leaves(incidences), cdf(incidences) {
+    for (size_t k = 0; k < incidences; ++k)
+        for (int32_t l = 0; l < leaf_count; ++l) {
+            const double e = r.leaf_energy(static_cast<uint16_t>(k), l);
+            if (!(e > 0)) continue;
+            energy[k] += e;
+            leaves[k].push_back(l);
+            cdf[k].push_back(energy[k]);
+        }
 }
 
 BrdfTable BrdfTable::load(const std::string& path, TableLookup lookup) {
@@ -481,12 +484,25 @@ Spectrum BrdfTable::stderr_at(const Query& q, const DomeReconstruction& r, const
     return out;
 }
 
-BrdfTable::SlotPoints BrdfTable::transmission_points(const Query& q, const Vec3& wi, const Vec3& wo) const {
+BrdfTable::TransmissionFrame BrdfTable::transmission_frame(const Query& q, const Vec3& wi) const {
     const Vec3 w_turned = m_data.isotropic ? rotate_z(wi, q.rot_cos, q.rot_sin) : wi;
-    const SpecularFrame frame = SpecularFrame::transmission_towards(
+    TransmissionFrame t;
+    t.frame = SpecularFrame::transmission_towards(
         normalize(Vec3{w_turned.x, w_turned.y, std::max(0.0, w_turned.z)}));
-    const Vec3 v = frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
-    return slot_points(q, v, frame.normal(), true, m_transmission, false);
+    t.normal = t.frame.normal();
+    return t;
+}
+
+Vec3 BrdfTable::TransmissionFrame::to_sheet(const Vec3& v, const Query& q, bool isotropic) const {
+    const Vec3 w = frame.to_sheet(v);
+    return isotropic ? rotate_z(w, q.rot_cos, -q.rot_sin) : w;
+}
+
+BrdfTable::SlotPoints BrdfTable::transmission_points(const Query& q, const Vec3& wi, const Vec3& wo,
+                                                     bool jacobians) const {
+    const TransmissionFrame t = transmission_frame(q, wi);
+    const Vec3 v = t.frame.to_frame(m_data.isotropic ? rotate_z(wo, q.rot_cos, q.rot_sin) : wo);
+    return slot_points(q, v, t.normal, true, m_transmission, jacobians);
 }
 
 Spectrum BrdfTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
@@ -515,54 +531,81 @@ Spectrum BrdfTable::bsdf_stderr(const Vec3& wi, const Vec3& wo) const {
     return m_back->bsdf_stderr(flip_side(wi), flip_side(wo));
 }
 
-double BrdfTable::mixture_total(const Query& q) const {
+double BrdfTable::mixture_total(const Query& q, int part) const {
     double total = 0;
     for (int c = 0; c < q.count; ++c)
-        total += q.n[c].weight * m_incidence_energy[q.n[c].incidence];
+        total += q.n[c].weight * m_sampling[part].energy[q.n[c].incidence];
     return total;
 }
 
-std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, double u1, double u2) const {
-    if (!(wi.z > 0)) return std::nullopt;
-    const Query q = query(wi);
+std::optional<ExitSample> BrdfTable::sample_part(const Query& q, const Vec3& wi, int part, double uc,
+                                                 double u1, double u2) const {
+    const Sampling& sampling = m_sampling[part];
+    if (sampling.energy.empty()) return std::nullopt;
     double p[4];
     for (int c = 0; c < q.count; ++c)
-        p[c] = q.n[c].weight * m_incidence_energy[q.n[c].incidence];
-    const double total = mixture_total(q);
+        p[c] = q.n[c].weight * sampling.energy[q.n[c].incidence];
+    const double total = mixture_total(q, part);
     if (!(total > 0)) return std::nullopt;
     // Neighbour by uc, then uc re-used (rescaled) to pick the leaf.
     double u_leaf = 0;
     const int chosen = sample_discrete(p, q.count, uc, nullptr, &u_leaf);
     const uint16_t k = q.n[chosen].incidence;
-    const std::vector<double>& cdf = m_cdf[k];
+    const std::vector<double>& cdf = sampling.cdf[k];
     if (cdf.empty()) return std::nullopt;
     const size_t pick = std::min(
         cdf.size() - 1,
         static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u_leaf * cdf.back()) - cdf.begin()));
-    const Vec3 dir = m_reflection.sample_in_leaf(k, m_cdf_leaves[k][pick], u1, u2);
+    const DomeReconstruction& r = part == 0 ? m_reflection : m_transmission;
+    const Vec3 dir = r.sample_in_leaf(k, sampling.leaves[k][pick], u1, u2);
     ExitSample out;
     int column = 0, slot = 1;
     slot_of(q, k, column, slot);
-    out.wo =
-        from_frame(q, warp(q, warp_from(q.normal, rotate_z(dir, q.turn_cos[column], -q.turn_sin[column])),
-                           m_theta_index[k], nullptr, true));
-    if (!(out.wo.z > 0)) return std::nullopt;
-    // The point of the sample, located again so that exit_pdf(wi, wo) == out.pdf exactly even
+    // Back through the turn onto k's column and the warp to k's theta, then out of the frame
+    // (transmission: mirrored through the frame's x-y plane about the straight-through pole).
+    const auto mirror = [&](const Vec3& u) { return part == 1 ? Vec3{u.x, u.y, -u.z} : u; };
+    const TransmissionFrame tf = part == 1 ? transmission_frame(q, wi) : TransmissionFrame{};
+    const Vec3 normal = part == 0 ? q.normal : Vec3{-tf.normal.x, -tf.normal.y, tf.normal.z};
+    const Vec3 v =
+        mirror(warp(q, warp_from(normal, rotate_z(mirror(dir), q.turn_cos[column], -q.turn_sin[column])),
+                    m_theta_index[k], nullptr, true));
+    out.wo = part == 0 ? from_frame(q, v) : tf.to_sheet(v, q, m_data.isotropic);
+    if (part == 0 ? !(out.wo.z > 0) : !(out.wo.z < 0)) return std::nullopt;
+    // The point of the sample, located again so that its density equals the pdf's exactly even
     // for a direction on a facet's edge.
-    const SlotPoints at = slot_points(q, out.wo, true);
-    out.pdf = density(q, at, total);
+    const SlotPoints at = part == 0 ? slot_points(q, out.wo, true) : transmission_points(q, wi, out.wo, true);
+    out.pdf = density(q, at, total, part);
     if (!(out.pdf > 0)) return std::nullopt;
     out.f = Spectrum(wavelength_count());
-    interpolate(q, m_reflection, at, out.f);
+    interpolate(q, r, at, out.f);
     return out;
+}
+
+std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, double u1, double u2) const {
+    if (!(wi.z > 0)) return std::nullopt;
+    return sample_part(query(wi), wi, 0, uc, u1, u2);
+}
+
+std::optional<ExitSample> BrdfTable::sample_transmission_exit(const Vec3& wi, double uc, double u1,
+                                                              double u2) const {
+    if (!(wi.z > 0) || !m_data.has_transmission) return std::nullopt;
+    return sample_part(query(wi), wi, 1, uc, u1, u2);
 }
 
 double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Query q = query(wi);
-    const double total = mixture_total(q);
+    const double total = mixture_total(q, 0);
     if (!(total > 0)) return 0;
-    return density(q, slot_points(q, wo, true), total);
+    return density(q, slot_points(q, wo, true), total, 0);
+}
+
+double BrdfTable::transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z < 0) || !m_data.has_transmission) return 0;
+    const Query q = query(wi);
+    const double total = mixture_total(q, 1);
+    if (!(total > 0)) return 0;
+    return density(q, transmission_points(q, wi, wo, true), total, 1);
 }
 
 BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
@@ -571,23 +614,42 @@ BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
     const Query q = query(wi);
     const SlotPoints at = slot_points(q, wo, true);
     interpolate(q, m_reflection, at, out.f);
-    const double total = mixture_total(q);
-    out.pdf = total > 0 ? density(q, at, total) : 0.0;
+    const double total = mixture_total(q, 0);
+    out.pdf = total > 0 ? density(q, at, total, 0) : 0.0;
     return out;
 }
 
-double BrdfTable::density(const Query& q, const SlotPoints& p, double total) const {
+BsdfEval BrdfTable::f_and_transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const {
+    BsdfEval out{Spectrum(wavelength_count()), 0};
+    if (!(wi.z > 0) || !(wo.z < 0) || !m_data.has_transmission) return out;
+    const Query q = query(wi);
+    const SlotPoints at = transmission_points(q, wi, wo, true);
+    interpolate(q, m_transmission, at, out.f);
+    const double total = mixture_total(q, 1);
+    out.pdf = total > 0 ? density(q, at, total, 1) : 0.0;
+    return out;
+}
+
+double BrdfTable::transmitted_share(const Vec3& wi) const {
+    if (!(wi.z > 0) || !m_data.has_transmission) return 0;
+    const Query q = query(wi);
+    const double r = mixture_total(q, 0), t = mixture_total(q, 1);
+    return r + t > 0 ? t / (r + t) : 0.0;
+}
+
+double BrdfTable::density(const Query& q, const SlotPoints& p, double total, int part) const {
+    const DomeReconstruction& r = part == 0 ? m_reflection : m_transmission;
     double density = 0;
     for (int c = 0; c < q.count; ++c) {
         const uint16_t k = q.n[c].incidence;
         int column = 0, slot = 1;
         slot_of(q, k, column, slot);
         const DomeReconstruction::Point& at = p.p[column][slot];
-        const double e = m_reflection.leaf_energy(k, at.leaf);
+        const double e = r.leaf_energy(k, at.leaf);
         if (!(e > 0)) continue;
         // P_k (E_kL / E_k) g_kL(v_k) |d omega_k / d omega| with P_k = w_k E_k / total: the E_k
         // cancel.
-        density += q.n[c].weight * e / total * m_reflection.density_in_leaf(k, at, p.v[column][slot]) *
+        density += q.n[c].weight * e / total * r.density_in_leaf(k, at, p.v[column][slot]) *
                    p.jacobian[column][slot];
     }
     return density;

@@ -173,7 +173,6 @@ ReciprocityCheck check_reciprocity(const BrdfTable& smooth_or_stored) {
                                 ? smooth_or_stored
                                 : BrdfTable(smooth_or_stored.data(), "table", TableLookup::Facets);
     const TableData& d = table.data();
-    const size_t W = d.wavelength_count();
     PointEstimate ea, eb;
     // The pairs to compare: every two sampled incidence directions, and each with the other's
     // mirror side. An isotropic table is the same at every azimuth, so a pair turned about the

@@ -73,13 +73,18 @@ std::optional<BsdfSample> BlendBsdf::sample(const Vec3& wo, double uc, double u1
 }
 
 double CosineSampledBsdf::pdf(const Vec3& wi, const Vec3& wo) const {
-    return (wi.z > 0 && wo.z > 0) ? cosine_hemisphere_pdf(wi.z) : 0.0;
+    if (!(wo.z > 0)) return 0.0;
+    if (m_inner.transmits()) return 0.5 * cosine_hemisphere_pdf(std::fabs(wi.z));
+    return wi.z > 0 ? cosine_hemisphere_pdf(wi.z) : 0.0;
 }
 
-std::optional<BsdfSample> CosineSampledBsdf::sample(const Vec3& wo, double, double u1, double u2) const {
+std::optional<BsdfSample> CosineSampledBsdf::sample(const Vec3& wo, double uc, double u1, double u2) const {
     if (!(wo.z > 0)) return std::nullopt;
-    const Vec3 wi = sample_cosine_hemisphere(u1, u2);
-    return make_sample(wi, {m_inner.f(wi, wo), pdf(wi, wo)});
+    Vec3 wi = sample_cosine_hemisphere(u1, u2);
+    if (m_inner.transmits() && uc < 0.5) wi.z = -wi.z;
+    std::optional<BsdfSample> s = make_sample(wi, {m_inner.f(wi, wo), pdf(wi, wo)});
+    if (s) s->transmission = wi.z < 0;
+    return s;
 }
 
 }  // namespace folio

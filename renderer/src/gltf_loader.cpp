@@ -314,18 +314,24 @@ class Importer {
         if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end())
             d.specular = number(it->second, "specularFactor", 1.0);
         d.double_sided = m.doubleSided;
-        if (m.extras.IsObject() && m.extras.Has("folio_bind")) {
-            const tinygltf::Value& b = m.extras.Get("folio_bind");
+        for (const char* key : {"folio_bind", "folio_bind_back"}) {
+            if (!m.extras.IsObject() || !m.extras.Has(key)) continue;
+            const tinygltf::Value& b = m.extras.Get(key);
             if (!b.IsString())
-                m_reader.fail("material \"" + m.name +
-                              "\": extras.folio_bind must be a string of file names");
-            std::stringstream files(b.Get<std::string>());
-            for (std::string f; std::getline(files, f, ',');)
-                d.default_binding.push_back((m_dir / f).string());
-            if (d.default_binding.empty() || d.default_binding.size() > 3)
-                m_reader.fail("material \"" + m.name +
-                              "\": extras.folio_bind names 1 to 3 files (TABLE[,INKED,COVERAGE])");
+                m_reader.fail("material \"" + m.name + "\": extras." + key +
+                              " must be a string of file names");
+            std::vector<std::string>& files =
+                std::string(key) == "folio_bind" ? d.default_binding : d.default_back_binding;
+            std::stringstream list(b.Get<std::string>());
+            for (std::string f; std::getline(list, f, ',');)
+                files.push_back((m_dir / f).string());
+            if (files.empty() || files.size() > 3)
+                m_reader.fail("material \"" + m.name + "\": extras." + key +
+                              " names 1 to 3 files (TABLE[,INKED,COVERAGE])");
         }
+        if (!d.default_back_binding.empty() && d.default_binding.empty())
+            m_reader.fail("material \"" + m.name +
+                          "\": extras.folio_bind_back needs extras.folio_bind (the front)");
         return d;
     }
 

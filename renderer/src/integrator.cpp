@@ -61,38 +61,51 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         }
         if (depth == options.max_depth) break;
 
-        // Both normals on the viewer's side.
+        // Both normals on the viewer's side; the side of the surface (its authored normal's,
+        // accel.h) the viewer is on picks a two-sided sheet's front or back.
         const Vec3 wo_world = -d;
         Vec3 ng = hit.ng, ns = hit.ns;
-        if (dot(ng, wo_world) < 0) ng = -ng;
+        const Side side = dot(ng, wo_world) < 0 ? Side::Back : Side::Front;
+        if (side == Side::Back) ng = -ng;
         if (dot(ns, ng) < 0) ns = -ns;
         const Material& material = scene.material_of_mesh(hit.mesh);
         const Basis frame = shading_frame(ns, hit.dpdu, material.anisotropic());
         const Vec3 wo = frame.to_local(wo_world);
         if (!(wo.z > 1e-9)) break;  // shading normal turned away from the viewer: no reflection
         arena.clear();
-        const Bsdf& bsdf = material.bsdf(ShadingPoint{hit.u, hit.v}, arena);
-        const Vec3 origin = hit.p + ng * scene.accel().offset(hit.p);
+        const Bsdf& bsdf = material.bsdf(ShadingPoint{hit.u, hit.v}, side, arena);
+        const bool transmits = bsdf.transmits();
+        const double offset = scene.accel().offset(hit.p);
+        // Rays leave from the side they go to: a thin sheet is a surface, both its sides at one
+        // place, so a transmitted ray starts just behind it.
+        const auto origin_towards = [&](const Vec3& w) {
+            return hit.p + ng * (dot(w, ng) > 0 ? offset : -offset);
+        };
+        // A direction the local frame and the geometry agree on: above both, or (transmission)
+        // below both.
+        const auto usable = [&](const Vec3& w_world, double local_z) {
+            const double g = dot(w_world, ng);
+            return local_z > 0 ? g > 0 : (transmits && local_z < 0 && g < 0);
+        };
 
-        // Next-event estimation.
+        // Next-event estimation, lights behind a transmitting surface included.
         if (options.strategy != Strategy::BsdfOnly && !lights.empty()) {
             LightSample ls;
             const double ul = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
-            if (lights.sample(hit.p, ul, u1, u2, ls) && dot(ls.wi, ng) > 0) {
+            if (lights.sample(hit.p, ul, u1, u2, ls)) {
                 const Vec3 wi = frame.to_local(ls.wi);
-                if (wi.z > 0) {
+                if (usable(ls.wi, wi.z)) {
                     const BsdfEval e = bsdf.eval(wi, wo);
                     const Channels f = material.to_channels(e.f);
                     if (!f.is_black()) {
-                        const double tmax = std::isfinite(ls.distance)
-                                                ? ls.distance * (1 - 1e-5) - scene.accel().offset(hit.p)
-                                                : 1e30;
+                        const double tmax =
+                            std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - offset : 1e30;
                         ++stats.rays;
-                        if (tmax > 0 && !scene.accel().occluded(origin, ls.wi, tmax)) {
+                        if (tmax > 0 && !scene.accel().occluded(origin_towards(ls.wi), ls.wi, tmax)) {
                             const double w = (ls.delta || options.strategy == Strategy::LightOnly)
                                                  ? 1.0
                                                  : power_heuristic(ls.pdf, e.pdf);
-                            radiance += beta * f * ls.radiance * (wi.z * w / ls.pdf);
+                            radiance += beta * f * ls.radiance * (std::fabs(wi.z) * w / ls.pdf);
                         }
                     }
                 }
@@ -104,13 +117,13 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
         const std::optional<BsdfSample> s = bsdf.sample(wo, uc, u1, u2);
         if (!s) break;
         const Vec3 wi_world = frame.to_world(s->wi);
-        if (!(dot(wi_world, ng) > 0)) break;  // below the geometric surface
-        beta *= material.to_channels(s->f) * (s->wi.z / s->pdf);
+        if (!usable(wi_world, s->wi.z)) break;  // on the other side of the geometric surface
+        beta *= material.to_channels(s->f) * (std::fabs(s->wi.z) / s->pdf);
         if (!beta.is_valid() || beta.is_black()) break;
         prev_pdf = s->pdf;
         prev_p = hit.p;
         from_camera = false;
-        o = origin;
+        o = origin_towards(wi_world);
         d = normalize(wi_world);
         if (depth >= 3) {
             const double q = std::min(0.95, static_cast<double>(beta.max()));

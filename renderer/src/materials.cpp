@@ -92,7 +92,7 @@ MetallicRoughnessBsdf::Params MetallicRoughnessMaterial::params_of(const Rgb& ba
     return p;
 }
 
-const Bsdf& MetallicRoughnessMaterial::bsdf(const ShadingPoint& sp, BsdfArena& arena) const {
+const Bsdf& MetallicRoughnessMaterial::bsdf(const ShadingPoint& sp, Side, BsdfArena& arena) const {
     if (m_constant) return *m_constant;
     Rgb base = m_desc.base_color;
     double metallic = m_desc.metallic, roughness = m_desc.roughness;
@@ -116,24 +116,23 @@ Channels MetallicRoughnessMaterial::to_channels(const Spectrum& f) const {
     return out;
 }
 
-SheetMaterial::SheetMaterial(std::shared_ptr<const Bsdf> paper, std::shared_ptr<const Bsdf> inked,
-                             std::shared_ptr<const Texture> coverage, const ColorSystem& colour,
-                             bool cosine_sampling)
-    : m_paper(std::move(paper)), m_inked(std::move(inked)), m_coverage(std::move(coverage)), m_colour(colour),
-      m_cosine(cosine_sampling) {}
+SheetMaterial::SheetMaterial(SheetSide front, SheetSide back, const ColorSystem& colour, bool cosine_sampling)
+    : m_side{std::move(front), std::move(back)}, m_colour(colour), m_cosine(cosine_sampling) {}
 
-double SheetMaterial::coverage(const ShadingPoint& sp) const {
-    if (!m_inked) return 0;
-    if (!m_coverage) return 1;
-    const auto t = m_coverage->lookup(sp.u, sp.v);
+double SheetMaterial::coverage(const ShadingPoint& sp, Side side) const {
+    const SheetSide& s = m_side[side == Side::Back ? 1 : 0];
+    if (!s.inked) return 0;
+    if (!s.coverage) return 1;
+    const auto t = s.coverage->lookup(sp.u, sp.v);
     return std::clamp(1.0 - linear_srgb_luminance(t[0], t[1], t[2]), 0.0, 1.0);
 }
 
-const Bsdf& SheetMaterial::bsdf(const ShadingPoint& sp, BsdfArena& arena) const {
-    const double c = coverage(sp);
-    const Bsdf* b = c <= 0   ? m_paper.get()
-                    : c >= 1 ? m_inked.get()
-                             : &arena.make<BlendBsdf>(*m_paper, *m_inked, c);
+const Bsdf& SheetMaterial::bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const {
+    const SheetSide& s = m_side[side == Side::Back ? 1 : 0];
+    const double c = coverage(sp, side);
+    const Bsdf* b = c <= 0   ? s.paper.get()
+                    : c >= 1 ? s.inked.get()
+                             : &arena.make<BlendBsdf>(*s.paper, *s.inked, c);
     if (m_cosine) b = &arena.make<CosineSampledBsdf>(*b);
     return *b;
 }

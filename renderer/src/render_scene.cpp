@@ -1,5 +1,6 @@
 #include "folio/render/render_scene.h"
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -11,8 +12,8 @@
 
 namespace folio::render {
 
-TableBinding parse_binding(const std::string& arg, bool fit) {
-    const std::string flag = fit ? "--fit " : "--bind ";
+TableBinding parse_binding(const std::string& arg, bool fit, bool back) {
+    const std::string flag = fit ? "--fit " : back ? "--bind-back " : "--bind ";
     const std::string shape =
         fit ? "FIT.json[,INKED.fit.json,COVERAGE.png]" : "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]";
     const size_t eq = arg.find('=');
@@ -20,6 +21,7 @@ TableBinding parse_binding(const std::string& arg, bool fit) {
         throw Error(flag + arg + ": expected MATERIAL=" + shape);
     TableBinding b;
     b.fit = fit;
+    b.back = back;
     b.material = arg.substr(0, eq);
     std::vector<std::string> parts;
     std::stringstream rest(arg.substr(eq + 1));
@@ -37,12 +39,16 @@ TableBinding parse_binding(const std::string& arg, bool fit) {
 
 RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_desc(std::move(desc)) {
     // Tables and fits: only the bound ones are read.
-    std::map<std::string, std::shared_ptr<const Bsdf>> loaded;
+    // Each file's BSDF seen from the front and from the back.
+    struct Sides {
+        std::shared_ptr<const Bsdf> front, back;
+    };
+    std::map<std::string, Sides> loaded;
     std::map<const Bsdf*, std::vector<double>> wavelengths_of;
-    const auto load = [&](const std::string& path, bool fit) -> std::shared_ptr<const Bsdf> {
+    const auto load = [&](const std::string& path, bool fit) -> Sides {
         auto it = loaded.find(path);
         if (it != loaded.end()) return it->second;
-        std::shared_ptr<const Bsdf> t;
+        std::shared_ptr<const Bsdf> t, t_back;
         if (fit) {
             LobeParams p = fit::read_fit(path);
             auto m = std::make_shared<const FitModel>(std::move(p));
@@ -61,15 +67,21 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                             "\"polarization\": \"unpolarized\" for rendering");
             t = std::make_shared<const TableBsdf>(b);
             wavelengths_of[t.get()] = b->data().wavelengths_nm;
+            if (b->back()) {  // shares ownership of the table that holds it
+                t_back = std::make_shared<const TableBsdf>(std::shared_ptr<const BrdfTable>(b, b->back()));
+                m_two_sided_tables.push_back(path);
+            }
+            if (b->data().has_transmission) ++m_transmitting_tables;
         }
-        loaded[path] = t;
+        const Sides sides{t, t_back ? t_back : t};
+        loaded[path] = sides;
         m_loaded_tables.push_back(path);
-        return t;
+        return sides;
     };
     struct Bound {
-        std::shared_ptr<const Bsdf> paper, inked;
-        std::shared_ptr<const Texture> coverage;
-        bool fit;
+        SheetSide front, back;
+        bool fit = false;
+        bool back_bound = false;
     };
     std::map<int, Bound> bound;
     std::vector<double> wavelengths;
@@ -77,17 +89,28 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     std::vector<TableBinding> bindings = options.bindings;
     for (const MaterialDesc& d : m_desc.materials) {
         if (d.default_binding.empty() || !options.default_bindings) continue;
-        bool overridden = false;
-        for (const TableBinding& b : bindings)
-            overridden = overridden || b.material == d.name;
-        if (overridden) continue;
+        // A binding on the command line replaces the scene's for that side of the material (a
+        // front one both sides: the scene's back print belongs to the scene's sheet).
+        bool front_given = false, back_given = false;
+        for (const TableBinding& b : options.bindings)
+            if (b.material == d.name) (b.back ? back_given : front_given) = true;
         TableBinding b;
         b.material = d.name;
-        b.paper = d.default_binding[0];
-        if (d.default_binding.size() > 1) b.inked = d.default_binding[1];
-        if (d.default_binding.size() > 2) b.coverage = d.default_binding[2];
+        if (!front_given) {
+            b.paper = d.default_binding[0];
+            if (d.default_binding.size() > 1) b.inked = d.default_binding[1];
+            if (d.default_binding.size() > 2) b.coverage = d.default_binding[2];
+            bindings.push_back(b);
+        }
+        if (d.default_back_binding.empty() || back_given || front_given) continue;
+        b.back = true;
+        b.paper = d.default_back_binding[0];
+        b.inked = d.default_back_binding.size() > 1 ? d.default_back_binding[1] : "";
+        b.coverage = d.default_back_binding.size() > 2 ? d.default_back_binding[2] : "";
         bindings.push_back(b);
     }
+    // Fronts first: a back binding completes the material its front binding made.
+    std::stable_partition(bindings.begin(), bindings.end(), [](const TableBinding& b) { return !b.back; });
     for (const TableBinding& b : bindings) {
         const int m = m_desc.find_material(b.material);
         if (m < 0) {
@@ -98,15 +121,21 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                         ": no material of that name (the scene has " +
                         (names.empty() ? std::string("none") : names) + ")");
         }
-        Bound x;
-        x.fit = b.fit;
-        x.paper = load(b.paper, b.fit);
-        if (!b.inked.empty()) x.inked = load(b.inked, b.fit);
+        const std::string flag = b.fit ? "--fit " : b.back ? "--bind-back " : "--bind ";
+        const Sides paper = load(b.paper, b.fit);
+        SheetSide side;
+        // A back binding shows each table's front: the sheet turned over, printed on top.
+        side.paper = paper.front;
+        Sides inked;
+        if (!b.inked.empty()) {
+            inked = load(b.inked, b.fit);
+            side.inked = inked.front;
+        }
         if (!b.coverage.empty()) {
             Texels t = read_8bit_image(b.coverage);
-            x.coverage = std::make_shared<const Texture>(t.width, t.height, std::move(t.rgba), false);
+            side.coverage = std::make_shared<const Texture>(t.width, t.height, std::move(t.rgba), false);
         }
-        for (const auto& [t, path] : {std::pair{x.paper, b.paper}, std::pair{x.inked, b.inked}}) {
+        for (const auto& [t, path] : {std::pair{paper.front, b.paper}, std::pair{inked.front, b.inked}}) {
             if (!t) continue;
             const std::vector<double>& wl = wavelengths_of[t.get()];
             if (wavelengths_from.empty()) {
@@ -116,9 +145,27 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                 throw Error(path + ": its wavelengths differ from those of " + wavelengths_from +
                             " (every bound table and fit must share one wavelength list)");
         }
+        if (b.back) {
+            auto it = bound.find(m);
+            if (it == bound.end())
+                throw Error(m_desc.source + ": " + flag + b.material +
+                            ": the material's front is not bound (give --bind " + b.material +
+                            "=... as well)");
+            if (it->second.back_bound)
+                throw Error(m_desc.source + ": material \"" + b.material + "\" has its back bound twice");
+            it->second.back = side;
+            it->second.back_bound = true;
+            continue;
+        }
         if (bound.count(m))
             throw Error(m_desc.source + ": material \"" + b.material +
                         "\" is bound twice (--bind and --fit name one material once)");
+        Bound x;
+        x.fit = b.fit;
+        x.front = side;
+        // Unless a back binding says otherwise, the back is the same sheet seen from below,
+        // unprinted.
+        x.back.paper = paper.back;
         bound[m] = x;
     }
 
@@ -140,8 +187,7 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
     for (size_t m = 0; m < m_desc.materials.size(); ++m) {
         auto it = bound.find(static_cast<int>(m));
         if (it != bound.end()) {
-            m_materials.push_back(std::make_unique<SheetMaterial>(it->second.paper, it->second.inked,
-                                                                  it->second.coverage, m_colour,
+            m_materials.push_back(std::make_unique<SheetMaterial>(it->second.front, it->second.back, m_colour,
                                                                   options.cosine_table_sampling));
             ++(it->second.fit ? m_fit_materials : m_table_materials);
         } else

@@ -63,7 +63,13 @@ int main(int argc, char** argv) {
     app.add_option("--time-limit", time_limit, "stop after the pass that crosses S seconds")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--size", size, "image size WxH")->capture_default_str();
-    app.add_option("--bind", binds, "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png] (dark coverage = ink)");
+    app.add_option(
+        "--bind", binds,
+        "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png] (dark coverage = ink): the sheet's front");
+    std::vector<std::string> back_binds;
+    app.add_option("--bind-back", back_binds,
+                   "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]: what the sheet's back shows (each table "
+                   "read from its front: the sheet turned over, printed on top)");
     app.add_option(
         "--fit", fits,
         "MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]: fitted lobes (folio-fit) instead of tables");
@@ -92,6 +98,8 @@ int main(int argc, char** argv) {
             so.bindings.push_back(parse_binding(b));
         for (const std::string& b : fits)
             so.bindings.push_back(parse_binding(b, true));
+        for (const std::string& b : back_binds)
+            so.bindings.push_back(parse_binding(b, false, true));
         so.cosine_table_sampling = sampling == "cosine";
         so.environment_exr = env;
         so.environment_strength = env_strength;

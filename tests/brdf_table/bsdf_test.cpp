@@ -107,5 +107,46 @@ TEST(TableBsdf, LooksTheViewerUpAsTheIncidence) {
     EXPECT_GT(drawn, 1900);
 }
 
+// A table with a transmission dome transmits: light from below reads the transmission at
+// (wo, wi), sampling draws transmission with the table's transmitted share, and the whole
+// sphere's chi-square, the pdf of each sample and the sampled R + T all hold.
+TEST(TableBsdf, TransmitsAndSamplesBothSides) {
+    const TableData d = test::capture_translucent(0.5, 0.3, -1, {0, 20, 40, 60, 80}, 100000, 7);
+    const auto table = std::make_shared<const BrdfTable>(d);
+    const TableBsdf b(table);
+    ASSERT_TRUE(b.transmits());
+    const Vec3 below = -direction_deg(35, 10), wo = direction_deg(40, 200);
+    EXPECT_EQ(b.f(below, wo)[0], table->f_transmission(wo, below)[0]);
+    EXPECT_NEAR(b.f(below, wo)[0], 0.3 * kInvPi, 0.06 * 0.3 * kInvPi);
+    EXPECT_NEAR(table->transmitted_share(wo), 0.3 / 0.8, 0.01);
+    const double alpha = test::sidak(0.01, 3);
+    for (double theta : {0.0, 40.0, 80.0}) {
+        const Vec3 v = direction_deg(theta, 30);
+        const test::Chi2Result r = test::bsdf_sampling_chi2(b, v, 100000, static_cast<uint64_t>(theta) + 1);
+        EXPECT_GT(r.p_value, alpha) << "theta " << theta;
+        const test::SampledAlbedo a = test::sampled_albedo(b, v, 100000, 13, static_cast<uint64_t>(theta));
+        const TableIncidence& inc = d.incidences[static_cast<size_t>(theta / 20)];
+        EXPECT_NEAR(a.mean, inc.albedo[0] + inc.transmittance[0], 4 * a.stderr_ + 2e-3) << "theta " << theta;
+    }
+    Rng rng(4, 5);
+    int transmitted = 0, drawn = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
+        const std::optional<BsdfSample> s = b.sample(wo, uc, u1, u2);
+        if (!s) continue;
+        ++drawn;
+        ASSERT_EQ(b.pdf(s->wi, wo), s->pdf);
+        ASSERT_EQ(s->transmission, s->wi.z < 0);
+        transmitted += s->transmission;
+    }
+    EXPECT_NEAR(static_cast<double>(transmitted) / drawn, table->transmitted_share(wo), 0.03);
+    // A table without transmission stays opaque.
+    const TableBsdf opaque(std::make_shared<const BrdfTable>(
+        test::capture_analytic(test::AnalyticBrdf{}, {0, 30, 60, 80}, {0}, 20000, 5)));
+    EXPECT_FALSE(opaque.transmits());
+    EXPECT_EQ(opaque.f(below, wo)[0], 0.0);
+    EXPECT_EQ(opaque.pdf(below, wo), 0.0);
+}
+
 }  // namespace
 }  // namespace folio

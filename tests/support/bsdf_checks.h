@@ -18,8 +18,11 @@
 
 namespace folio::test {
 
+/// A transmitting BSDF is binned over the whole sphere (cos theta from 1 down to -1, 24 bands).
 inline Chi2Result bsdf_sampling_chi2(const Bsdf& bsdf, const Vec3& wo, int samples, uint64_t seed) {
-    const int n_theta = 12, n_phi = 24;
+    const bool sphere = bsdf.transmits();
+    const int n_theta = sphere ? 24 : 12, n_phi = 24;
+    const double span = sphere ? 2.0 : 1.0;  // of cos theta
     std::vector<double> observed(static_cast<size_t>(n_theta * n_phi), 0), expected(observed.size(), 0);
     Rng rng(7, seed);
     for (int s = 0; s < samples; ++s) {
@@ -28,7 +31,7 @@ inline Chi2Result bsdf_sampling_chi2(const Bsdf& bsdf, const Vec3& wo, int sampl
         if (!out) continue;
         EXPECT_NEAR(bsdf.pdf(out->wi, wo), out->pdf, 1e-9 * out->pdf);
         EXPECT_NEAR(bsdf.f(out->wi, wo)[0], out->f[0], 1e-9 * out->f[0]);
-        const int it = std::min(n_theta - 1, static_cast<int>((1 - out->wi.z) * n_theta));
+        const int it = std::min(n_theta - 1, static_cast<int>((1 - out->wi.z) / span * n_theta));
         const int ip = std::min(n_phi - 1, static_cast<int>(phi_of(out->wi) / (2 * kPi) * n_phi));
         observed[static_cast<size_t>(it * n_phi + ip)] += 1;
     }
@@ -37,13 +40,13 @@ inline Chi2Result bsdf_sampling_chi2(const Bsdf& bsdf, const Vec3& wo, int sampl
             double sum = 0;
             for (int a = 0; a < 8; ++a)
                 for (int b = 0; b < 8; ++b) {
-                    const double cz = 1 - (it + (a + 0.5) / 8) / n_theta;
+                    const double cz = 1 - span * (it + (a + 0.5) / 8) / n_theta;
                     const double ph = (ip + (b + 0.5) / 8) / n_phi * 2 * kPi;
                     const double st = std::sqrt(std::max(0.0, 1 - cz * cz));
                     sum += bsdf.pdf({st * std::cos(ph), st * std::sin(ph), cz}, wo);
                 }
             expected[static_cast<size_t>(it * n_phi + ip)] =
-                sum / 64 * (1.0 / n_theta) * (2 * kPi / n_phi) * samples;
+                sum / 64 * (span / n_theta) * (2 * kPi / n_phi) * samples;
         }
     return chi2_test(observed, expected);
 }
@@ -52,14 +55,15 @@ struct SampledAlbedo {
     double mean = 0, stderr_ = 0;
 };
 
-/// E[f cos(wi) / pdf] over n samples drawn for wo: the albedo seen from wo, with its error.
+/// E[f |cos(wi)| / pdf] over n samples drawn for wo: the albedo seen from wo (R + T for a
+/// transmitting BSDF), with its error.
 inline SampledAlbedo sampled_albedo(const Bsdf& bsdf, const Vec3& wo, int n, uint64_t seed, uint64_t stream) {
     Rng rng(seed, stream);
     double s = 0, s2 = 0;
     for (int i = 0; i < n; ++i) {
         const double uc = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
         const std::optional<BsdfSample> out = bsdf.sample(wo, uc, u1, u2);
-        const double w = out ? out->f[0] * out->wi.z / out->pdf : 0.0;
+        const double w = out ? out->f[0] * std::fabs(out->wi.z) / out->pdf : 0.0;
         s += w;
         s2 += w * w;
     }

@@ -95,6 +95,14 @@ class BrdfTable {
     Spectrum f_transmission(const Vec3& wi, const Vec3& wo) const;
     /// Its standard error per wavelength (as f_stderr).
     Spectrum f_transmission_stderr(const Vec3& wi, const Vec3& wo) const;
+    /// Draws a transmitted exit (wo below the sheet) for the incidence wi, as sample_exit does a
+    /// reflected one, with density transmission_exit_pdf(wi, wo).
+    std::optional<ExitSample> sample_transmission_exit(const Vec3& wi, double uc, double u1, double u2) const;
+    double transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const;
+    BsdfEval f_and_transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const;
+    /// The share of what leaves that is transmitted, T / (R + T), at the incidence wi (the
+    /// neighbours' table energies, blended as sampling blends them); 0 without transmission.
+    double transmitted_share(const Vec3& wi) const;
 
     /// A two-sided table's back (light arriving from below), a table in the frame of the sheet
     /// turned over (conventions.h, flip_side); null for a one-sided table.
@@ -171,17 +179,30 @@ class BrdfTable {
     /// (or, inverse, back), and d omega_k / d omega.
     Vec3 warp(const Query& q, const WarpFrom& w, size_t theta_index, double* jacobian,
               bool inverse = false) const;
+    /// The transmission frame of the query wi (its straight-through direction the south pole)
+    /// and that frame's normal.
+    struct TransmissionFrame {
+        SpecularFrame frame;
+        Vec3 normal;
+        Vec3 to_sheet(const Vec3& v, const Query& q, bool isotropic) const;
+    };
+    TransmissionFrame transmission_frame(const Query& q, const Vec3& wi) const;
     /// The transmission dome's slot points of the exit wo (below the sheet).
-    SlotPoints transmission_points(const Query& q, const Vec3& wi, const Vec3& wo) const;
+    SlotPoints transmission_points(const Query& q, const Vec3& wi, const Vec3& wo,
+                                   bool jacobians = false) const;
+    /// Draws an exit of part 0 (reflection) or 1 (transmission).
+    std::optional<ExitSample> sample_part(const Query& q, const Vec3& wi, int part, double uc, double u1,
+                                          double u2) const;
     /// The standard error of the interpolated value at the points p of reconstruction r.
     Spectrum stderr_at(const Query& q, const DomeReconstruction& r, const SlotPoints& p) const;
     /// Adds the interpolated value at the points p of reconstruction r (reflection or
     /// transmission) into out.
     void interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p, Spectrum& out) const;
-    /// sum_k w_k E_k: the normalisation of the sampling mixture (0 when nothing was captured).
-    double mixture_total(const Query& q) const;
-    /// The mixture density at the slot points p; total = sum_k w_k E_k.
-    double density(const Query& q, const SlotPoints& p, double total) const;
+    /// sum_k w_k E_k of part 0 (reflection) or 1 (transmission): the normalisation of its
+    /// sampling mixture (0 when nothing was captured).
+    double mixture_total(const Query& q, int part) const;
+    /// The mixture density of a part at the slot points p; total = sum_k w_k E_k.
+    double density(const Query& q, const SlotPoints& p, double total, int part) const;
     Vec3 to_frame(const Query& q, const Vec3& wo) const;
     Vec3 from_frame(const Query& q, const Vec3& v) const;
 
@@ -194,10 +215,17 @@ class BrdfTable {
     std::vector<size_t> m_theta_index, m_phi_index;  // per incidence: its i and j
     std::vector<SpecularFrame> m_frames;             // reflection frame per incidence
     DomeReconstruction m_reflection, m_transmission;
-    std::vector<double> m_incidence_energy;          // per incidence: sum of leaf energies
-    std::vector<std::vector<int32_t>> m_cdf_leaves;  // per incidence: its lit leaves, in order
-    std::vector<std::vector<double>> m_cdf;          // per incidence: cumulative energies
-    std::shared_ptr<const BrdfTable> m_back;         // the back side, or null
+    /// What sampling one dome needs, per incidence: the sum of its leaf energies, its lit
+    /// leaves in order and their cumulative energies.
+    struct Sampling {
+        Sampling() = default;
+        Sampling(const DomeReconstruction& r, size_t incidences, int32_t leaf_count);
+        std::vector<double> energy;
+        std::vector<std::vector<int32_t>> leaves;
+        std::vector<std::vector<double>> cdf;
+    };
+    Sampling m_sampling[2];                   // reflection, transmission
+    std::shared_ptr<const BrdfTable> m_back;  // the back side, or null
 };
 
 }  // namespace folio

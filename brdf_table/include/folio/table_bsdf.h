@@ -1,11 +1,17 @@
 #pragma once
-// A table in the convention of bsdf.h. The table is indexed by the light's incidence and
-// samples exits (brdf_table.h); a Bsdf fixes the viewer and draws the light. The tabulated BRDF
-// is reciprocal -- f(wi, wo) = f(wo, wi) by Helmholtz reciprocity, which folio-table check tests
-// every table for -- so TableBsdf looks the viewer up as the table's incidence:
-//   f(wi, wo) = table.f(wo, wi),  pdf(wi, wo) = table.exit_pdf(wo, wi),
-//   sample(wo) = the exit drawn for the incidence wo,
-// and one lookup of wo's neighbouring incidences serves f, pdf and sampling together.
+// A table in the convention of bsdf.h. The table is indexed by the light's incidence and samples
+// exits (brdf_table.h); a Bsdf fixes the viewer and draws the light. The tabulated BSDF is
+// reciprocal -- f(wi, wo) = f(wo, wi) by Helmholtz reciprocity, which folio-table check tests
+// every table for (reflection on each side, and transmission between the two sides of a
+// two-sided table) -- so TableBsdf looks the viewer up as the table's incidence:
+//   f(wi, wo) = table.f(wo, wi)               wi above the sheet (reflection)
+//             = table.f_transmission(wo, wi)  wi below it (light from the far side, transmitted)
+//   sample(wo): transmission with the table's transmitted share P_T = T / (R + T) at wo, else
+//               reflection, each drawn as the table's exit for the incidence wo;
+//   pdf(wi, wo) = (1 - P_T) exit_pdf(wo, wi) above, P_T transmission_exit_pdf(wo, wi) below,
+// and one lookup of wo's neighbouring incidences serves f and pdf together. A table without a
+// transmission dome is opaque (P_T = 0). The viewer's side of a two-sided sheet is the table's
+// side: the back is TableBsdf(table.back()) in the frame of the sheet turned over.
 #include <memory>
 
 #include "folio/brdf_table.h"
@@ -18,18 +24,13 @@ class TableBsdf final : public Bsdf {
     const BrdfTable& table() const { return *m_table; }
 
     int wavelength_count() const override { return m_table->wavelength_count(); }
-    Spectrum f(const Vec3& wi, const Vec3& wo) const override { return m_table->f(wo, wi); }
-    double pdf(const Vec3& wi, const Vec3& wo) const override { return m_table->exit_pdf(wo, wi); }
-    BsdfEval eval(const Vec3& wi, const Vec3& wo) const override { return m_table->f_and_exit_pdf(wo, wi); }
-    std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override {
-        const std::optional<ExitSample> s = m_table->sample_exit(wo, uc, u1, u2);
-        if (!s) return std::nullopt;
-        BsdfSample out;
-        out.f = s->f;
-        out.wi = s->wo;
-        out.pdf = s->pdf;
-        return out;
+    Spectrum f(const Vec3& wi, const Vec3& wo) const override {
+        return wi.z > 0 ? m_table->f(wo, wi) : m_table->f_transmission(wo, wi);
     }
+    double pdf(const Vec3& wi, const Vec3& wo) const override { return eval(wi, wo).pdf; }
+    BsdfEval eval(const Vec3& wi, const Vec3& wo) const override;
+    std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override;
+    bool transmits() const override { return m_table->data().has_transmission; }
 
   private:
     std::shared_ptr<const BrdfTable> m_table;

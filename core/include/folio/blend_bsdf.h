@@ -20,6 +20,7 @@ class BlendBsdf final : public Bsdf {
     double pdf(const Vec3& wi, const Vec3& wo) const override;
     BsdfEval eval(const Vec3& wi, const Vec3& wo) const override;
     std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override;
+    bool transmits() const override { return m_a.transmits() || m_b.transmits(); }
 
   private:
     const Bsdf& m_a;
@@ -27,8 +28,9 @@ class BlendBsdf final : public Bsdf {
     double m_c;
 };
 
-/// Another BSDF's f drawn from the cosine instead of its own sampling (pdf = cos(wi) / pi):
-/// a reference for importance-sampling comparisons.
+/// Another BSDF's f drawn from the cosine instead of its own sampling (pdf = cos(wi) / pi, or
+/// for a transmitting one either side with probability 1/2, pdf = |cos(wi)| / (2 pi)): a
+/// reference for importance-sampling comparisons.
 class CosineSampledBsdf final : public Bsdf {
   public:
     explicit CosineSampledBsdf(const Bsdf& inner) : m_inner(inner) {}
@@ -36,6 +38,7 @@ class CosineSampledBsdf final : public Bsdf {
     Spectrum f(const Vec3& wi, const Vec3& wo) const override { return m_inner.f(wi, wo); }
     double pdf(const Vec3& wi, const Vec3& wo) const override;
     std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override;
+    bool transmits() const override { return m_inner.transmits(); }
 
   private:
     const Bsdf& m_inner;

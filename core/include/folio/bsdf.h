@@ -8,6 +8,8 @@
 //                          wo) is fixed and the direction towards the light (wi) is drawn
 //   pdf(wi, wo)            the solid-angle density with which sample(wo) produces wi
 //   eval(wi, wo)           f and pdf together (tables share one lookup between them)
+//   transmits()            wi may lie below the surface (wi.z < 0: light passing through a
+//                          thin sheet from its far side); the cosine factor is then |wi.z|
 //
 // Local frame of conventions.h: z the normal, x the machine direction, both directions away
 // from the surface. No NaN or Inf leaves any of these: a direction the BSDF cannot produce has
@@ -44,6 +46,9 @@ class Bsdf {
     /// Draws wi for wo from a 1-D choice uc and a 2-D (u1, u2), all in [0, 1).
     virtual std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const = 0;
     virtual BsdfEval eval(const Vec3& wi, const Vec3& wo) const { return {f(wi, wo), pdf(wi, wo)}; }
+    /// Whether light from the far side (wi.z < 0) passes: a renderer then looks for lights and
+    /// samples directions behind the surface too. Otherwise f and pdf are 0 there.
+    virtual bool transmits() const { return false; }
 };
 
 /// A sample record from a drawn direction: empty unless the density is positive and finite.

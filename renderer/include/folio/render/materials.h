@@ -3,7 +3,10 @@
 // into the film's channels. Local shading frame: z the shading normal turned to the viewer's
 // side, x the surface's u direction (dp/du: the sheet's machine direction for tables), both
 // directions pointing away from the surface (conventions.h). Light arriving from below
-// (wi.z <= 0) is not reflected.
+// (wi.z < 0) passes only through a BSDF that transmits (a thin sheet: both sides at one place).
+// The viewer is on a surface's front (the side its authored normal points to) or its back; the
+// frame from the back is the front's turned over about x, so a two-sided table's back reads in
+// it directly (conventions.h, flip_side).
 #include <memory>
 
 #include "folio/blend_bsdf.h"
@@ -18,12 +21,14 @@ struct ShadingPoint {
     double u = 0, v = 0;  ///< texture coordinates
 };
 
+enum class Side { Front, Back };
+
 class Material {
   public:
     virtual ~Material() = default;
     /// The BSDF at sp; what varies over the surface is built in `arena` (valid until it is
     /// cleared), the rest is the material's own.
-    virtual const Bsdf& bsdf(const ShadingPoint& sp, BsdfArena& arena) const = 0;
+    virtual const Bsdf& bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const = 0;
     /// The BSDF's values (per its wavelengths) as the film's channels.
     virtual Channels to_channels(const Spectrum& f) const = 0;
     /// Whether the material has a grain: its frame's x must follow the surface's u direction.
@@ -55,7 +60,7 @@ class MetallicRoughnessBsdf final : public Bsdf {
 class MetallicRoughnessMaterial final : public Material {
   public:
     MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour);
-    const Bsdf& bsdf(const ShadingPoint& sp, BsdfArena& arena) const override;
+    const Bsdf& bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const override;
     Channels to_channels(const Spectrum& f) const override;
 
   private:
@@ -67,22 +72,29 @@ class MetallicRoughnessMaterial final : public Material {
     std::unique_ptr<MetallicRoughnessBsdf> m_constant;  ///< the BSDF when no texture varies it
 };
 
-/// A printed paper from simulated tables (or the lobes fitted to them): the BlendBsdf of the
-/// paper and the inked sheet at the ink coverage c of the hit (1 - luminance of the coverage
-/// image: dark is ink; c = 0 without an inked BSDF, 1 without a coverage image), sampled by the
-/// tables' own importance sampling -- or, for comparison, by the cosine.
+/// One side of a printed sheet: the paper's BSDF seen from that side, the inked sheet's, and the
+/// coverage image of that side's print.
+struct SheetSide {
+    std::shared_ptr<const Bsdf> paper, inked;
+    std::shared_ptr<const Texture> coverage;
+};
+
+/// A printed paper from simulated tables (or the lobes fitted to them): on the side the viewer
+/// is on, the BlendBsdf of the paper and the inked sheet at the ink coverage c of the hit
+/// (1 - luminance of the coverage image: dark is ink; c = 0 without an inked BSDF, 1 without a
+/// coverage image), sampled by the tables' own importance sampling -- or, for comparison, by
+/// the cosine. The back's coverage image is read at the same texture coordinates as the
+/// front's, so print on the back reads mirrored from the front, as on paper.
 class SheetMaterial final : public Material {
   public:
-    SheetMaterial(std::shared_ptr<const Bsdf> paper, std::shared_ptr<const Bsdf> inked,
-                  std::shared_ptr<const Texture> coverage, const ColorSystem& colour, bool cosine_sampling);
-    const Bsdf& bsdf(const ShadingPoint& sp, BsdfArena& arena) const override;
+    SheetMaterial(SheetSide front, SheetSide back, const ColorSystem& colour, bool cosine_sampling);
+    const Bsdf& bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const override;
     Channels to_channels(const Spectrum& f) const override;
     bool anisotropic() const override { return true; }
-    double coverage(const ShadingPoint& sp) const;
+    double coverage(const ShadingPoint& sp, Side side = Side::Front) const;
 
   private:
-    std::shared_ptr<const Bsdf> m_paper, m_inked;
-    std::shared_ptr<const Texture> m_coverage;
+    SheetSide m_side[2];
     const ColorSystem& m_colour;
     bool m_cosine;
 };

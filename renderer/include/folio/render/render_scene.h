@@ -16,13 +16,20 @@
 namespace folio::render {
 
 /// `--bind MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]`, or with `fit` the same shape for
-/// `--fit MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]` (the fitted lobes instead of tables).
+/// `--fit MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]` (the fitted lobes instead of tables):
+/// the sheet's front (the side the mesh's normals point to). Its back is the tables' back side
+/// (two-sided tables, capture.sides "both"), or their front again (one-sided: a symmetric sheet).
+/// With `back` (`--bind-back`, extras.folio_bind_back) the binding is what the back shows: the
+/// sheet turned over, printed on its back -- each table read from its front, as the simulator
+/// models a back print (the sheet turned over, the ink on top) -- and the back's coverage image.
 struct TableBinding {
     std::string material, paper, inked, coverage;
     bool fit = false;
+    bool back = false;
 };
-/// Parses the argument of --bind (or --fit); throws folio::Error naming what is malformed.
-TableBinding parse_binding(const std::string& argument, bool fit = false);
+/// Parses the argument of --bind (or --fit, or with back --bind-back); throws folio::Error
+/// naming what is malformed.
+TableBinding parse_binding(const std::string& argument, bool fit = false, bool back = false);
 
 struct RenderSceneOptions {
     std::vector<TableBinding> bindings;
@@ -50,12 +57,16 @@ class RenderScene {
     /// Why the render is spectral or RGB, in a sentence.
     const std::string& colour_note() const { return m_colour_note; }
     const std::vector<std::string>& loaded_tables() const { return m_loaded_tables; }
+    /// Bound tables with a back side, and how many transmit.
+    const std::vector<std::string>& two_sided_tables() const { return m_two_sided_tables; }
+    int transmitting_tables() const { return m_transmitting_tables; }
 
   private:
     SceneDesc m_desc;
     ColorSystem m_colour;
     std::string m_colour_note;
-    std::vector<std::string> m_loaded_tables;
+    std::vector<std::string> m_loaded_tables, m_two_sided_tables;
+    int m_transmitting_tables = 0;
     int m_table_materials = 0, m_fit_materials = 0;
     std::vector<std::unique_ptr<Material>> m_materials;  // per glTF material, then the default
     std::unique_ptr<Accel> m_accel;

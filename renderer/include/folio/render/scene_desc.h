@@ -27,6 +27,8 @@ struct MaterialDesc {
     /// extras.folio_bind: "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]" relative to the glTF file --
     /// the tables this material renders with unless --bind says otherwise (paths resolved).
     std::vector<std::string> default_binding;
+    /// extras.folio_bind_back: the same for the sheet's back (as --bind-back).
+    std::vector<std::string> default_back_binding;
 };
 
 struct MeshDesc {
