@@ -4,7 +4,10 @@
 #  2. the default coated sheet, printed (assets/models/default.model.json) and unprinted
 #     (default-paper.model.json): spectral tables with standard errors and run times;
 #  3. the lobes fitted to both tables (folio-fit), with their errors;
-#  4. the printed page mock-up (assets/scenes/default/) rendered with the tables and with the fits.
+#  4. the printed page mock-up (assets/scenes/default/) rendered with the tables and with the fits;
+#  5. a sheet printed on both sides held against a bright window (assets/scenes/window/): the
+#     tables are two-sided (capture.sides "both"), so the page on the desk transmits and the
+#     window shows the back print through the sheet.
 set -euo pipefail
 root=$1
 bin=$root/build/release/bin
@@ -88,8 +91,24 @@ for path, what in zip(sys.argv[1:], ("tables", "fitted lobes")):
 PY
 
 echo
+echo "== 5. A sheet printed on both sides, against a window"
+window=$root/assets/scenes/window
+"$bin/folio-render" "$window/window.gltf" \
+  --bind "sheet=$out/default-paper.gbrdf,$out/default.gbrdf,$window/front.png" \
+  --bind-back "sheet=$out/default-paper.gbrdf,$out/default.gbrdf,$window/back.png" \
+  -o "$out/window.exr" --spp 32 --size 720x480 --exposure -1 --report "$out/window.render.json" --quiet
+$py - "$out/window.render.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = r["mean_rgb"]
+print("  %dx%d, %d spp in %.1f s (%.3g samples/s); image mean RGB %.4f %.4f %.4f, pixel noise %.3f"
+      % (r["size"][0], r["size"][1], r["spp"], r["seconds"], r["samples_per_second"], m[0], m[1], m[2], r["pixel_stderr_rms"]))
+PY
+
+echo
 echo "outputs in $out:"
 echo "  scallan-borch-10.gbrdf, default-paper.gbrdf, default.gbrdf   tables (folio-table info FILE)"
 echo "  *.report.json                                                  simulation reports"
 echo "  *.fit.json, *.compare.csv/.png                                 fitted lobes, in-plane curves of table and fit"
 echo "  page.exr, page.png, page-fit.exr, page-fit.png, *.render.json  the rendered page (tables, fits) and reports"
+echo "  window.exr, window.png                                         the two-sided sheet against the window"

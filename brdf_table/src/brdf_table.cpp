@@ -632,9 +632,42 @@ BsdfEval BrdfTable::f_and_transmission_exit_pdf(const Vec3& wi, const Vec3& wo) 
 
 double BrdfTable::transmitted_share(const Vec3& wi) const {
     if (!(wi.z > 0) || !m_data.has_transmission) return 0;
-    const Query q = query(wi);
+    return share_of(query(wi));
+}
+
+double BrdfTable::share_of(const Query& q) const {
+    if (!m_data.has_transmission) return 0;
     const double r = mixture_total(q, 0), t = mixture_total(q, 1);
     return r + t > 0 ? t / (r + t) : 0.0;
+}
+
+BsdfEval BrdfTable::scatter_eval(const Vec3& wi, const Vec3& wo) const {
+    BsdfEval out{Spectrum(wavelength_count()), 0};
+    const bool transmitted = wo.z < 0;
+    if (!(wi.z > 0) || !(wo.z != 0) || (transmitted && !m_data.has_transmission)) return out;
+    const Query q = query(wi);
+    const int part = transmitted ? 1 : 0;
+    const SlotPoints at = transmitted ? transmission_points(q, wi, wo, true) : slot_points(q, wo, true);
+    interpolate(q, transmitted ? m_transmission : m_reflection, at, out.f);
+    const double total = mixture_total(q, part), share = share_of(q);
+    out.pdf = total > 0 ? density(q, at, total, part) * (transmitted ? share : 1 - share) : 0.0;
+    return out;
+}
+
+std::optional<ExitSample> BrdfTable::sample_scatter(const Vec3& wi, double uc, double u1, double u2,
+                                                    bool* transmitted) const {
+    if (!(wi.z > 0)) return std::nullopt;
+    const Query q = query(wi);
+    const double share = share_of(q);
+    const bool transmit = uc < share;
+    // uc, rescaled onto [0, 1) within the part chosen, picks the neighbour and leaf.
+    const double u = std::min(transmit ? uc / share : (uc - share) / (1 - share), std::nextafter(1.0, 0.0));
+    std::optional<ExitSample> s = sample_part(q, wi, transmit ? 1 : 0, u, u1, u2);
+    if (!s) return std::nullopt;
+    s->pdf *= transmit ? share : 1 - share;
+    if (!(s->pdf > 0)) return std::nullopt;
+    if (transmitted) *transmitted = transmit;
+    return s;
 }
 
 double BrdfTable::density(const Query& q, const SlotPoints& p, double total, int part) const {

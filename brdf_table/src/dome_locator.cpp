@@ -33,18 +33,8 @@ Vec3 from_octahedral(double x, double y) {
 }  // namespace
 
 DomeLocator::DomeLocator(const GeodesicDome& dome, int cells_per_side)
-    : m_leaf_count(dome.leaf_count()), m_side(std::max(1, cells_per_side)) {
+    : m_dome(dome), m_side(std::max(1, cells_per_side)) {
     const auto& nodes = dome.nodes();
-    m_nodes.resize(nodes.size());
-    for (size_t n = 0; n < nodes.size(); ++n) {
-        for (size_t k = 0; k < 3; ++k)
-            m_nodes[n].inner[k] = nodes[n].inner[k];
-        for (size_t k = 0; k < 4; ++k)
-            m_nodes[n].children[k] = nodes[n].children[k];
-        m_nodes[n].leaf_index = nodes[n].leaf_index;
-    }
-    for (size_t r = 0; r < 20; ++r)
-        m_root_centre[r] = normalize(nodes[r].v[0] + nodes[r].v[1] + nodes[r].v[2]);
     std::vector<int32_t> parent(nodes.size(), -1);
     for (size_t n = 0; n < nodes.size(); ++n)
         for (int32_t c : nodes[n].children)
@@ -95,46 +85,18 @@ bool DomeLocator::inside(int32_t leaf, const Vec3& w) const {
     return dot(e[0], w) > 0 && dot(e[1], w) > 0 && dot(e[2], w) > 0;
 }
 
-int32_t DomeLocator::descend(int32_t node, const Vec3& w) const {
-    while (m_nodes[static_cast<size_t>(node)].children[0] >= 0) {
-        const Node& n = m_nodes[static_cast<size_t>(node)];
-        int k = 3;
-        if (dot(n.inner[0], w) >= 0)
-            k = 0;
-        else if (dot(n.inner[1], w) >= 0)
-            k = 1;
-        else if (dot(n.inner[2], w) >= 0)
-            k = 2;
-        node = n.children[k];
-    }
-    return m_nodes[static_cast<size_t>(node)].leaf_index;
-}
-
-int32_t DomeLocator::from_root(const Vec3& w) const {
-    int32_t root = 0;
-    double best = -2;
-    for (int32_t r = 0; r < 20; ++r) {
-        const double d = dot(m_root_centre[r], w);
-        if (d > best) {
-            best = d;
-            root = r;
-        }
-    }
-    return descend(root, w);
-}
-
 int32_t DomeLocator::locate(const Vec3& w) const {
-    if (m_nodes.empty()) return -1;
+    if (m_start.empty()) return m_dome.locate(w);
     const int32_t start = m_start[static_cast<size_t>(cell(w))];
     if (start >= 0) {
-        const int32_t leaf = descend(start, w);
+        const int32_t leaf = m_dome.descend(start, w);
         if (inside(leaf, w)) return leaf;
     }
-    return from_root(w);
+    return m_dome.locate(w);
 }
 
 int32_t DomeLocator::locate(const Vec3& w, int32_t hint) const {
-    if (hint >= 0 && hint < m_leaf_count && inside(hint, w)) return hint;
+    if (hint >= 0 && hint < m_dome.leaf_count() && inside(hint, w)) return hint;
     return locate(w);
 }
 

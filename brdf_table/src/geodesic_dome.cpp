@@ -92,6 +92,10 @@ int32_t GeodesicDome::locate(const Vec3& w) const {
             node = i;
         }
     }
+    return descend(node, w);
+}
+
+int32_t GeodesicDome::descend(int32_t node, const Vec3& w) const {
     while (m_nodes[node].children[0] >= 0) {
         const Node& n = m_nodes[node];
         int k = 3;

@@ -131,6 +131,7 @@ struct PointEstimate {
 struct ZTally {
     ReciprocityCheck c;
     std::vector<double> relative;
+    double signed_z = 0;
 
     void add(const Spectrum& a, const Spectrum& b, const Spectrum& sigma_a, const Spectrum& sigma_b) {
         const double W = a.n;
@@ -148,6 +149,7 @@ struct ZTally {
         relative.push_back(diff / mean);
         const double sigma = std::hypot(sa, sb);
         const double z = sigma > 0 ? diff / sigma : (diff > 0 ? HUGE_VAL : 0.0);
+        if (sigma > 0) signed_z += (fa - fb) / sigma;
         c.largest_z = std::max(c.largest_z, z);
         if (z > 4) ++c.beyond_4_sigma;
         if (z > kReciprocityHardLimitSigma) ++c.beyond_8_sigma;
@@ -159,6 +161,7 @@ struct ZTally {
             c.median_relative_deviation = relative[relative.size() / 2];
         }
         c.p_value = binomial_upper_tail(c.beyond_4_sigma, c.pairs, kReciprocityTailProbability);
+        if (c.pairs > 0) c.pooled_z = signed_z / std::sqrt(static_cast<double>(c.pairs));
         return c;
     }
 };
@@ -206,27 +209,41 @@ ReciprocityCheck check_transmission_reciprocity(const BrdfTable& table) {
     // Light from a above, leaving towards w below, runs backwards from w to a: in the back's frame
     // the incidence flip_side(w) and the exit flip_side(a). The pairs: every front incidence a
     // with every back incidence b (w = flip_side(b)) and its mirror side, so both lookups sit on
-    // sampled incidences; read through the continuous reconstruction of the stored averages (no
-    // smoothing, whose bias would correlate neighbouring pairs).
-    const auto continuous = [](const BrdfTable& t) {
-        return t.lookup() == TableLookup::Continuous ? t
-                                                     : BrdfTable(t.data(), "table", TableLookup::Continuous);
+    // sampled incidences. Each side's value is what the capture stored for the facet holding the
+    // direction (no smoothing, whose bias would correlate neighbouring pairs). A facet average
+    // stands for the point only up to the BSDF's variation inside the facet, and the two sides'
+    // facets are different cells: that variation, estimated by how far the continuous
+    // reconstruction departs from the facet's average at the point, joins the standard error.
+    const auto with = [](const BrdfTable& t, TableLookup lookup) {
+        return t.lookup() == lookup ? t : BrdfTable(t.data(), "table", lookup);
     };
-    const BrdfTable front_table = continuous(table), back_table = continuous(*back);
+    const BrdfTable front_f = with(table, TableLookup::Facets), back_f = with(*back, TableLookup::Facets);
+    const BrdfTable front_c = with(table, TableLookup::Continuous),
+                    back_c = with(*back, TableLookup::Continuous);
+    const auto estimate = [](const BrdfTable& facets, const BrdfTable& continuous, const Vec3& wi,
+                             const Vec3& wo, Spectrum& value, Spectrum& sigma) {
+        value = facets.f_transmission(wi, wo);
+        sigma = facets.f_transmission_stderr(wi, wo);
+        const Spectrum c = continuous.f_transmission(wi, wo);
+        for (int l = 0; l < value.n; ++l)
+            sigma[l] = std::hypot(sigma[l], c[l] - value[l]);
+    };
     ZTally z;
+    Spectrum fa, fb, sa, sb;
     for (const TableIncidence& fi : table.data().incidences) {
         const Vec3 a = direction_deg(fi.theta_deg, fi.phi_deg);
         for (const TableIncidence& bi : back->data().incidences)
             for (double turn : {0.0, 180.0}) {
                 if (turn > 0 && bi.theta_deg <= 0) continue;
                 const Vec3 b = direction_deg(bi.theta_deg, bi.phi_deg + turn);
-                const Vec3 w = flip_side(b);
-                z.add(front_table.f_transmission(a, w), back_table.f_transmission(b, flip_side(a)),
-                      front_table.f_transmission_stderr(a, w),
-                      back_table.f_transmission_stderr(b, flip_side(a)));
+                estimate(front_f, front_c, a, flip_side(b), fa, sa);
+                estimate(back_f, back_c, b, flip_side(a), fb, sb);
+                z.add(fa, fb, sa, sb);
             }
     }
-    return z.finish();
+    ReciprocityCheck c = z.finish();
+    c.judge_pooled = true;
+    return c;
 }
 
 }  // namespace folio

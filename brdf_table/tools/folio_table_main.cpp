@@ -191,10 +191,12 @@ void print_reciprocity(const char* what, const folio::ReciprocityCheck& r) {
     std::printf(
         "%s: %zu of %zu direction pairs differ by more than 4 sigma (noise alone: %.1f expected, "
         "binomial p = %.3g, fails below %.0e), %zu by more than %.0f sigma (fails if any); largest %.1f "
-        "sigma; median relative deviation %.3f %s\n",
+        "sigma; median relative deviation %.3f",
         what, r.beyond_4_sigma, r.pairs, folio::kReciprocityTailProbability * static_cast<double>(r.pairs),
         r.p_value, folio::kReciprocitySignificance, r.beyond_8_sigma, folio::kReciprocityHardLimitSigma,
-        r.largest_z, r.median_relative_deviation, r.passed() ? "(ok)" : "FAIL");
+        r.largest_z, r.median_relative_deviation);
+    if (r.judge_pooled) std::printf("; pooled signed deviation %.1f sigma (fails beyond 4)", r.pooled_z);
+    std::printf(" %s\n", r.passed() ? "(ok)" : "FAIL");
 }
 
 int check(const std::string& path) {

@@ -128,13 +128,18 @@ double SheetMaterial::coverage(const ShadingPoint& sp, Side side) const {
 }
 
 const Bsdf& SheetMaterial::bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const {
-    const SheetSide& s = m_side[side == Side::Back ? 1 : 0];
-    const double c = coverage(sp, side);
-    const Bsdf* b = c <= 0   ? s.paper.get()
-                    : c >= 1 ? s.inked.get()
-                             : &arena.make<BlendBsdf>(*s.paper, *s.inked, c);
-    if (m_cosine) b = &arena.make<CosineSampledBsdf>(*b);
-    return *b;
+    const bool back = side == Side::Back;
+    const SheetSide& a = m_side[back ? 1 : 0];
+    const SheetSide& b = m_side[back ? 0 : 1];
+    const auto blend = [&](const Bsdf* x, const Bsdf* y, double c) {
+        return c <= 0 ? x : c >= 1 ? y : &arena.make<BlendBsdf>(*x, *y, c);
+    };
+    const Bsdf* under = a.paper.get();
+    if (b.inked_from_behind)
+        under = blend(under, b.inked_from_behind.get(), coverage(sp, back ? Side::Front : Side::Back));
+    const Bsdf* out = a.inked ? blend(under, a.inked.get(), coverage(sp, side)) : under;
+    if (m_cosine) out = &arena.make<CosineSampledBsdf>(*out);
+    return *out;
 }
 
 Channels SheetMaterial::to_channels(const Spectrum& f) const {

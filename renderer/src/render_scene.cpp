@@ -130,6 +130,7 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
         if (!b.inked.empty()) {
             inked = load(b.inked, b.fit);
             side.inked = inked.front;
+            side.inked_from_behind = inked.back;
         }
         if (!b.coverage.empty()) {
             Texels t = read_8bit_image(b.coverage);

@@ -155,6 +155,8 @@ int main(int argc, char** argv) {
         j["colour"] = scene.colour_note();
         j["wavelengths_nm"] = scene.colour().wavelengths_nm();
         j["tables_loaded"] = scene.loaded_tables();
+        j["tables_two_sided"] = scene.two_sided_tables();
+        j["tables_transmitting"] = scene.transmitting_tables();
         j["table_materials"] = scene.table_materials();
         j["fit_materials"] = scene.fit_materials();
         j["subdivided_meshes"] = scene.desc().subdivided_meshes;

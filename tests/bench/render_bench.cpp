@@ -88,49 +88,93 @@ RenderResult one_pass(const RenderScene& scene) {
     return folio::render::render(scene, o);
 }
 
-void BM_PageLambert(benchmark::State& state) {
-    const std::unique_ptr<RenderScene> scene = page(false);
-    double seconds = 0, samples = 0;
+/// Single-threaded one-sample passes over the scene for as long as the benchmark runs: samples
+/// per second and rays per sample.
+struct Passes {
+    double seconds = 0, samples = 0, rays = 0;
+    double samples_per_second() const { return samples / seconds; }
+    double rays_per_sample() const { return rays / samples; }
+};
+Passes passes(benchmark::State& state, const RenderScene& scene) {
+    Passes p;
     for (auto _ : state) {
-        const RenderResult r = one_pass(*scene);
-        seconds += r.seconds;
-        samples += kWidth * kHeight;
+        const RenderResult r = one_pass(scene);
+        p.seconds += r.seconds;
+        p.samples += kWidth * kHeight;
+        p.rays += static_cast<double>(r.rays);
     }
-    g_lambert_samples_per_second = samples / seconds;
+    return p;
+}
+
+void BM_PageLambert(benchmark::State& state) {
+    g_lambert_samples_per_second = passes(state, *page(false)).samples_per_second();
     state.counters["samples_per_s"] = g_lambert_samples_per_second;
 }
 
 void BM_PageTables(benchmark::State& state) {
-    const std::unique_ptr<RenderScene> scene = page(true);
-    double seconds = 0, samples = 0, rays = 0;
-    for (auto _ : state) {
-        const RenderResult r = one_pass(*scene);
-        seconds += r.seconds;
-        samples += kWidth * kHeight;
-        rays += static_cast<double>(r.rays);
-    }
-    state.counters["samples_per_s"] = samples / seconds;
-    state.counters["rays_per_s"] = rays / seconds;
-    g_table_samples_per_second = samples / seconds;
+    const Passes p = passes(state, *page(true));
+    state.counters["samples_per_s"] = p.samples_per_second();
+    state.counters["rays_per_s"] = p.rays / p.seconds;
+    g_table_samples_per_second = p.samples_per_second();
     if (g_lambert_samples_per_second > 0)
-        state.counters["table_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
+        state.counters["table_cost_over_lambert"] =
+            g_lambert_samples_per_second / p.samples_per_second() - 1.0;
     if (g_bare_rays_per_second > 0)
-        state.counters["rays_over_bare_embree"] = rays / seconds / g_bare_rays_per_second;
+        state.counters["rays_over_bare_embree"] = p.rays / p.seconds / g_bare_rays_per_second;
 }
 
 void BM_PageFits(benchmark::State& state) {
-    const std::unique_ptr<RenderScene> scene = page(true, true);
-    double seconds = 0, samples = 0;
-    for (auto _ : state) {
-        const RenderResult r = one_pass(*scene);
-        seconds += r.seconds;
-        samples += kWidth * kHeight;
-    }
-    state.counters["samples_per_s"] = samples / seconds;
+    const double rate = passes(state, *page(true, true)).samples_per_second();
+    state.counters["samples_per_s"] = rate;
     if (g_lambert_samples_per_second > 0)
-        state.counters["fit_cost_over_lambert"] = g_lambert_samples_per_second / (samples / seconds) - 1.0;
+        state.counters["fit_cost_over_lambert"] = g_lambert_samples_per_second / rate - 1.0;
     if (g_table_samples_per_second > 0)
-        state.counters["table_time_over_fit"] = (samples / seconds) / g_table_samples_per_second;
+        state.counters["table_time_over_fit"] = rate / g_table_samples_per_second;
+}
+
+// Transmission's cost: the page bound to the two-sided, transmitting tables of the window scene
+// against the same tables with their transmission and back side taken out (reflection only),
+// one pass each in the same run.
+const std::string kWindow = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/window/";
+double g_opaque_samples_per_second = 0, g_opaque_rays_per_sample = 0;
+
+std::unique_ptr<RenderScene> translucent_page(bool transmit) {
+    std::string paper = kWindow + "paper.gbrdf", inked = kWindow + "inked.gbrdf";
+    if (!transmit) {
+        for (std::string* path : {&paper, &inked}) {
+            TableData d = read_gbrdf(*path);
+            d.has_transmission = false;
+            d.transmission = TaggedDome{};
+            d.back = nullptr;
+            const std::string out = "/tmp/folio_bench_opaque_" + std::to_string(path == &paper) + ".gbrdf";
+            write_gbrdf(d, out);
+            *path = out;
+        }
+    }
+    RenderSceneOptions o;
+    o.bindings.push_back(parse_binding("paper=" + paper + "," + inked + "," + kDefault + "coverage.png"));
+    return std::make_unique<RenderScene>(load_gltf(kScene), o);
+}
+
+void BM_PageReflectionOnly(benchmark::State& state) {
+    const Passes p = passes(state, *translucent_page(false));
+    g_opaque_samples_per_second = p.samples_per_second();
+    g_opaque_rays_per_sample = p.rays_per_sample();
+    state.counters["samples_per_s"] = g_opaque_samples_per_second;
+    state.counters["rays_per_sample"] = g_opaque_rays_per_sample;
+}
+
+void BM_PageTransmitting(benchmark::State& state) {
+    const Passes p = passes(state, *translucent_page(true));
+    state.counters["samples_per_s"] = p.samples_per_second();
+    state.counters["rays_per_sample"] = p.rays_per_sample();
+    if (g_opaque_samples_per_second > 0) {
+        // Per sample, and per ray: the paths the light now takes through the sheet are longer.
+        const double per_sample = g_opaque_samples_per_second / p.samples_per_second();
+        state.counters["time_over_reflection_only"] = per_sample;
+        state.counters["ray_time_over_reflection_only"] =
+            per_sample / (p.rays_per_sample() / g_opaque_rays_per_sample);
+    }
 }
 
 // One evaluation of the default paper's table against its fitted lobes (8 wavelengths), both
@@ -180,6 +224,8 @@ void BM_FitSample(benchmark::State& s) {
 }
 
 BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PageReflectionOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PageTransmitting)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTables)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageFits)->Unit(benchmark::kMillisecond);

@@ -26,6 +26,12 @@ expect 1 "folio-render: error: .*nothing.gltf: no such file" -- "$out/nothing.gl
 expect 1 "missing-buffer.gltf" -- "$data/missing-buffer.gltf" -o "$out/x.exr"
 expect 1 "no material of that name (the scene has \"paper\")" -- "$data/quad.gltf" --bind ink=x.gbrdf -o "$out/x.exr"
 expect 1 "nothing.gbrdf" -- "$data/quad.gltf" --bind paper=$out/nothing.gbrdf -o "$out/x.exr"
+win=$root/assets/scenes/window
+expect 0 "" -- "$win/window.gltf" -o "$out/w.exr" --size 24x16 --spp 2 --quiet --report "$out/w.json"
+grep -q 'window/paper.gbrdf' "$out/w.json" || { echo "FAIL: the window scene's extras did not bind its tables"; fails=$((fails+1)); }
+expect 0 "" -- "$win/window.gltf" -o "$out/w2.exr" --size 24x16 --spp 2 --quiet --bind-back "sheet=$win/paper.gbrdf"
+expect 1 "the material's front is not bound" -- "$data/quad.gltf" --bind-back "paper=$win/paper.gbrdf" -o "$out/x.exr"
+expect 1 "--bind-back paper=x,,y: a coverage image needs an inked table" -- "$data/quad.gltf" --bind-back "paper=x,,y" -o "$out/x.exr"
 expect 1 "expected WIDTHxHEIGHT" -- "$data/quad.gltf" --size 16by12 -o "$out/x.exr"
 expect 1 "reference is 16x12" -- "$data/quad.gltf" --size 8x8 --reference "$out/q.exr" -o "$out/x.exr"
 # Outputs that cannot be written: a clear error, nothing left beside a device.

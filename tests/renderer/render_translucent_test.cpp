@@ -8,6 +8,7 @@
 
 #include "folio/conventions.h"
 #include "folio/gbrdf_format.h"
+#include "folio/render/image.h"
 #include "folio/table_bsdf.h"
 #include "render_support.h"
 #include "support/analytic_table.h"
@@ -115,6 +116,63 @@ TEST(RenderTranslucent, SheetBetweenCameraAndLamp) {
         }
         EXPECT_NEAR(r.mean[1], expected, 4 * r.mean_stderr[1] + 0.01 * expected);
     }
+}
+
+// Show-through: a sheet printed only on its back (the left half of the back's coverage image),
+// seen from the front. The back print is a two-sided table of the sheet turned over with its ink
+// on top: its front is the ink (R 0.08, T 0.08), its back the paper over the ink (R 0.40, the same
+// T by reciprocity); the paper is R 0.50, T 0.40. Lit from behind, the front shows the print by
+// transmission, contrast 1 - 0.08/0.40 = 0.80; lit from the front by reflection only, 1 -
+// 0.40/0.50 = 0.20: the contrast falls, and the print sits where the back's image put it (left,
+// x < 0, as seen from the front: the back's image read at the same texture coordinates).
+TEST(RenderTranslucent, BackPrintShowsThroughMoreWhenLitFromBehind) {
+    const std::string paper = test::temp_path("show_paper.gbrdf"),
+                      inked = test::temp_path("show_inked.gbrdf");
+    write_gbrdf(test::capture_translucent(0.5, 0.4, -1, kThetas, 100000, 11), paper);
+    write_gbrdf(test::capture_translucent(0.08, 0.08, 0.4, kThetas, 100000, 12), inked);
+    Image coverage(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 4; ++c)
+                coverage.rgba[static_cast<size_t>((y * 64 + x) * 4 + c)] = (x < 32 && c < 3) ? 0.0f : 1.0f;
+    const std::string png = test::temp_path("show_back.png");
+    write_png(png, coverage);
+    double contrast[2] = {0, 0};
+    for (int behind = 0; behind < 2; ++behind) {
+        test::GltfBuilder b;
+        const int page = b.material("page", {1, 1, 1}, 0.0, 1.0);
+        const int lamp = b.material("lamp", {0, 0, 0}, 0.0, 1.0, {3, 3, 3});
+        b.mesh("page", test::quad_xz(4, 4), page);
+        // Below the sheet facing up, or above the camera facing down.
+        if (behind)
+            b.mesh("lamp", test::quad_xz(8, 8), lamp, nullptr,
+                   {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1.5, 0, 1});
+        else
+            b.mesh("lamp", test::quad_xz(8, 8), lamp, nullptr,
+                   {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 4, 0, 1});
+        b.camera(2 * std::atan(1.0 / 3), {0, 3, 0}, {0, 0, 0}, {0, 0, -1});
+        RenderSceneOptions so;
+        so.bindings.push_back(parse_binding("page=" + paper));
+        so.bindings.push_back(parse_binding("page=" + paper + "," + inked + "," + png, false, true));
+        RenderOptions ro;
+        ro.width = ro.height = 32;
+        ro.spp = 64;
+        const RenderResult r = test::render_built(b, "show_through", so, ro);
+        EXPECT_EQ(r.invalid_samples, 0u);
+        double side[2] = {0, 0};  // left (x < 0, printed behind), right
+        for (int y = 4; y < 28; ++y)
+            for (int x = 2; x < 30; ++x) {
+                if (x >= 14 && x < 18) continue;  // the print's edge
+                side[x < 16 ? 0 : 1] += r.image.pixel(x, y)[1];
+            }
+        contrast[behind] = 1 - side[0] / side[1];
+        std::printf("lit from %s: left %.4f right %.4f, contrast %.3f\n", behind ? "behind" : "the front",
+                    side[0] / (24 * 12), side[1] / (24 * 12), contrast[behind]);
+    }
+    EXPECT_NEAR(contrast[1], 0.80, 0.03);
+    EXPECT_NEAR(contrast[0], 0.20, 0.03);
+    EXPECT_GT(contrast[1], contrast[0]);
+    EXPECT_GT(contrast[0], 0.1);
 }
 
 }  // namespace

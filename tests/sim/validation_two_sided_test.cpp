@@ -133,8 +133,9 @@ TEST(ValidationTwoSided, TransmissionIsReciprocalBetweenTheSides) {
     EXPECT_GE(t.pairs, 15u);
     EXPECT_TRUE(t.passed()) << t.beyond_4_sigma << " of " << t.pairs << " beyond 4 sigma, largest "
                             << t.largest_z;
-    std::printf("transmission reciprocity: %zu pairs, largest %.2f sigma, median relative deviation %.3f\n",
-                t.pairs, t.largest_z, t.median_relative_deviation);
+    std::printf("transmission reciprocity: %zu pairs, largest %.2f sigma, pooled %.2f sigma, median relative "
+                "deviation %.3f\n",
+                t.pairs, t.largest_z, t.pooled_z, t.median_relative_deviation);
 
     TableData tampered = data;
     TableData back = *data.back;
@@ -142,7 +143,9 @@ TEST(ValidationTwoSided, TransmissionIsReciprocalBetweenTheSides) {
         v *= 1.25;
     tampered.back = std::make_shared<const TableData>(std::move(back));
     const ReciprocityCheck bad = check_transmission_reciprocity(BrdfTable(tampered));
-    EXPECT_FALSE(bad.passed()) << bad.beyond_4_sigma << " of " << bad.pairs << ", largest " << bad.largest_z;
+    EXPECT_FALSE(bad.passed()) << bad.beyond_4_sigma << " of " << bad.pairs << ", largest " << bad.largest_z
+                               << ", pooled " << bad.pooled_z;
+    EXPECT_LT(bad.pooled_z, -4);  // the back reads high: front minus back is negative
 }
 
 // Stiff sheets: no sheet at all (R = 0, everything passes straight through, from either side),

@@ -103,6 +103,12 @@ class BrdfTable {
     /// The share of what leaves that is transmitted, T / (R + T), at the incidence wi (the
     /// neighbours' table energies, blended as sampling blends them); 0 without transmission.
     double transmitted_share(const Vec3& wi) const;
+    /// Reflection and transmission as one: f and the density of sample_scatter at an exit wo on
+    /// either side (reflection's pdf times 1 - P_T, transmission's times P_T), one lookup.
+    BsdfEval scatter_eval(const Vec3& wi, const Vec3& wo) const;
+    /// Draws an exit on either side: transmission with probability P_T = transmitted_share(wi).
+    std::optional<ExitSample> sample_scatter(const Vec3& wi, double uc, double u1, double u2,
+                                             bool* transmitted = nullptr) const;
 
     /// A two-sided table's back (light arriving from below), a table in the frame of the sheet
     /// turned over (conventions.h, flip_side); null for a one-sided table.
@@ -190,6 +196,8 @@ class BrdfTable {
     /// The transmission dome's slot points of the exit wo (below the sheet).
     SlotPoints transmission_points(const Query& q, const Vec3& wi, const Vec3& wo,
                                    bool jacobians = false) const;
+    /// T / (R + T) of the query's neighbours (0 without transmission).
+    double share_of(const Query& q) const;
     /// Draws an exit of part 0 (reflection) or 1 (transmission).
     std::optional<ExitSample> sample_part(const Query& q, const Vec3& wi, int part, double uc, double u1,
                                           double u2) const;

@@ -20,8 +20,8 @@ namespace folio {
 class DomeLocator {
   public:
     DomeLocator() = default;
-    /// Indexes `dome` (copying what a descent needs: the locator stays valid when the dome moves;
-    /// it answers for the dome as it was).
+    /// Indexes a copy of `dome` (the locator stays valid when the dome moves; it answers for the
+    /// dome as it was).
     explicit DomeLocator(const GeodesicDome& dome, int cells_per_side = 128);
 
     /// Index of the leaf containing the unit direction w (as GeodesicDome::locate).
@@ -32,20 +32,9 @@ class DomeLocator {
     bool inside(int32_t leaf, const Vec3& w) const;
 
   private:
-    struct Node {
-        Vec3 inner[3];
-        int32_t children[4];
-        int32_t leaf_index;
-    };
     int cell(const Vec3& w) const;
-    /// The leaf below `node` on w's side of each split.
-    int32_t descend(int32_t node, const Vec3& w) const;
-    /// The descent from the root face whose centre is nearest w (GeodesicDome::locate).
-    int32_t from_root(const Vec3& w) const;
 
-    std::vector<Node> m_nodes;
-    Vec3 m_root_centre[20];
-    int32_t m_leaf_count = 0;
+    GeodesicDome m_dome{0};
     int m_side = 0;
     std::vector<int32_t> m_start;  // per cell: the node to descend from
     std::vector<Vec3> m_edge;      // per leaf: cross(v_i, v_i+1), three in a row

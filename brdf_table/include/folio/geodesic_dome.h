@@ -47,6 +47,8 @@ class GeodesicDome {
     /// The same, trying `hint` first (a leaf holding a nearby direction): w is in a leaf when it
     /// lies on the inner side of the great circles through each of its edges.
     int32_t locate(const Vec3& w, int32_t hint) const;
+    /// The leaf below node `node` on w's side of each split (w assumed inside the node).
+    int32_t descend(int32_t node, const Vec3& w) const;
 
     const std::vector<Node>& nodes() const { return m_nodes; }
     /// Node indices of the leaves, in leaf_index order.

@@ -16,6 +16,7 @@
 // p0: for Gaussian errors P(|Z| > 4) = 6.3e-5, but a facet reached by few rays has a
 // skewed, heavy-tailed estimate and a standard error estimated from those few rays; a
 // Student t with 5 degrees of freedom, a fair model of that, gives P(|T| > 4) = 0.0103.
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -42,7 +43,15 @@ struct ReciprocityCheck {
     double largest_z = 0;
     double median_relative_deviation = 0;  ///< median of |f(a,b) - f(b,a)| / mean
     double p_value = 1;                    ///< binomial P(at least beyond_4_sigma | pairs, p0)
-    bool passed() const { return beyond_8_sigma == 0 && p_value >= kReciprocitySignificance; }
+    /// sum of the signed z over the pairs / sqrt(pairs): ~ N(0, 1) under noise alone, so one side
+    /// biased against the other shows even where each pair's deviation is within its noise.
+    /// Judged (|pooled_z| <= 4) where the sign means something: transmission, front minus back.
+    double pooled_z = 0;
+    bool judge_pooled = false;
+    bool passed() const {
+        return beyond_8_sigma == 0 && p_value >= kReciprocitySignificance &&
+               (!judge_pooled || std::fabs(pooled_z) <= 4);
+    }
 };
 
 /// Every side of the table: albedo <= 1, the table's integral <= 1 and R + T <= 1, within 4 sigma.
@@ -50,7 +59,8 @@ EnergyCheck check_energy(const BrdfTable& table);
 /// Reflection reciprocity of one side (a two-sided table's back: check_reciprocity(*t.back())).
 ReciprocityCheck check_reciprocity(const BrdfTable& table);
 /// Transmission reciprocity between the sides of a two-sided table, f_T,front(a, w) =
-/// f_T,back(flip_side(w), flip_side(a)), judged as check_reciprocity; no pairs for a one-sided one.
+/// f_T,back(flip_side(w), flip_side(a)), judged as check_reciprocity from the stored facet
+/// averages, their errors and the variation inside the facets; no pairs for a one-sided table.
 ReciprocityCheck check_transmission_reciprocity(const BrdfTable& table);
 
 /// P(X >= k) for X ~ Binomial(n, p), summed in log space (exact, no normal approximation).

@@ -72,25 +72,30 @@ class MetallicRoughnessMaterial final : public Material {
     std::unique_ptr<MetallicRoughnessBsdf> m_constant;  ///< the BSDF when no texture varies it
 };
 
-/// One side of a printed sheet: the paper's BSDF seen from that side, the inked sheet's, and the
-/// coverage image of that side's print.
+/// One side of a printed sheet: the paper's BSDF seen from that side, the sheet printed on that
+/// side seen from it, the same printed sheet seen from the other side (a two-sided table's back:
+/// the print showing through), and the coverage image of that side's print.
 struct SheetSide {
-    std::shared_ptr<const Bsdf> paper, inked;
+    std::shared_ptr<const Bsdf> paper, inked, inked_from_behind;
     std::shared_ptr<const Texture> coverage;
 };
 
-/// A printed paper from simulated tables (or the lobes fitted to them): on the side the viewer
-/// is on, the BlendBsdf of the paper and the inked sheet at the ink coverage c of the hit
-/// (1 - luminance of the coverage image: dark is ink; c = 0 without an inked BSDF, 1 without a
-/// coverage image), sampled by the tables' own importance sampling -- or, for comparison, by
-/// the cosine. The back's coverage image is read at the same texture coordinates as the
-/// front's, so print on the back reads mirrored from the front, as on paper.
+/// A printed paper from simulated tables (or the lobes fitted to them), sampled by the tables'
+/// own importance sampling -- or, for comparison, by the cosine. Each side's print has its
+/// coverage c (1 - luminance of its image: dark is ink; c = 0 without an inked BSDF, 1 without
+/// an image). The viewer on side A, the other side B, sees the mixture
+///   (1 - c_A) [(1 - c_B) paper_A + c_B inked_B from behind] + c_A inked_A,
+/// nested BlendBsdfs: where A is printed its print is what A shows; elsewhere B's print shows
+/// through as B's printed sheet seen from behind -- in reflection and in transmission, as its
+/// table captured it. Both sides' images are read at the same texture coordinates, so print on
+/// the back reads mirrored from the front, as on paper.
 class SheetMaterial final : public Material {
   public:
     SheetMaterial(SheetSide front, SheetSide back, const ColorSystem& colour, bool cosine_sampling);
     const Bsdf& bsdf(const ShadingPoint& sp, Side side, BsdfArena& arena) const override;
     Channels to_channels(const Spectrum& f) const override;
     bool anisotropic() const override { return true; }
+    /// The coverage of the print on `side` at sp.
     double coverage(const ShadingPoint& sp, Side side = Side::Front) const;
 
   private:
