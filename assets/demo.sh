@@ -47,6 +47,13 @@ for path, what in zip(sys.argv[1:], ("unprinted", "printed")):
     for i in r["incidences"]:
         print("    %5.1f " % i["theta_deg"] + "".join("%9.3f" % x for x in i["reflectance"]) +
               "   +- %.3f" % max(i["reflectance_stderr"]))
+    # Captured from both sides (capture.sides "both"): R and T of each side at 560 nm.
+    if r.get("back_incidences"):
+        k = min(range(len(wl)), key=lambda j: abs(wl[j] - 560))
+        print("    both sides at %d nm: theta  R front  T front   R back  T back" % wl[k])
+        for f, b in zip(r["incidences"], r["back_incidences"]):
+            print("                       %5.1f %8.3f %8.3f %8.3f %7.3f" % (f["theta_deg"], f["reflectance"][k],
+                  f["transmittance"][k], b["reflectance"][k], b["transmittance"][k]))
 PY
 
 if [[ -x $bin/folio-fit ]]; then
