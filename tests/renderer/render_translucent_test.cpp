@@ -27,7 +27,8 @@ TEST(RenderTranslucent, WhiteFurnaceSeesReflectionAndTransmission) {
         const char* name;
         double r, t, r_back;  // r_back < 0: a one-sided table (the back is the front again)
     };
-    for (const Case& k : {Case{"non-absorbing", 0.6, 0.4, -1}, Case{"two-sided, absorbing", 0.3, 0.2, 0.5}}) {
+    for (const Case& k : {Case{"non-absorbing", 0.6, 0.4, -1}, Case{"two-sided, absorbing", 0.3, 0.2, 0.5},
+                          Case{"R = 0 (all transmitted)", 0.0, 1.0, -1}}) {
         const TableData td = test::capture_translucent(k.r, k.t, k.r_back, kThetas, 200000, 3);
         const std::string table = test::temp_path(std::string("translucent_furnace.gbrdf"));
         write_gbrdf(td, table);
@@ -116,6 +117,30 @@ TEST(RenderTranslucent, SheetBetweenCameraAndLamp) {
         }
         EXPECT_NEAR(r.mean[1], expected, 4 * r.mean_stderr[1] + 0.01 * expected);
     }
+}
+
+// Grazing from the back: a camera 0.1 deg above the back of a two-sided translucent page under
+// a sky and a lamp behind the front gives only finite, non-negative pixels.
+TEST(RenderTranslucent, GrazingFromTheBackStaysFinite) {
+    const std::string table = test::temp_path("translucent_grazing.gbrdf");
+    write_gbrdf(test::capture_translucent(0.3, 0.5, 0.6, kThetas, 20000, 9), table);
+    test::GltfBuilder b;
+    const int m = b.material("paper", {1, 1, 1}, 0.0, 1.0);
+    const int lamp = b.material("lamp", {0, 0, 0}, 0.0, 1.0, {4, 4, 4});
+    b.mesh("page", test::quad_xz(4, 4), m);
+    b.mesh("lamp", test::quad_xz(1, 1), lamp, nullptr, {1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 2, 0, 1});
+    const double a = radians(0.1);
+    b.camera(radians(20.0), {0, -3 * std::sin(a), 3 * std::cos(a)}, {0, 0, 0});
+    b.environment_color({0.3, 0.3, 0.3});
+    RenderSceneOptions so;
+    so.bindings.push_back(parse_binding("paper=" + table));
+    RenderOptions ro;
+    ro.width = ro.height = 24;
+    ro.spp = 16;
+    const RenderResult r = test::render_built(b, "translucent_grazing", so, ro);
+    EXPECT_EQ(r.invalid_samples, 0u);
+    for (float v : r.image.rgba)
+        ASSERT_TRUE(std::isfinite(v) && v >= 0);
 }
 
 // Show-through: a sheet printed only on its back (the left half of the back's coverage image),
