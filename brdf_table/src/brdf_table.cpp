@@ -586,26 +586,12 @@ std::optional<ExitSample> BrdfTable::sample_exit(const Vec3& wi, double uc, doub
     return sample_part(query(wi), wi, 0, uc, u1, u2);
 }
 
-std::optional<ExitSample> BrdfTable::sample_transmission_exit(const Vec3& wi, double uc, double u1,
-                                                              double u2) const {
-    if (!(wi.z > 0) || !m_data.has_transmission) return std::nullopt;
-    return sample_part(query(wi), wi, 1, uc, u1, u2);
-}
-
 double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return 0;
     const Query q = query(wi);
     const double total = mixture_total(q, 0);
     if (!(total > 0)) return 0;
     return density(q, slot_points(q, wo, true), total, 0);
-}
-
-double BrdfTable::transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const {
-    if (!(wi.z > 0) || !(wo.z < 0) || !m_data.has_transmission) return 0;
-    const Query q = query(wi);
-    const double total = mixture_total(q, 1);
-    if (!(total > 0)) return 0;
-    return density(q, transmission_points(q, wi, wo, true), total, 1);
 }
 
 BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
@@ -616,17 +602,6 @@ BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
     interpolate(q, m_reflection, at, out.f);
     const double total = mixture_total(q, 0);
     out.pdf = total > 0 ? density(q, at, total, 0) : 0.0;
-    return out;
-}
-
-BsdfEval BrdfTable::f_and_transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const {
-    BsdfEval out{Spectrum(wavelength_count()), 0};
-    if (!(wi.z > 0) || !(wo.z < 0) || !m_data.has_transmission) return out;
-    const Query q = query(wi);
-    const SlotPoints at = transmission_points(q, wi, wo, true);
-    interpolate(q, m_transmission, at, out.f);
-    const double total = mixture_total(q, 1);
-    out.pdf = total > 0 ? density(q, at, total, 1) : 0.0;
     return out;
 }
 

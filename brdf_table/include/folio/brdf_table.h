@@ -95,11 +95,6 @@ class BrdfTable {
     Spectrum f_transmission(const Vec3& wi, const Vec3& wo) const;
     /// Its standard error per wavelength (as f_stderr).
     Spectrum f_transmission_stderr(const Vec3& wi, const Vec3& wo) const;
-    /// Draws a transmitted exit (wo below the sheet) for the incidence wi, as sample_exit does a
-    /// reflected one, with density transmission_exit_pdf(wi, wo).
-    std::optional<ExitSample> sample_transmission_exit(const Vec3& wi, double uc, double u1, double u2) const;
-    double transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const;
-    BsdfEval f_and_transmission_exit_pdf(const Vec3& wi, const Vec3& wo) const;
     /// The share of what leaves that is transmitted, T / (R + T), at the incidence wi (the
     /// neighbours' table energies, blended as sampling blends them); 0 without transmission.
     double transmitted_share(const Vec3& wi) const;

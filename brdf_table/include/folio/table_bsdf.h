@@ -8,7 +8,8 @@
 //             = table.f_transmission(wo, wi)  wi below it (light from the far side, transmitted)
 //   sample(wo): transmission with the table's transmitted share P_T = T / (R + T) at wo, else
 //               reflection, each drawn as the table's exit for the incidence wo;
-//   pdf(wi, wo) = (1 - P_T) exit_pdf(wo, wi) above, P_T transmission_exit_pdf(wo, wi) below,
+//   pdf(wi, wo) = (1 - P_T) exit_pdf(wo, wi) above, P_T times the transmission dome's own
+//               mixture density below (BrdfTable::scatter_eval, sample_scatter),
 // and one lookup of wo's neighbouring incidences serves f and pdf together. A table without a
 // transmission dome is opaque (P_T = 0). The viewer's side of a two-sided sheet is the table's
 // side: the back is TableBsdf(table.back()) in the frame of the sheet turned over.
