@@ -595,13 +595,16 @@ double BrdfTable::exit_pdf(const Vec3& wi, const Vec3& wo) const {
 }
 
 BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return {Spectrum(wavelength_count()), 0};
+    return eval_part(query(wi), wi, wo, 0);
+}
+
+BsdfEval BrdfTable::eval_part(const Query& q, const Vec3& wi, const Vec3& wo, int part) const {
     BsdfEval out{Spectrum(wavelength_count()), 0};
-    if (!(wi.z > 0) || !(wo.z > 0)) return out;
-    const Query q = query(wi);
-    const SlotPoints at = slot_points(q, wo, true);
-    interpolate(q, m_reflection, at, out.f);
-    const double total = mixture_total(q, 0);
-    out.pdf = total > 0 ? density(q, at, total, 0) : 0.0;
+    const SlotPoints at = part == 1 ? transmission_points(q, wi, wo, true) : slot_points(q, wo, true);
+    interpolate(q, part == 1 ? m_transmission : m_reflection, at, out.f);
+    const double total = mixture_total(q, part);
+    out.pdf = total > 0 ? density(q, at, total, part) : 0.0;
     return out;
 }
 
@@ -617,15 +620,13 @@ double BrdfTable::share_of(const Query& q) const {
 }
 
 BsdfEval BrdfTable::scatter_eval(const Vec3& wi, const Vec3& wo) const {
-    BsdfEval out{Spectrum(wavelength_count()), 0};
     const bool transmitted = wo.z < 0;
-    if (!(wi.z > 0) || !(wo.z != 0) || (transmitted && !m_data.has_transmission)) return out;
+    if (!(wi.z > 0) || !(wo.z != 0) || (transmitted && !m_data.has_transmission))
+        return {Spectrum(wavelength_count()), 0};
     const Query q = query(wi);
-    const int part = transmitted ? 1 : 0;
-    const SlotPoints at = transmitted ? transmission_points(q, wi, wo, true) : slot_points(q, wo, true);
-    interpolate(q, transmitted ? m_transmission : m_reflection, at, out.f);
-    const double total = mixture_total(q, part), share = share_of(q);
-    out.pdf = total > 0 ? density(q, at, total, part) * (transmitted ? share : 1 - share) : 0.0;
+    BsdfEval out = eval_part(q, wi, wo, transmitted ? 1 : 0);
+    const double share = share_of(q);
+    out.pdf *= transmitted ? share : 1 - share;
     return out;
 }
 

@@ -191,6 +191,8 @@ class BrdfTable {
     /// The transmission dome's slot points of the exit wo (below the sheet).
     SlotPoints transmission_points(const Query& q, const Vec3& wi, const Vec3& wo,
                                    bool jacobians = false) const;
+    /// f and the mixture density of part 0 (reflection) or 1 (transmission) at the exit wo.
+    BsdfEval eval_part(const Query& q, const Vec3& wi, const Vec3& wo, int part) const;
     /// T / (R + T) of the query's neighbours (0 without transmission).
     double share_of(const Query& q) const;
     /// Draws an exit of part 0 (reflection) or 1 (transmission).
