@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ./folio demo: the whole pipeline on the embedded default.
 #  1. the Figure 3 sheet (10 Scallan-Borch layers) beside its closed-form theory;
-#  2. the default coated sheet, printed (assets/models/default.model.json) and unprinted
-#     (default-paper.model.json): spectral tables with standard errors and run times;
+#  2. the demo's sheet, the matte-coated grade (assets/models/grades/matte-coated-60), unprinted
+#     (assets/models/default-paper.model.json) and printed with a 1 um film of process cyan
+#     (default.model.json): spectral tables with standard errors and run times;
 #  3. the lobes fitted to both tables (folio-fit), with their errors;
 #  4. the printed page mock-up (assets/scenes/default/) rendered with the tables and with the fits;
 #  5. a sheet printed on both sides held against a bright window (assets/scenes/window/): the
@@ -32,7 +33,7 @@ print("  %d rays in %.1f s (%.3g rays/s)" % (r["rays"], r["seconds"], r["rays_pe
 PY
 
 echo
-echo "== 2. The default coated sheet, unprinted and printed"
+echo "== 2. The matte-coated sheet (60 g/m2), unprinted and printed in process cyan"
 for name in default-paper default; do
   "$bin/folio-sim" run "$root/assets/models/$name.model.json" -o "$out/$name.gbrdf" --report "$out/$name.report.json" --quiet
   "$bin/folio-table" check "$out/$name.gbrdf" >/dev/null

@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# The README's design sweeps: gloss against binder fill and pigment size (the default coated
-# sheet), opacity against the number of fibre layers (grammage), ISO brightness and b* against
+# The README's design sweeps: gloss against binder fill and pigment size (a coated sheet:
+# calcite spheres in binder over 30 flat walls), opacity against the number of fibre layers (grammage), ISO brightness and b* against
 # the cellulose's absorption in the blue. Each writes DIR/<name>/sweep.{csv,json,png}.
 #   readme_sweeps.sh BIN_DIR OUT_DIR [RAYS]
 set -euo pipefail
 bin=$1; out=$2; rays=${3:-20000}
 here=$(cd "$(dirname "$0")" && pwd)
-models=$here/../models
-"$bin/folio-sim" sweep "$models/default-paper.model.json" \
+"$bin/folio-sim" sweep "$here/coated-sheet.model.json" \
   --set 'sample.components[1].binder_fill=0.6,0.8,0.9,0.95,1.0' \
   --set 'sample.components[1].radius_um=0.3,0.5,0.8' \
   --metrics gloss_20,gloss_60,gloss_75 --rays "$rays" -o "$out/gloss-binder" --quiet

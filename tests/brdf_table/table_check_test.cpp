@@ -57,7 +57,8 @@ TEST(TableCheck, ANonReciprocalTableFails) {
     }
 }
 
-// The shipped default tables (simulated, 20 000 rays per incidence) pass, as the README says.
+// The shipped default tables (the matte-coated grade, simulated from both sides at 100 000 rays
+// per incidence) pass, as the README says.
 TEST(TableCheck, TheShippedTablesPass) {
     for (const char* name : {"paper.gbrdf", "inked.gbrdf"}) {
         const BrdfTable t = BrdfTable::load(std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/" + name);

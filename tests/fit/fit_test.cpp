@@ -123,7 +123,8 @@ TEST(Fit, RecoversTheParametersFromAMonteCarloCapture) {
     }
 }
 
-// The default sheets (simulated, 20 000 rays per incidence): the stated error bound.
+// The default sheets (the matte-coated grade and its print in process cyan, simulated at 100 000
+// rays per incidence): the stated error bound.
 TEST(Fit, DefaultSheetsFitWithinTheStatedBound) {
     for (const auto& [file, bound] : {std::pair{"paper.gbrdf", 0.04}, std::pair{"inked.gbrdf", 0.1}}) {
         const BrdfTable table =

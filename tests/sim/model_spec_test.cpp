@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "folio/error.h"
 #include "folio/run/simulate.h"
 #include "support/models.h"
@@ -39,6 +41,44 @@ TEST(ModelSpec, TheExampleModelParses) {
         load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/scallan-borch-10.model.json");
     EXPECT_EQ(m.wavelengths_nm.size(), 1u);
     EXPECT_EQ(m.components.size(), 1u);
+}
+
+// The demo's sheet is the matte-coated grade preset: the same materials and microstructure
+// (only the capture differs: 8 wavelengths, both sides), and its printed variant is that sheet
+// under a 1 um film of the library's process cyan -- so the demo cannot drift from the grade.
+TEST(ModelSpec, TheDemoSheetIsTheMatteCoatedGrade) {
+    const std::string models = std::string(FOLIO_SOURCE_DIR) + "/assets/models/";
+    const auto read = [&](const std::string& file) {
+        std::ifstream in(models + file);
+        return Json::parse(in);
+    };
+    const Json grade = read("grades/matte-coated-60.model.json");
+    const Json paper = read("default-paper.model.json");
+    const Json printed = read("default.model.json");
+    EXPECT_EQ(paper["materials"], grade["materials"]);
+    EXPECT_EQ(paper["sample"], grade["sample"]);
+    EXPECT_EQ(paper["capture"]["sides"], "both");
+
+    Json printed_materials = printed["materials"];
+    ASSERT_EQ(printed_materials["ink"], Json({{"library", "ink-cyan"}}));
+    printed_materials.erase("ink");
+    EXPECT_EQ(printed_materials, grade["materials"]);
+    Json printed_sample = printed["sample"];
+    const Json ink = printed_sample["components"].back();
+    EXPECT_EQ(ink["type"], "ink");
+    EXPECT_EQ(ink["material"], "ink");
+    EXPECT_DOUBLE_EQ(ink["thickness_um"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(ink["coverage"].get<double>(), 1.0);
+    printed_sample["components"].erase(printed_sample["components"].size() - 1);
+    EXPECT_EQ(printed_sample, grade["sample"]);
+    for (const Json* j : {&paper, &printed}) {
+        EXPECT_EQ((*j)["light"], paper["light"]);
+        EXPECT_EQ((*j)["incidence"], grade["incidence"]);
+        EXPECT_EQ((*j)["capture"], paper["capture"]);
+    }
+    // Both parse as models.
+    EXPECT_EQ(load_model(models + "default-paper.model.json").components.size(), 2u);
+    EXPECT_EQ(load_model(models + "default.model.json").components.size(), 3u);
 }
 
 TEST(ModelSpec, MalformedJsonNamesLineAndColumn) {

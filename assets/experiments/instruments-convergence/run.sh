@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Error against run time of two instruments on the default coated sheet: gloss_75 (its own
+# Error against run time of two instruments on a coated sheet (assets/sweeps/coated-sheet): gloss_75 (its own
 # channel) and opacity (the black-cavity and pad channels), at 2 500 ... 160 000 rays per channel.
 # The error is the jackknife standard error the measurement reports, the time its channels' time.
 #   run.sh BIN_DIR OUT_DIR [MAX_RAYS]
 set -euo pipefail
 bin=$1; out=$2; max_rays=${3:-160000}
 here=$(cd "$(dirname "$0")" && pwd)
-model=$here/../../models/default-paper.model.json
+model=$here/../../sweeps/coated-sheet.model.json
 mkdir -p "$out"
 csv=$out/instruments_convergence.csv
 echo "metric,rays,seconds,value,stderr" > "$csv"
