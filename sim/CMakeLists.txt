@@ -12,9 +12,11 @@ add_library(folio_sim STATIC
   src/theory/clear_slab.cpp
   src/theory/thin_film.cpp
   src/theory/sphere_scattering.cpp
+  src/theory/radiative_transfer.cpp
   src/optics/film_stack.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp
+  src/model/spectrum_reader.cpp
   src/geometry/sample_scene.cpp
   src/geometry/scene_builder.cpp
   src/geometry/component_registry.cpp
@@ -30,6 +32,7 @@ add_library(folio_sim STATIC
   src/geometry/fibre_web.cpp
   src/geometry/ink.cpp
   src/geometry/film.cpp
+  src/geometry/turbid.cpp
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp

@@ -47,6 +47,7 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/dense_packing_test.cpp
   sim/platelets_test.cpp
   sim/material_library_test.cpp
+  sim/radiative_transfer_test.cpp
   sim/sheet_summary_test.cpp)
 
 folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
@@ -60,7 +61,8 @@ folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_instruments_test.cpp
   sim/validation_clay_gloss_test.cpp
   sim/validation_inks_test.cpp
-  sim/validation_grades_test.cpp)
+  sim/validation_grades_test.cpp
+  sim/validation_turbid_test.cpp)
 
 if(FOLIO_WITH_FIT)
   folio_gtest(folio_fit_tests unit LIBRARIES folio_fit Ceres::ceres SOURCES

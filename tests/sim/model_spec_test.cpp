@@ -81,6 +81,35 @@ TEST(ModelSpec, TheDemoSheetIsTheMatteCoatedGrade) {
     EXPECT_EQ(load_model(models + "default.model.json").components.size(), 3u);
 }
 
+// A turbid slab's keys: the asymmetry inside (-1, 1), an index from "ior" or "material" (not
+// both), absorption once, a solid fraction only with a solid.
+TEST(ModelSpec, TurbidKeys) {
+    const auto turbid = [](const Json& extra) {
+        Json j = good();
+        Json c = {{"type", "turbid"}, {"thickness_um", 100}, {"mu_s_per_mm", 10}};
+        for (const auto& [k, v] : extra.items())
+            c[k] = v;
+        j["sample"]["components"] = Json::array({c});
+        return j;
+    };
+    EXPECT_EQ(error_of(turbid({{"g", 0.9}, {"ior", 1.5}})), "");
+    expect_error(turbid({{"g", 1.0}}),
+                 "sample.components[0].g: the Henyey-Greenstein asymmetry must lie in (-1, 1)");
+    expect_error(turbid({{"g", {{"nm", {400, 700}}, {"g", {0.5, -1.2}}}}}), "components[0].g: the Henyey");
+    expect_error(turbid({{"mu_s_per_mm", -1}}), "sample.components[0].mu_s_per_mm: expected a number >= 0");
+    expect_error(turbid({{"ior", 1.5}, {"material", "cellulose"}}),
+                 "components[0].ior: give \"ior\" or \"material\"");
+    expect_error(turbid({{"material", "cellulose"}, {"mu_a_per_mm", 1}}),
+                 "components[0].mu_a_per_mm: the material \"cellulose\" absorbs already");
+    expect_error(turbid({{"solid_fraction", 0.5}}), "components[0].solid_fraction: only with \"material\"");
+    expect_error(turbid({{"material", "cellulose"}, {"solid_fraction", 1.5}}),
+                 "solid_fraction: expected a fraction");
+    expect_error(turbid({{"material", "pulp"}}), "components[0].material: no material named 'pulp'");
+    Json missing = turbid({});
+    missing["sample"]["components"][0].erase("mu_s_per_mm");
+    expect_error(missing, "components[0].mu_s_per_mm");
+}
+
 TEST(ModelSpec, MalformedJsonNamesLineAndColumn) {
     try {
         parse_json_text("{\n  \"name\": \"x\",\n  \"light\": { \"wavelengths_nm\": [670,] }\n}", "m.json");

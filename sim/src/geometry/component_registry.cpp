@@ -14,13 +14,14 @@ std::unique_ptr<Component> parse_coating(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_fibre_web(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_ink(JsonReader&, const ComponentContext&);
 std::unique_ptr<Component> parse_film(JsonReader&, const ComponentContext&);
+std::unique_ptr<Component> parse_turbid(JsonReader&, const ComponentContext&);
 
 namespace {
 const std::map<std::string, ComponentParser>& parsers() {
     static const std::map<std::string, ComponentParser> table = {
         {"layers", parse_layers},   {"formation", parse_formation}, {"halfspace", parse_halfspace},
         {"spheres", parse_spheres}, {"coating", parse_coating},     {"fiber_web", parse_fibre_web},
-        {"ink", parse_ink},         {"film", parse_film},
+        {"ink", parse_ink},         {"film", parse_film},           {"turbid", parse_turbid},
     };
     return table;
 }

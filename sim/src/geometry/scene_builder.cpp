@@ -70,6 +70,15 @@ int32_t SceneBuilder::medium(const std::string& name) {
     return index;
 }
 
+int32_t SceneBuilder::add_medium(const Material& material, const std::string& where) {
+    if (m_medium_index.count(material.name) || m_materials.count(material.name))
+        throw Error(where + ": a medium named '" + material.name + "' exists already");
+    m_media.push_back(evaluate_material(material, m_wavelengths, where));
+    const int32_t index = static_cast<int32_t>(m_media.size() - 1);
+    m_medium_index[material.name] = index;
+    return index;
+}
+
 void SceneBuilder::add_full_plane(double z_um, int32_t below, int32_t above, const std::string& who) {
     auto it = m_full_planes.find(z_um);
     if (it == m_full_planes.end()) {

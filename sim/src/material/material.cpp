@@ -23,6 +23,17 @@ Medium evaluate_material(const Material& m, const std::vector<double>& wavelengt
         medium.eta.emplace_back(n, k);
         medium.absorption_per_um.push_back(alpha);
         medium.absorbing = medium.absorbing || alpha > 0;
+        if (m.scattering_per_um) {
+            const double mu_s = m.scattering_per_um->at(nm, where + ".scattering_per_um");
+            const double g = m.hg_g ? m.hg_g->at(nm, where + ".g") : 0.0;
+            if (!(mu_s >= 0) || !std::isfinite(mu_s))
+                throw Error(where + ".scattering_per_um: must be finite and >= 0");
+            if (!(g > -1 && g < 1))
+                throw Error(where + ".g: must lie in (-1, 1) at " + std::to_string(nm) + " nm");
+            medium.scattering_per_um.push_back(mu_s);
+            medium.hg_g.push_back(g);
+            medium.scattering = medium.scattering || mu_s > 0;
+        }
     }
     return medium;
 }

@@ -40,4 +40,15 @@ double SpectralCurve::min_value() const {
     return m_values.empty() ? 0.0 : *std::min_element(m_values.begin(), m_values.end());
 }
 
+double SpectralCurve::max_value() const {
+    return m_values.empty() ? 0.0 : *std::max_element(m_values.begin(), m_values.end());
+}
+
+SpectralCurve SpectralCurve::scaled(double factor) const {
+    SpectralCurve out = *this;
+    for (double& v : out.m_values)
+        v *= factor;
+    return out;
+}
+
 }  // namespace folio

@@ -8,6 +8,7 @@
 
 #include "folio/error.h"
 #include "folio/material/material_library.h"
+#include "folio/model/spectrum_reader.h"
 
 namespace folio {
 
@@ -32,29 +33,6 @@ const char* to_string(Backing b) {
 
 namespace {
 
-// A spectral quantity: a number, or {"nm": [...], "<value_key>": [...]}.
-SpectralCurve parse_spectrum(JsonReader& r, const std::string& key, const std::string& value_key,
-                             bool positive_only) {
-    const Json& j = r.raw(key);
-    if (j.is_number()) {
-        const double v = r.number(key);
-        if (positive_only ? !(v > 0) : v < 0)
-            r.fail(key, std::string("expected a number ") + (positive_only ? "> 0" : ">= 0") + ", got " +
-                            j.dump());
-        return SpectralCurve(v);
-    }
-    if (!j.is_object())
-        r.fail(key, "expected a number or a spectral table {\"nm\": [...], \"" + value_key + "\": [...]}");
-    JsonReader table = r.object(key);
-    std::vector<double> nm = table.numbers("nm", 1);
-    std::vector<double> values = table.numbers(value_key, 1);
-    table.finish();
-    for (double v : values)
-        if (positive_only ? !(v > 0) : v < 0)
-            r.fail(key, std::string("spectral values must be ") + (positive_only ? "> 0" : ">= 0"));
-    return SpectralCurve(std::move(nm), std::move(values), r.where(key));
-}
-
 /// A material: its own keys, or {"library": name} (material_library.h) with any of its keys
 /// overridden (k or absorption_per_um replaces the library's absorption).
 Material parse_material(JsonReader& r, const std::string& name) {
@@ -72,18 +50,18 @@ Material parse_material(JsonReader& r, const std::string& name) {
         }
         m = lib->material;
         m.name = name;
-        if (r.has("ior")) m.ior = parse_spectrum(r, "ior", "n", /*positive_only=*/true);
+        if (r.has("ior")) m.ior = parse_spectrum(r, "ior", "n", SpectrumValues::Positive);
     } else {
-        m.ior = parse_spectrum(r, "ior", "n", /*positive_only=*/true);
+        m.ior = parse_spectrum(r, "ior", "n", SpectrumValues::Positive);
     }
     if (r.has("k") && r.has("absorption_per_um"))
         r.fail("k", "give either k or absorption_per_um, not both (absorption_per_um = 4 pi k / lambda)");
     if (r.has("k")) {
-        m.k = parse_spectrum(r, "k", "k", false);
+        m.k = parse_spectrum(r, "k", "k", SpectrumValues::NonNegative);
         m.absorption_per_um.reset();
     }
     if (r.has("absorption_per_um")) {
-        m.absorption_per_um = parse_spectrum(r, "absorption_per_um", "a", false);
+        m.absorption_per_um = parse_spectrum(r, "absorption_per_um", "a", SpectrumValues::NonNegative);
         m.k.reset();
     }
     if (r.has("density_g_cm3")) m.density_g_cm3 = r.positive("density_g_cm3");

@@ -315,9 +315,17 @@ std::unique_ptr<SampleScene> build_sample_scene(const ModelSpec& model, uint64_t
 }
 
 bool is_dispersive(const SampleScene& scene) {
-    for (const Medium& m : scene.media())
+    const auto varies = [](const std::vector<double>& v) {
+        for (double x : v)
+            if (x != v.front()) return true;
+        return false;
+    };
+    for (const Medium& m : scene.media()) {
         for (const auto& e : m.eta)
             if (e.real() != m.eta.front().real()) return true;
+        // A turbid medium's free paths and scattering angles are drawn for one wavelength.
+        if (m.scattering && (varies(m.scattering_per_um) || varies(m.hg_g))) return true;
+    }
     return false;
 }
 
@@ -326,6 +334,9 @@ PolarizationMode choose_mode(Polarization light, const SampleScene& scene, bool 
     if (force_stokes) return PolarizationMode::Stokes;
     const SurfaceOrientations& o = scene.orientations();
     if (scene.backing() == Backing::White || o.oblique) return PolarizationMode::Stokes;
+    // A turbid medium turns light out of every plane of incidence (and depolarises it).
+    for (const Medium& m : scene.media())
+        if (m.scattering) return PolarizationMode::Stokes;
     if (o.vertical && !normal_incidence) return PolarizationMode::Stokes;
     if (normal_incidence) return PolarizationMode::ScalarNormal;
     switch (light) {

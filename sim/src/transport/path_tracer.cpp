@@ -32,8 +32,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// The per-wavelength energy a path carries: intensities, or Stokes vectors when kStokes.
 template <bool kStokes> struct Carrier {
     int first = 0, count = 1;
-    std::array<double, kMaxWavelengths> w{};
-    std::array<optics::Stokes, kStokes ? kMaxWavelengths : 1> s{};
+    // Only the first `count` entries are ever set or read: left uninitialised, a ray does not
+    // pay for clearing 64 wavelengths' Stokes vectors it does not carry.
+    std::array<double, kMaxWavelengths> w;
+    std::array<optics::Stokes, kStokes ? kMaxWavelengths : 1> s;
     Vec3 e_ref;  // Stokes reference axis (s), perpendicular to the direction
 
     double intensity(int i) const { return kStokes ? s[i][0] : w[i]; }
@@ -111,7 +113,12 @@ template <bool kStokes> class Tracer {
         Vec3 p{m_rng.uniform() * W, m_rng.uniform() * H, m_scene.z_top_um() + 4 * offset};
         int32_t medium = kAirMedium;
         int64_t wraps = 0;
-        out = PathOutcome();
+        // Reset in place (no 64-wavelength temporary): the carried wavelengths' weights are
+        // all a reader looks at.
+        out.kind = ExitKind::Absorbed;
+        out.direction = Vec3();
+        out.segments = 0;
+        std::fill(out.weight.begin(), out.weight.begin() + c.count, 0.0);
         // The wavelengths this ray carries, whatever ends it (an exit, a loss, the roulette or
         // the black backing), so the tally books its energy to them alone.
         out.first_wavelength = c.first;
@@ -135,6 +142,27 @@ template <bool kStokes> class Tracer {
                 up_into_sheet_above(c, p, d, medium, offset, out);
                 continue;
             }
+            // In a turbid medium the ray flies until it has crossed an optical depth (in mu_s,
+            // at the ray's first wavelength: a spectral mu_s or g makes the transport
+            // dispersive) drawn from Exp(1) at its last scattering -- carried across walls,
+            // interfaces and media, so a flight cut short by a wall or a surface continues with
+            // what is left of it (drawing afresh there would scatter too often: the draw was
+            // already known to exceed the cut).
+            const Medium& here = m_scene.medium(medium);
+            double mu_s = 0, free_path = kInf;
+            if (here.scattering) {
+                mu_s = here.scattering_per_um[static_cast<size_t>(c.first)];
+                if (here.is_slab()) {
+                    const SlabFlight f = fly_in_slab(c, p, d, medium, here, out);
+                    if (f == SlabFlight::Absorbed) {
+                        out.kind = ExitKind::Absorbed;
+                        return;
+                    }
+                    if (f == SlabFlight::Capped) continue;  // the cap test above ends the path
+                }
+                if (m_depth_left < 0) m_depth_left = exponential_depth();
+                if (mu_s > 0) free_path = m_depth_left / mu_s;
+            }
             // Distances to the tile's side walls and to the floor.
             const double tx = d.x > 0 ? (W - p.x) / d.x : d.x < 0 ? -p.x / d.x : kInf;
             const double ty = d.y > 0 ? (H - p.y) / d.y : d.y < 0 ? -p.y / d.y : kInf;
@@ -147,11 +175,22 @@ template <bool kStokes> class Tracer {
             ++out.segments;
             const bool got = m_scene.intersect(p, d, t_limit, hit);
             const double t = got ? hit.t : t_limit;
+            if (free_path < t) {  // scattered before the surface, the wall or the floor
+                attenuate(c, medium, free_path);
+                p = p + d * free_path;
+                scatter(c, d, here);
+                if (!roulette(c)) {
+                    out.kind = ExitKind::Absorbed;
+                    return;
+                }
+                continue;
+            }
             if (!std::isfinite(t)) {  // horizontal ray with no wall ahead: cannot leave
                 out.kind = ExitKind::Lost;
                 c.copy_to(out);
                 return;
             }
+            if (mu_s > 0) m_depth_left = std::max(0.0, m_depth_left - mu_s * t);
             attenuate(c, medium, t);
             p = p + d * t;
             if (got) {
@@ -176,6 +215,91 @@ template <bool kStokes> class Tracer {
         // Bouguer-Beer: I = I0 exp(-alpha d).
         for (int i = 0; i < c.count; ++i)
             c.scale(i, std::exp(-m.absorption_per_um[c.first + i] * t));
+    }
+
+    enum class SlabFlight { ToBoundary, Absorbed, Capped };
+
+    /// Inside a bare turbid slab (nothing but its two planes) its boundary is known, so the
+    /// flights that end before it -- most of them -- need no scene query: this loop scatters
+    /// until a flight would reach the boundary (the caller then finds the surface there, with
+    /// what is left of the flight's depth), the roulette ends the path, or the path cap is hit.
+    /// The lateral position is wrapped into the tile once at the end: the slab is uniform.
+    SlabFlight fly_in_slab(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t medium, const Medium& slab,
+                           PathOutcome& out) {
+        const double mu_s = slab.scattering_per_um[static_cast<size_t>(c.first)];
+        if (!(mu_s > 0)) return SlabFlight::ToBoundary;
+        const double mean_free_path = 1 / mu_s;
+        SlabFlight result = SlabFlight::ToBoundary;
+        for (;;) {
+            if (m_depth_left < 0) m_depth_left = exponential_depth();
+            const double free_path = m_depth_left * mean_free_path;
+            if (!(free_path < distance_to_slab_boundary(slab, p, d))) break;
+            if (++out.segments >= m_setup.limits.max_segments) {
+                result = SlabFlight::Capped;
+                break;
+            }
+            attenuate(c, medium, free_path);
+            p = p + d * free_path;
+            scatter(c, d, slab);
+            if (!roulette(c)) return SlabFlight::Absorbed;
+        }
+        wrap_into_tile(p, m_scene.tile_x_um(), m_scene.tile_y_um());
+        return result;
+    }
+
+    /// An optical depth drawn from Exp(1): -ln(1 - u), 1 - u exact for Rng's u = k 2^-53 and
+    /// in (0, 1], so the logarithm is finite.
+    double exponential_depth() { return -std::log(1 - m_rng.uniform()); }
+
+    /// Distance along d from p (inside) to the turbid slab's top or bottom plane.
+    static double distance_to_slab_boundary(const Medium& slab, const Vec3& p, const Vec3& d) {
+        if (d.z > 0) return std::max(0.0, (slab.slab_top_um - p.z) / d.z);
+        if (d.z < 0) return std::max(0.0, (p.z - slab.slab_bottom_um) / -d.z);
+        return kInf;
+    }
+
+    /// The periodic image of p inside the closed tile [0, W] x [0, H] (a flight inside a
+    /// laterally uniform slab may cross any number of side walls). A point on a wall stays
+    /// there, as wrap() leaves it: moved to the opposite wall it would face that wall at
+    /// distance zero and be sent back, forever.
+    static void wrap_into_tile(Vec3& p, double W, double H) {
+        if (p.x < 0 || p.x > W) p.x -= W * std::floor(p.x / W);
+        if (p.y < 0 || p.y > H) p.y -= H * std::floor(p.y / H);
+    }
+
+    /// Scattering in a turbid medium: a new direction about d from the Henyey-Greenstein phase
+    /// function (azimuth uniform). Polarisation is scalar inside the medium: the scattered
+    /// light is taken as unpolarised (the Stokes vector keeps its intensity only), the
+    /// approximation of radiative-transfer codes that use a scalar phase function; what the
+    /// slab's Fresnel boundaries do to it is polarised again. Absorption is by weight, along
+    /// the flight (attenuate), as in every other medium.
+    void scatter(Carrier<kStokes>& c, Vec3& d, const Medium& m) {
+        m_depth_left = -1;  // the next flight draws its own depth
+        const double g = m.hg_g[static_cast<size_t>(c.first)];
+        const double mu = sample_henyey_greenstein_cos(g, m_rng.uniform());
+        const double sin_theta = std::sqrt(std::max(0.0, 1 - mu * mu));
+        // A uniform azimuth without trigonometry (von Neumann 1951): a uniform point (a, b) of
+        // the unit disk has a uniform angle psi, and (cos 2 psi, sin 2 psi) =
+        // ((a^2 - b^2) / r^2, 2 a b / r^2); 4/pi tries on average.
+        double a, b, r2;
+        do {
+            a = 2 * m_rng.uniform() - 1;
+            b = 2 * m_rng.uniform() - 1;
+            r2 = a * a + b * b;
+        } while (r2 > 1 || r2 < 1e-300);
+        const double cos_phi = (a * a - b * b) / r2, sin_phi = 2 * a * b / r2;
+        const Basis frame(d);
+        d = frame.s * (sin_theta * cos_phi) + frame.t * (sin_theta * sin_phi) + frame.n * mu;
+        // Unit to rounding already (an orthonormal frame, unit coefficients); one Newton step
+        // for 1/|d| keeps thousands of scatterings from drifting, without a sqrt or a division.
+        d = d * (1.5 - 0.5 * dot(d, d));
+        if constexpr (kStokes) {
+            for (int i = 0; i < c.count; ++i)
+                c.s[i] = {c.s[i][0], 0, 0, 0};
+            // Any axis perpendicular to d will do for unpolarised light: the azimuthal one of
+            // the old frame, -sin(phi) s + cos(phi) t, is unit and perpendicular to the new d.
+            c.e_ref = frame.t * cos_phi - frame.s * sin_phi;
+        }
     }
 
     static void wrap(Vec3& p, const Vec3& d, double tx, double ty, double t_wall, double W, double H) {
@@ -472,6 +596,9 @@ template <bool kStokes> class Tracer {
     Rng& m_rng;
     PolarizationMode m_channel = PolarizationMode::Stokes;
     int m_sheet = 0;  // which sheet of the pad the path is in (0: the top one)
+    // Turbid media: the optical depth (in mu_s) the ray still flies before it scatters; < 0
+    // until it first enters a scattering medium and after each scattering.
+    double m_depth_left = -1;
 };
 
 }  // namespace

@@ -30,6 +30,11 @@ class SceneBuilder {
 
     /// Index of a material's medium (evaluated at the wavelengths once). 0 is air.
     int32_t medium(const std::string& material_name);
+    /// A medium a component makes of its own (a turbid slab's material), added under its name,
+    /// which must not be a material's; `where` names it in errors. Returns its index; medium_at
+    /// lets the component set what only it knows (a slab's bounds).
+    int32_t add_medium(const Material& material, const std::string& where);
+    Medium& medium_at(int32_t index) { return m_media[static_cast<size_t>(index)]; }
     static constexpr int32_t kAir = kAirMedium;
 
     double tile_x_um() const { return m_tile_x; }

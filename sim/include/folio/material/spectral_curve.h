@@ -17,6 +17,9 @@ class SpectralCurve {
     /// Value at wavelength_nm; throws folio::Error naming `where` outside the table's range.
     double at(double wavelength_nm, const std::string& where) const;
     double min_value() const;
+    double max_value() const;
+    /// The curve times a constant (e.g. a coefficient per mm as per um).
+    SpectralCurve scaled(double factor) const;
 
   private:
     std::vector<double> m_nm, m_values;

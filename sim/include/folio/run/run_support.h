@@ -21,12 +21,14 @@ namespace folio {
 /// realised is appended to `realised` (with its "type").
 std::unique_ptr<SampleScene> build_sample_scene(const ModelSpec& model, uint64_t seed, Json& realised);
 
-/// Some medium's refractive index varies with wavelength: each ray must carry one wavelength.
+/// Some medium's refractive index (or a turbid medium's mu_s or g) varies with wavelength: each
+/// ray must carry one wavelength.
 bool is_dispersive(const SampleScene& scene);
 
 /// Leave out what the scene does not need: a scalar weight is exact where s and p light never
 /// mix -- every interface parallel to the sheet, or normal incidence on a scene whose other
-/// faces are parallel to the light -- and there is no depolarising white backing.
+/// faces are parallel to the light -- and there is no depolarising white backing and no turbid
+/// medium (its scattering leaves every plane of incidence).
 PolarizationMode choose_mode(Polarization light, const SampleScene& scene, bool normal_incidence,
                              bool force_stokes);
 
