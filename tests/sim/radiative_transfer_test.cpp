@@ -2,7 +2,11 @@
 // sampler, against what is known of them independently of Folio's transport.
 #include "folio/theory/radiative_transfer.h"
 
+#include "folio/theory/adding_doubling.h"
+#include "folio/theory/stack_of_plates.h"
+
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -105,6 +109,66 @@ TEST(RadiativeTransferTheory, SingleScatteringLimits) {
     EXPECT_EQ(theory::single_scattering_slab(0.0, 0.9, 0.5).reflectance, 0.0);
     EXPECT_EQ(theory::similar_isotropic_albedo(0.9, 0.0), 0.9);
     EXPECT_NEAR(theory::similar_isotropic_albedo(0.989010989, 0.9), 0.9, 1e-8);
+}
+
+// Adding-doubling against what is known without it: van de Hulst's tabulated slabs
+// (index-matched), Chandrasekhar's semi-infinite medium, energy conservation, and a
+// non-scattering absorbing plate with Fresnel faces (the stack of plates, s and p).
+TEST(AddingDoubling, AgreesWithTheTablesAndTheClosedForms) {
+    theory::SlabSpec vdh;
+    vdh.tau = 2;
+    vdh.albedo = 0.9;
+    vdh.g = 0.75;
+    const theory::SlabRT a = theory::adding_doubling_slab(vdh);
+    EXPECT_NEAR(a.reflectance, 0.09739, 1e-4);
+    EXPECT_NEAR(a.transmittance, 0.66096, 1e-4);
+
+    theory::SlabSpec iso;
+    iso.tau = 1;
+    iso.albedo = 1;
+    const theory::SlabRT b = theory::adding_doubling_slab(iso);
+    EXPECT_NEAR(b.reflectance, 0.34133, 1e-4);
+    EXPECT_NEAR(b.reflectance + b.transmittance, 1.0, 1e-9);
+
+    theory::SlabSpec deep;
+    deep.tau = 40;
+    deep.albedo = 0.9;
+    EXPECT_NEAR(theory::adding_doubling_slab(deep).reflectance,
+                theory::semi_infinite_isotropic_albedo(0.9, 1.0), 2e-4);
+
+    theory::SlabSpec plate;
+    plate.tau = 0.4;  // 200 um at 0.002 /um
+    plate.albedo = 0;
+    plate.n_slab = 1.5;
+    theory::SheetSpec sheet;
+    sheet.layers = 1;
+    sheet.ior = 1.5;
+    sheet.thickness_um = 200;
+    sheet.absorption_per_um = 0.002;
+    const theory::LayerRT e = theory::stack_of_plates(sheet, Polarization::Unpolarized);
+    const theory::SlabRT c = theory::adding_doubling_slab(plate);
+    EXPECT_NEAR(c.reflectance, e.reflectance, 1e-9);
+    EXPECT_NEAR(c.transmittance, e.transmittance, 1e-9);
+
+    // Converged in the streams: 32 and 96 agree on a mismatched slab.
+    for (double n : {1.33, 1.5}) {
+        theory::SlabSpec coarse = vdh, fine = vdh;
+        coarse.n_slab = fine.n_slab = n;
+        fine.streams = 96;
+        const theory::SlabRT x = theory::adding_doubling_slab(coarse), y = theory::adding_doubling_slab(fine);
+        std::printf("n %.2f: R %.6f / %.6f, T %.6f / %.6f (32 / 96 streams)\n", n, x.reflectance,
+                    y.reflectance, x.transmittance, y.transmittance);
+        EXPECT_NEAR(x.reflectance, y.reflectance, 1e-4) << n;
+        EXPECT_NEAR(x.transmittance, y.transmittance, 1e-4) << n;
+    }
+
+    // A conservative mismatched slab conserves energy, whatever traps its light.
+    theory::SlabSpec trap = vdh;
+    trap.albedo = 1;
+    trap.n_slab = 1.5;
+    const theory::SlabRT d = theory::adding_doubling_slab(trap);
+    EXPECT_NEAR(d.reflectance + d.transmittance, 1.0, 1e-6);
+    EXPECT_TRUE(std::isfinite(d.reflectance) && d.reflectance > 0.04);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "folio/conventions.h"
+#include "folio/theory/adding_doubling.h"
 #include "folio/theory/radiative_transfer.h"
 #include "folio/theory/stack_of_plates.h"
 #include "support/models.h"
@@ -116,6 +117,37 @@ TEST(ValidationTurbid, SemiInfiniteIsotropicMedium) {
             EXPECT_TRUE(test::within(r.R.mean, expected, r.R.stderr_, 2e-4)) << albedo << " " << theta;
             EXPECT_LT(r.T.mean, 1e-6);
         }
+    }
+}
+
+// Index-mismatched slabs (n = 1.5 and 1.33 in air): Fresnel faces that trap the diffuse light
+// beyond their critical angle, against adding-doubling (sim/theory/adding_doubling.h), which
+// follows each stream's s and p between the faces as the transport's Stokes vectors do. R
+// includes the specular 0.04 of the top face; T the unscattered beam.
+TEST(ValidationTurbid, IndexMismatchedSlabAgainstAddingDoubling) {
+    struct Case {
+        double tau, albedo, g, n;
+    };
+    for (const Case& k : {Case{2, 0.9, 0.75, 1.5}, Case{1, 0.99, 0.0, 1.33}, Case{5, 0.95, 0.9, 1.5}}) {
+        Slab s;
+        s.thickness_um = 1000;
+        s.mu_s_per_mm = k.tau * k.albedo;
+        s.mu_a_per_mm = k.tau * (1 - k.albedo);
+        s.g = k.g;
+        s.ior = k.n;
+        theory::SlabSpec spec;
+        spec.tau = k.tau;
+        spec.albedo = k.albedo;
+        spec.g = k.g;
+        spec.n_slab = k.n;
+        const theory::SlabRT e = theory::adding_doubling_slab(spec);
+        const RT r = run_slab(s, 400'000);
+        std::printf("n %.2f tau %.0f albedo %.2f g %.2f: R %.5f +- %.5f (adding-doubling %.5f), T %.5f +- "
+                    "%.5f (%.5f)\n",
+                    k.n, k.tau, k.albedo, k.g, r.R.mean, r.R.stderr_, e.reflectance, r.T.mean, r.T.stderr_,
+                    e.transmittance);
+        EXPECT_TRUE(test::within(r.R.mean, e.reflectance, r.R.stderr_, 5e-4)) << k.n << " " << k.tau;
+        EXPECT_TRUE(test::within(r.T.mean, e.transmittance, r.T.stderr_, 5e-4)) << k.n << " " << k.tau;
     }
 }
 

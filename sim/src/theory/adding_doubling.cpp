@@ -1,0 +1,240 @@
+#include "folio/theory/adding_doubling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+#include <vector>
+
+#include "folio/conventions.h"
+#include "folio/optics/fresnel.h"
+#include "folio/sampling.h"
+
+namespace folio::theory {
+
+namespace {
+
+/// A dense square matrix, row-major.
+struct Matrix {
+    int n = 0;
+    std::vector<double> a;
+    explicit Matrix(int size, double diagonal = 0) : n(size), a(static_cast<size_t>(size) * size, 0.0) {
+        for (int i = 0; i < n; ++i)
+            (*this)(i, i) = diagonal;
+    }
+    double& operator()(int i, int j) { return a[static_cast<size_t>(i) * n + j]; }
+    double operator()(int i, int j) const { return a[static_cast<size_t>(i) * n + j]; }
+};
+
+Matrix operator*(const Matrix& x, const Matrix& y) {
+    Matrix z(x.n);
+    for (int i = 0; i < x.n; ++i)
+        for (int k = 0; k < x.n; ++k) {
+            const double xik = x(i, k);
+            if (xik == 0) continue;
+            for (int j = 0; j < x.n; ++j)
+                z(i, j) += xik * y(k, j);
+        }
+    return z;
+}
+
+Matrix operator+(Matrix x, const Matrix& y) {
+    for (size_t i = 0; i < x.a.size(); ++i)
+        x.a[i] += y.a[i];
+    return x;
+}
+
+Matrix operator-(Matrix x, const Matrix& y) {
+    for (size_t i = 0; i < x.a.size(); ++i)
+        x.a[i] -= y.a[i];
+    return x;
+}
+
+/// x^-1 by Gauss-Jordan elimination with partial pivoting.
+Matrix inverse(Matrix x) {
+    const int n = x.n;
+    Matrix inv(n, 1.0);
+    for (int c = 0; c < n; ++c) {
+        int pivot = c;
+        for (int r = c + 1; r < n; ++r)
+            if (std::abs(x(r, c)) > std::abs(x(pivot, c))) pivot = r;
+        if (!(std::abs(x(pivot, c)) > 1e-300)) throw std::runtime_error("adding-doubling: singular matrix");
+        for (int j = 0; j < n; ++j) {
+            std::swap(x(c, j), x(pivot, j));
+            std::swap(inv(c, j), inv(pivot, j));
+        }
+        const double d = 1 / x(c, c);
+        for (int j = 0; j < n; ++j) {
+            x(c, j) *= d;
+            inv(c, j) *= d;
+        }
+        for (int r = 0; r < n; ++r) {
+            if (r == c || x(r, c) == 0) continue;
+            const double f = x(r, c);
+            for (int j = 0; j < n; ++j) {
+                x(r, j) -= f * x(c, j);
+                inv(r, j) -= f * inv(c, j);
+            }
+        }
+    }
+    return inv;
+}
+
+/// Solves x v = b (Gauss elimination through the inverse: the systems here are small).
+std::vector<double> solve(const Matrix& x, const std::vector<double>& b) {
+    const Matrix inv = inverse(x);
+    std::vector<double> v(b.size(), 0.0);
+    for (int i = 0; i < x.n; ++i)
+        for (int j = 0; j < x.n; ++j)
+            v[i] += inv(i, j) * b[j];
+    return v;
+}
+
+/// Gauss-Legendre cosines and weights on (0, 1).
+void gauss_legendre(int n, std::vector<double>& mu, std::vector<double>& w) {
+    for (int i = 0; i < n; ++i) {
+        double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
+        for (int it = 0; it < 100; ++it) {
+            double p0 = 1, p1 = z;
+            for (int k = 2; k <= n; ++k) {
+                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n * (z * p1 - p0) / (z * z - 1);
+            const double dz = p1 / dp;
+            z -= dz;
+            if (std::abs(dz) < 1e-15) break;
+        }
+        mu.push_back(0.5 * (1 - z));
+        w.push_back(1.0 / ((1 - z * z) * dp * dp));
+    }
+}
+
+/// The HG phase function averaged over the azimuth between directions of cosines mu_i and
+/// sign * mu_j (sign +1: the same hemisphere), per steradian.
+double azimuthal_hg(double g, double mu_i, double mu_j, double sign) {
+    constexpr int kAzimuths = 720;  // midpoint rule in phi; the integrand is periodic and smooth
+    const double si = std::sqrt(std::max(0.0, 1 - mu_i * mu_i)),
+                 sj = std::sqrt(std::max(0.0, 1 - mu_j * mu_j));
+    double sum = 0;
+    for (int k = 0; k < kAzimuths; ++k) {
+        const double phi = kPi * (k + 0.5) / kAzimuths;  // symmetric in phi: half the circle
+        sum += henyey_greenstein_pdf(g, sign * mu_i * mu_j + si * sj * std::cos(phi));
+    }
+    return sum / kAzimuths;
+}
+
+}  // namespace
+
+SlabRT adding_doubling_slab(const SlabSpec& slab) {
+    // The streams: Gauss-Legendre on (0, 1), or -- where the faces totally reflect beyond a
+    // critical cosine mu_c -- separately on (0, mu_c) and (mu_c, 1), so that no quadrature
+    // interval straddles the jump of the Fresnel reflectance there.
+    std::vector<double> mu, w;
+    const double ratio = slab.n_outside / slab.n_slab;
+    if (ratio < 1) {
+        const double mu_c = std::sqrt(1 - ratio * ratio);
+        std::vector<double> x, y;
+        gauss_legendre(slab.streams / 2, x, y);
+        for (size_t i = 0; i < x.size(); ++i) {
+            mu.push_back(mu_c * x[i]);
+            w.push_back(mu_c * y[i]);
+        }
+        for (size_t i = 0; i < x.size(); ++i) {
+            mu.push_back(mu_c + (1 - mu_c) * x[i]);
+            w.push_back((1 - mu_c) * y[i]);
+        }
+    } else {
+        gauss_legendre(slab.streams, mu, w);
+    }
+    const int N = static_cast<int>(mu.size()), S = N + 1;  // the collimated stream at mu = 1 is index N
+    mu.push_back(1.0);
+    w.push_back(0.0);     // the collimated stream holds no solid angle
+    const int M = 2 * S;  // (stream, polarisation): index 2 k + pol, pol 0 = s
+    const auto at = [](int stream, int pol) { return 2 * stream + pol; };
+
+    // Thin layer, its scattering per unit optical depth.
+    int doublings = 0;
+    double delta = slab.tau;
+    while (delta > 1e-7 && doublings < 60) {
+        delta /= 2;
+        ++doublings;
+    }
+    Matrix R(M), T(M);
+    for (int j = 0; j < S; ++j) {
+        // Scattered shares into every stream; renormalised so a conservative layer conserves flux.
+        std::vector<double> fwd(static_cast<size_t>(N)), back(static_cast<size_t>(N));
+        double total = 0;
+        for (int i = 0; i < N; ++i) {
+            fwd[i] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], +1);
+            back[i] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], -1);
+            total += fwd[i] + back[i];
+        }
+        // The share of the stream that interacts in the thin layer, 1 - exp(-delta / mu_j)
+        // (delta / mu_j to first order), so that with the unscattered exp(-delta / mu_j) a
+        // conservative layer passes on exactly what it receives.
+        const double interacting = -std::expm1(-delta / mu[j]);
+        for (int i = 0; i < N; ++i) {
+            const double f = slab.albedo * interacting * fwd[i] / total;
+            const double b = slab.albedo * interacting * back[i] / total;
+            for (int pi = 0; pi < 2; ++pi)
+                for (int pj = 0; pj < 2; ++pj) {
+                    T(at(i, pi), at(j, pj)) += 0.5 * f;  // scattered light is unpolarised
+                    R(at(i, pi), at(j, pj)) += 0.5 * b;
+                }
+        }
+        for (int p = 0; p < 2; ++p)
+            T(at(j, p), at(j, p)) += std::exp(-delta / mu[j]);
+    }
+    const Matrix I(M, 1.0);
+    for (int k = 0; k < doublings; ++k) {
+        const Matrix G = inverse(I - R * R);
+        const Matrix TG = T * G;
+        R = R + TG * R * T;
+        T = TG * T;
+    }
+
+    // The faces: each stream reflected by its Fresnel R_s or R_p, seen from inside.
+    Matrix B(M);
+    for (int k = 0; k < S; ++k) {
+        const optics::FresnelIntensities f = optics::fresnel_intensities(
+            mu[k], std::complex<double>(slab.n_slab), std::complex<double>(slab.n_outside));
+        B(at(k, 0), at(k, 0)) = f.Rs;
+        B(at(k, 1), at(k, 1)) = f.Rp;
+    }
+    const optics::FresnelIntensities entry = optics::fresnel_intensities(
+        1.0, std::complex<double>(slab.n_outside), std::complex<double>(slab.n_slab));
+    // Down just inside the top D, up just above the floor after its reflection U:
+    //   D = v + B (R D + T U),   U = B (T D + R U).
+    std::vector<double> v(static_cast<size_t>(M), 0.0);
+    v[at(N, 0)] = 0.5 * entry.Ts;
+    v[at(N, 1)] = 0.5 * entry.Tp;
+    Matrix A(2 * M);
+    std::vector<double> rhs(static_cast<size_t>(2 * M), 0.0);
+    const Matrix BR = B * R, BT = B * T;
+    for (int i = 0; i < M; ++i) {
+        rhs[i] = v[i];
+        for (int j = 0; j < M; ++j) {
+            A(i, j) = (i == j) - BR(i, j);
+            A(i, M + j) = -BT(i, j);
+            A(M + i, j) = -BT(i, j);
+            A(M + i, M + j) = (i == j) - BR(i, j);
+        }
+    }
+    const std::vector<double> x = solve(A, rhs);
+    SlabRT out;
+    out.reflectance = entry.R_unpolarized();
+    for (int i = 0; i < M; ++i) {
+        double up_top = 0, down_floor = 0;
+        for (int j = 0; j < M; ++j) {
+            up_top += R(i, j) * x[j] + T(i, j) * x[M + j];
+            down_floor += T(i, j) * x[j] + R(i, j) * x[M + j];
+        }
+        out.reflectance += (1 - B(i, i)) * up_top;
+        out.transmittance += (1 - B(i, i)) * down_floor;
+    }
+    return out;
+}
+
+}  // namespace folio::theory
