@@ -19,6 +19,7 @@
 #include "folio/output_file.h"
 #include "folio/run/experiment.h"
 #include "folio/run/simulate.h"
+#include "folio/theory/adding_doubling.h"
 #include "folio/theory/clear_slab.h"
 #include "folio/theory/stack_of_plates.h"
 #include "folio/tool_main.h"
@@ -134,6 +135,52 @@ int theory_sb(const TheoryArgs& a) {
     } else {
         std::cout << "R " << rt.reflectance << "  T " << rt.transmittance << "  A " << rt.absorptance << "\n";
     }
+    return 0;
+}
+
+struct SlabArgs {
+    folio::theory::SlabSpec slab;
+    std::vector<double> invert;  // R, T
+    bool json = false;
+};
+
+/// A turbid slab by adding-doubling (normal incidence), or with --invert R,T the slab of the given
+/// g and indices that reflects and transmits those.
+int theory_slab(SlabArgs a) {
+    folio::theory::SlabSpec& s = a.slab;
+    if (!(s.g > -1 && s.g < 1)) throw folio::Error("theory slab: --g must lie in (-1, 1)");
+    if (!(s.n_slab > 0) || !(s.n_outside > 0))
+        throw folio::Error("theory slab: --n and --n-outside must be > 0");
+    if (s.streams < 4 || s.streams > 200 || s.streams % 2)
+        throw folio::Error("theory slab: --streams must be an even number in [4, 200]");
+    folio::Json j;
+    if (!a.invert.empty()) {
+        if (a.invert.size() != 2 || !(a.invert[0] >= 0) || !(a.invert[1] >= 0))
+            throw folio::Error("theory slab: --invert takes R,T, two reflectances >= 0");
+        const folio::theory::SlabFit fit =
+            folio::theory::inverse_adding_doubling(a.invert[0], a.invert[1], s);
+        j = {{"tau", fit.tau},
+             {"albedo", fit.albedo},
+             {"reflectance", fit.achieved.reflectance},
+             {"transmittance", fit.achieved.transmittance},
+             {"converged", fit.converged}};
+        if (!a.json) {
+            std::cout << "tau " << fit.tau << "  albedo " << fit.albedo << "  (R " << fit.achieved.reflectance
+                      << "  T " << fit.achieved.transmittance
+                      << (fit.converged ? ")" : "; no slab of this g and index gives the pair)") << "\n";
+            return fit.converged ? 0 : 1;
+        }
+    } else {
+        if (!(s.tau >= 0) || !(s.albedo >= 0 && s.albedo <= 1))
+            throw folio::Error("theory slab: --tau must be >= 0 and --albedo in [0, 1]");
+        const folio::theory::SlabRT rt = folio::theory::adding_doubling_slab(s);
+        j = {{"reflectance", rt.reflectance}, {"transmittance", rt.transmittance}};
+        if (!a.json) {
+            std::cout << "R " << rt.reflectance << "  T " << rt.transmittance << "\n";
+            return 0;
+        }
+    }
+    std::cout << j.dump() << "\n";
     return 0;
 }
 
@@ -300,6 +347,19 @@ int main(int argc, char** argv) {
     ws->add_option("--step", ws_step, "exit angle step (deg)");
     ws->add_option("--polarization", ws_pol, "s, p or unpolarized");
 
+    SlabArgs sl;
+    CLI::App* slab_cmd = theory->add_subcommand(
+        "slab",
+        "a turbid slab (the turbid component) by adding-doubling, normal incidence; or its inversion");
+    slab_cmd->add_option("--tau", sl.slab.tau, "optical depth (mu_s + mu_a) d");
+    slab_cmd->add_option("--albedo", sl.slab.albedo, "single-scattering albedo mu_s / (mu_s + mu_a)");
+    slab_cmd->add_option("--g", sl.slab.g, "Henyey-Greenstein asymmetry");
+    slab_cmd->add_option("--n", sl.slab.n_slab, "the slab's refractive index");
+    slab_cmd->add_option("--n-outside", sl.slab.n_outside, "the index above and below");
+    slab_cmd->add_option("--streams", sl.slab.streams, "Gauss-Legendre streams per hemisphere");
+    slab_cmd->add_option("--invert", sl.invert, "R,T: find tau and the albedo instead")->delimiter(',');
+    slab_cmd->add_flag("--json", sl.json, "print JSON");
+
     std::string ex_name, ex_out;
     int64_t ex_rays = 0;
     int ex_threads = 0;
@@ -322,6 +382,7 @@ int main(int argc, char** argv) {
         if (materials->parsed()) return folio::cli::materials_command(mat);
         if (sb->parsed()) return theory_sb(ta);
         if (ws->parsed()) return theory_white_slab(ws_ior, ws_theta, ws_step, ws_pol);
+        if (slab_cmd->parsed()) return theory_slab(sl);
         if (ex->parsed()) return experiment(ex_name, ex_out, ex_rays, ex_threads, ex_quiet);
         return 0;
     });

@@ -41,5 +41,13 @@ expect 1 "folio-sim: error: theory sb: --theta-deg" theory sb --theta-deg 95
 expect 0 "" --help
 "$sim" theory sb --layers 10 --ior 1.56 --thickness-um 5 --absorption-per-um 0.002 --theta-deg 60 --json > "$tmp/sb.json"
 grep -q '"reflectance":0.392' "$tmp/sb.json" || { echo "FAIL: theory sb --json: $(cat "$tmp/sb.json")"; fails=$((fails+1)); }
+expect 1 "folio-sim: error: theory slab: --g must lie in (-1, 1)" theory slab --g 1
+expect 1 "folio-sim: error: theory slab: --invert takes R,T" theory slab --invert 0.1
+expect 1 "" theory slab --n 1.5 --invert 0.01,0.5   # below the faces' own reflection: no such slab
+"$sim" theory slab --tau 2 --albedo 0.9 --g 0.75 --json > "$tmp/slab.json"
+grep -q '"reflectance":0.0973' "$tmp/slab.json" || { echo "FAIL: theory slab --json: $(cat "$tmp/slab.json")"; fails=$((fails+1)); }
+"$sim" theory slab --g 0.75 --n 1.5 --invert 0.12675,0.49316 --json > "$tmp/inv.json"
+grep -q '"converged":true' "$tmp/inv.json" && grep -q '"tau":2.000' "$tmp/inv.json" ||
+  { echo "FAIL: theory slab --invert: $(cat "$tmp/inv.json")"; fails=$((fails+1)); }
 echo "$fails failed"
 [[ $fails == 0 ]]

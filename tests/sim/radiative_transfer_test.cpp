@@ -171,5 +171,28 @@ TEST(AddingDoubling, AgreesWithTheTablesAndTheClosedForms) {
     EXPECT_TRUE(std::isfinite(d.reflectance) && d.reflectance > 0.04);
 }
 
+// Inverse adding-doubling recovers the slab that made a pair (R, T), matched and mismatched,
+// and says when no slab of that shape can give the pair.
+TEST(AddingDoubling, InversionRecoversTheSlab) {
+    for (double n : {1.0, 1.5}) {
+        theory::SlabSpec truth;
+        truth.tau = 2;
+        truth.albedo = 0.9;
+        truth.g = 0.75;
+        truth.n_slab = n;
+        truth.streams = 16;
+        const theory::SlabRT rt = theory::adding_doubling_slab(truth);
+        const theory::SlabFit fit = theory::inverse_adding_doubling(rt.reflectance, rt.transmittance, truth);
+        EXPECT_TRUE(fit.converged) << n;
+        EXPECT_NEAR(fit.tau, 2.0, 1e-4) << n;
+        EXPECT_NEAR(fit.albedo, 0.9, 1e-5) << n;
+    }
+    theory::SlabSpec shape;
+    shape.n_slab = 1.5;
+    shape.streams = 16;
+    EXPECT_FALSE(theory::inverse_adding_doubling(0.01, 0.5, shape).converged);  // below the 0.04 of the faces
+    EXPECT_FALSE(theory::inverse_adding_doubling(0.6, 0.6, shape).converged);   // R + T > 1
+}
+
 }  // namespace
 }  // namespace folio

@@ -127,11 +127,25 @@ double azimuthal_hg(double g, double mu_i, double mu_j, double sign) {
 
 }  // namespace
 
-SlabRT adding_doubling_slab(const SlabSpec& slab) {
+namespace {
+
+/// The streams of a slab's shape (g, indices, count): cosines, weights and, per incoming stream
+/// j, the shares of its scattered light sent into each stream i forward and backward (the
+/// azimuth-averaged phase function, renormalised so the quadrature conserves energy). What the
+/// inversion keeps while it varies tau and the albedo.
+struct Streams {
+    std::vector<double> mu, w;
+    std::vector<double> forward, backward;  // [j * N + i]
+    int N = 0;
+};
+
+Streams make_streams(const SlabSpec& slab) {
+    Streams st;
+    std::vector<double>& mu = st.mu;
+    std::vector<double>& w = st.w;
     // The streams: Gauss-Legendre on (0, 1), or -- where the faces totally reflect beyond a
     // critical cosine mu_c -- separately on (0, mu_c) and (mu_c, 1), so that no quadrature
     // interval straddles the jump of the Fresnel reflectance there.
-    std::vector<double> mu, w;
     const double ratio = slab.n_outside / slab.n_slab;
     if (ratio < 1) {
         const double mu_c = std::sqrt(1 - ratio * ratio);
@@ -148,9 +162,32 @@ SlabRT adding_doubling_slab(const SlabSpec& slab) {
     } else {
         gauss_legendre(slab.streams, mu, w);
     }
-    const int N = static_cast<int>(mu.size()), S = N + 1;  // the collimated stream at mu = 1 is index N
-    mu.push_back(1.0);
-    w.push_back(0.0);     // the collimated stream holds no solid angle
+
+    const int N = static_cast<int>(mu.size());
+    st.N = N;
+    mu.push_back(1.0);  // the collimated stream, index N: no solid angle
+    w.push_back(0.0);
+    st.forward.assign(static_cast<size_t>((N + 1) * N), 0.0);
+    st.backward.assign(static_cast<size_t>((N + 1) * N), 0.0);
+    for (int j = 0; j <= N; ++j) {
+        double total = 0;
+        for (int i = 0; i < N; ++i) {
+            const size_t k = static_cast<size_t>(j * N + i);
+            st.forward[k] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], +1);
+            st.backward[k] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], -1);
+            total += st.forward[k] + st.backward[k];
+        }
+        for (int i = 0; i < N; ++i) {
+            st.forward[static_cast<size_t>(j * N + i)] /= total;
+            st.backward[static_cast<size_t>(j * N + i)] /= total;
+        }
+    }
+    return st;
+}
+
+SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
+    const std::vector<double>& mu = st.mu;
+    const int N = st.N, S = N + 1;
     const int M = 2 * S;  // (stream, polarisation): index 2 k + pol, pol 0 = s
     const auto at = [](int stream, int pol) { return 2 * stream + pol; };
 
@@ -163,21 +200,13 @@ SlabRT adding_doubling_slab(const SlabSpec& slab) {
     }
     Matrix R(M), T(M);
     for (int j = 0; j < S; ++j) {
-        // Scattered shares into every stream; renormalised so a conservative layer conserves flux.
-        std::vector<double> fwd(static_cast<size_t>(N)), back(static_cast<size_t>(N));
-        double total = 0;
-        for (int i = 0; i < N; ++i) {
-            fwd[i] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], +1);
-            back[i] = 2 * kPi * w[i] * azimuthal_hg(slab.g, mu[i], mu[j], -1);
-            total += fwd[i] + back[i];
-        }
         // The share of the stream that interacts in the thin layer, 1 - exp(-delta / mu_j)
         // (delta / mu_j to first order), so that with the unscattered exp(-delta / mu_j) a
         // conservative layer passes on exactly what it receives.
         const double interacting = -std::expm1(-delta / mu[j]);
         for (int i = 0; i < N; ++i) {
-            const double f = slab.albedo * interacting * fwd[i] / total;
-            const double b = slab.albedo * interacting * back[i] / total;
+            const double f = slab.albedo * interacting * st.forward[static_cast<size_t>(j * N + i)];
+            const double b = slab.albedo * interacting * st.backward[static_cast<size_t>(j * N + i)];
             for (int pi = 0; pi < 2; ++pi)
                 for (int pj = 0; pj < 2; ++pj) {
                     T(at(i, pi), at(j, pj)) += 0.5 * f;  // scattered light is unpolarised
@@ -235,6 +264,62 @@ SlabRT adding_doubling_slab(const SlabSpec& slab) {
         out.transmittance += (1 - B(i, i)) * down_floor;
     }
     return out;
+}
+
+}  // namespace
+
+SlabRT adding_doubling_slab(const SlabSpec& slab) {
+    return solve_slab(slab, make_streams(slab));
+}
+
+SlabFit inverse_adding_doubling(double reflectance, double transmittance, const SlabSpec& shape) {
+    const Streams st = make_streams(shape);  // fixed while tau and the albedo vary
+    SlabSpec slab = shape;
+    const auto rt = [&](double tau, double albedo) {
+        slab.tau = tau;
+        slab.albedo = albedo;
+        return solve_slab(slab, st);
+    };
+    // A root of the increasing function f on [lo, hi] by the Illinois variant of regula falsi
+    // (superlinear, and never leaves the bracket); clamps to an end when f has no sign change.
+    const auto root = [](auto f, double lo, double hi, double tolerance) {
+        double flo = f(lo), fhi = f(hi);
+        if (flo >= 0) return lo;
+        if (fhi <= 0) return hi;
+        int side = 0;
+        for (int it = 0; it < 100 && hi - lo > tolerance; ++it) {
+            const double x = (lo * fhi - hi * flo) / (fhi - flo);
+            const double fx = f(x);
+            if (fx == 0) return x;
+            if (fx < 0) {
+                lo = x;
+                flo = fx;
+                if (side == -1) fhi *= 0.5;
+                side = -1;
+            } else {
+                hi = x;
+                fhi = fx;
+                if (side == +1) flo *= 0.5;
+                side = +1;
+            }
+        }
+        return 0.5 * (lo + hi);
+    };
+    // The depth whose transmittance is T at this albedo: T falls with tau (searched in log tau).
+    const auto depth_for_t = [&](double albedo) {
+        return std::exp(
+            root([&](double log_tau) { return transmittance - rt(std::exp(log_tau), albedo).transmittance; },
+                 std::log(1e-6), std::log(1e4), 1e-10));
+    };
+    SlabFit fit;
+    fit.albedo =
+        root([&](double albedo) { return rt(depth_for_t(albedo), albedo).reflectance - reflectance; }, 0.0,
+             1.0, 1e-10);
+    fit.tau = depth_for_t(fit.albedo);
+    fit.achieved = rt(fit.tau, fit.albedo);
+    fit.converged = std::abs(fit.achieved.reflectance - reflectance) < 1e-6 &&
+                    std::abs(fit.achieved.transmittance - transmittance) < 1e-6;
+    return fit;
 }
 
 }  // namespace folio::theory

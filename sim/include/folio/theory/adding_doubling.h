@@ -34,4 +34,17 @@ struct SlabRT {
 /// Collimated, unpolarised light at normal incidence on the slab.
 SlabRT adding_doubling_slab(const SlabSpec& slab);
 
+/// Inverse adding-doubling (after Prahl's IAD): the optical depth and albedo of the slab (its g,
+/// indices and streams as given) that reflect R and transmit T at normal incidence. For each
+/// albedo the depth matching T is found by regula falsi (Illinois) in log tau (T falls with
+/// tau), and the albedo by the same on R (R rises with the albedo at T's depth). `converged` is false when no
+/// slab of that g and index gives the pair (R below the faces' own reflection, R + T > 1, ...): the returned
+/// slab is then the nearest the search reached.
+struct SlabFit {
+    double tau = 0, albedo = 0;
+    SlabRT achieved;
+    bool converged = false;
+};
+SlabFit inverse_adding_doubling(double reflectance, double transmittance, const SlabSpec& shape);
+
 }  // namespace folio::theory
