@@ -154,7 +154,7 @@ TEST(ValidationTurbid, IndexMismatchedSlabAgainstAddingDoubling) {
 // The similarity relation: a forward-scattering medium (g = 0.9) reflects like the isotropic one
 // of albedo w* = w (1 - g) / (1 - w g) -- here w* = 0.9 and 0.99, semi-infinite, normal
 // incidence. The relation is exact only in the diffusion limit; measured: the forward medium
-// reflects 7.7 % less at w* = 0.9 and 0.9 % less at 0.99 (its light goes deeper before it turns)
+// reflects 8.0 % less at w* = 0.9 and 0.8 % less at 0.99 (its light goes deeper before it turns)
 // -- the test's bounds: 10 % and 2 %.
 TEST(ValidationTurbid, SimilarityRelationForAForwardScatterer) {
     for (const auto& [w_star, bound] : {std::pair{0.9, 0.10}, std::pair{0.99, 0.02}}) {
