@@ -14,6 +14,7 @@ add_library(folio_sim STATIC
   src/theory/sphere_scattering.cpp
   src/theory/radiative_transfer.cpp
   src/theory/adding_doubling.cpp
+  src/theory/quadrature.cpp
   src/optics/film_stack.cpp
   src/model/json_reader.cpp
   src/model/model_spec.cpp

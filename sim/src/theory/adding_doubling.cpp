@@ -9,6 +9,7 @@
 #include "folio/conventions.h"
 #include "folio/optics/fresnel.h"
 #include "folio/sampling.h"
+#include "folio/theory/quadrature.h"
 
 namespace folio::theory {
 
@@ -90,27 +91,6 @@ std::vector<double> solve(const Matrix& x, const std::vector<double>& b) {
     return v;
 }
 
-/// Gauss-Legendre cosines and weights on (0, 1).
-void gauss_legendre(int n, std::vector<double>& mu, std::vector<double>& w) {
-    for (int i = 0; i < n; ++i) {
-        double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 1;
-        for (int it = 0; it < 100; ++it) {
-            double p0 = 1, p1 = z;
-            for (int k = 2; k <= n; ++k) {
-                const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n * (z * p1 - p0) / (z * z - 1);
-            const double dz = p1 / dp;
-            z -= dz;
-            if (std::abs(dz) < 1e-15) break;
-        }
-        mu.push_back(0.5 * (1 - z));
-        w.push_back(1.0 / ((1 - z * z) * dp * dp));
-    }
-}
-
 /// The HG phase function averaged over the azimuth between directions of cosines mu_i and
 /// sign * mu_j (sign +1: the same hemisphere), per steradian.
 double azimuthal_hg(double g, double mu_i, double mu_j, double sign) {
@@ -149,18 +129,19 @@ Streams make_streams(const SlabSpec& slab) {
     const double ratio = slab.n_outside / slab.n_slab;
     if (ratio < 1) {
         const double mu_c = std::sqrt(1 - ratio * ratio);
-        std::vector<double> x, y;
-        gauss_legendre(slab.streams / 2, x, y);
-        for (size_t i = 0; i < x.size(); ++i) {
-            mu.push_back(mu_c * x[i]);
-            w.push_back(mu_c * y[i]);
+        const Quadrature q = gauss_legendre_unit(slab.streams / 2);
+        for (size_t i = 0; i < q.x.size(); ++i) {
+            mu.push_back(mu_c * q.x[i]);
+            w.push_back(mu_c * q.w[i]);
         }
-        for (size_t i = 0; i < x.size(); ++i) {
-            mu.push_back(mu_c + (1 - mu_c) * x[i]);
-            w.push_back((1 - mu_c) * y[i]);
+        for (size_t i = 0; i < q.x.size(); ++i) {
+            mu.push_back(mu_c + (1 - mu_c) * q.x[i]);
+            w.push_back((1 - mu_c) * q.w[i]);
         }
     } else {
-        gauss_legendre(slab.streams, mu, w);
+        const Quadrature q = gauss_legendre_unit(slab.streams);
+        mu = q.x;
+        w = q.w;
     }
 
     const int N = static_cast<int>(mu.size());
