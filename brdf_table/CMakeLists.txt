@@ -14,6 +14,10 @@ add_library(folio_table STATIC
   src/table_merge.cpp
   src/table_check.cpp
   src/table_bsdf.cpp
+  src/rgl/tensor_file.cpp
+  src/rgl/bilinear_warp.cpp
+  src/rgl/rgl_bsdf.cpp
+  src/rgl/rgl_export.cpp
   src/lobes/ggx.cpp
   src/lobes/fit_model.cpp)
 target_include_directories(folio_table PUBLIC include)

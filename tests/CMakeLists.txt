@@ -28,7 +28,8 @@ folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/bsdf_test.cpp
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
-  brdf_table/output_file_test.cpp)
+  brdf_table/output_file_test.cpp
+  brdf_table/rgl_export_test.cpp)
 
 folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/fresnel_test.cpp

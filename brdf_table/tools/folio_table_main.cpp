@@ -1,5 +1,6 @@
 // folio-table: inspect, evaluate, slice, check and merge .gbrdf tables (docs/tools.md).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
 #include "folio/output_file.h"
+#include "folio/rgl/rgl_export.h"
 #include "folio/table_check.h"
 #include "folio/table_merge.h"
 #include "folio/tool_main.h"
@@ -116,7 +118,73 @@ size_t file_size(const std::string& path) {
     return in ? static_cast<size_t>(in.tellg()) : 0;
 }
 
+/// The channel names of an RGL file: its wavelengths, or R, G, B.
+std::vector<std::string> rgl_channels(const folio::RglBsdf& f) {
+    if (f.rgb()) return {"R", "G", "B"};
+    std::vector<std::string> names;
+    for (double nm : f.wavelengths_nm()) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.1f nm", nm);
+        names.emplace_back(b);
+    }
+    return names;
+}
+
+int rgl_info(const std::string& path, bool json) {
+    const folio::TensorFile file = folio::TensorFile::read(path);
+    const folio::RglBsdf bsdf(file, path);
+    Json fields = Json::object();
+    for (const folio::TensorField& f : file.fields())
+        fields[f.name] = {{"dtype", folio::to_string(f.type)}, {"shape", f.shape}};
+    Json j{{"format", "rgl-bsdf"},
+           {"description", bsdf.description()},
+           {"isotropic", bsdf.isotropic()},
+           {"rgb", bsdf.rgb()},
+           {"jacobian", bsdf.jacobian()},
+           {"wavelengths_nm", bsdf.wavelengths_nm()},
+           {"theta_i_count", bsdf.theta_i_rad().size()},
+           {"phi_i_count", bsdf.phi_i_rad().size()},
+           {"resolution", bsdf.resolution()},
+           {"bytes", file_size(path)},
+           {"fields", fields}};
+    if (json) {
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::cout << path << ": RGL measured BSDF, " << j["bytes"] << " bytes: " << bsdf.description() << "\n"
+              << "  " << (bsdf.rgb() ? "RGB" : std::to_string(bsdf.wavelengths_nm().size()) + " wavelengths")
+              << ", " << (bsdf.isotropic() ? "isotropic" : "anisotropic") << ", " << bsdf.theta_i_rad().size()
+              << " theta_i x " << bsdf.phi_i_rad().size() << " phi_i incidences, " << bsdf.resolution()
+              << " x " << bsdf.resolution() << " grids, jacobian " << bsdf.jacobian() << "\n";
+    for (const folio::TensorField& f : file.fields()) {
+        std::cout << "  " << f.name << ": " << folio::to_string(f.type) << " [";
+        for (size_t k = 0; k < f.shape.size(); ++k)
+            std::cout << (k ? ", " : "") << f.shape[k];
+        std::cout << "]\n";
+    }
+    return 0;
+}
+
+int rgl_eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json) {
+    const folio::RglBsdf bsdf = folio::RglBsdf::load(path);
+    const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
+    if (wi.z <= 0 || wo.z <= 0)
+        throw folio::Error(path +
+                           ": an RGL measured BSDF reflects only: --wi and --wo must both lie above the "
+                           "sheet (theta < 90)");
+    const std::vector<double> f = bsdf.f(wi, wo);
+    if (json) {
+        std::cout << Json{{"brdf", f}, {"channels", rgl_channels(bsdf)}}.dump() << "\n";
+    } else {
+        const std::vector<std::string> names = rgl_channels(bsdf);
+        for (size_t c = 0; c < f.size(); ++c)
+            std::printf("%s: %.6g 1/sr\n", names[c].c_str(), f[c]);
+    }
+    return 0;
+}
+
 int info(const std::string& path, bool json) {
+    if (folio::file_is_tensor_file(path)) return rgl_info(path, json);
     const folio::BrdfTable table = folio::BrdfTable::load(path);
     const folio::TableData& d = table.data();
     Json j;
@@ -169,6 +237,7 @@ int info(const std::string& path, bool json) {
 
 int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json,
          folio::TableLookup lookup) {
+    if (folio::file_is_tensor_file(path)) return rgl_eval(path, wi_text, wo_text, json);
     const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
     const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
     require_part(table, path, wi, wo);
@@ -263,6 +332,63 @@ int merge(const std::string& a, const std::string& b, const std::string& out) {
     return 0;
 }
 
+int export_rgl(const std::string& path, const std::string& out, const folio::RglExportOptions& options,
+               int pairs, bool json) {
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point start = Clock::now();
+    const folio::BrdfTable table = folio::BrdfTable::load(path);
+    folio::RglExportOptions o = options;
+    o.description = "Folio BRDF table '" + table.data().name + "' (" + path + "), exported by folio-table " +
+                    FOLIO_VERSION + " at resolution " + std::to_string(o.resolution) +
+                    "; the front's reflection";
+    folio::RglExportSummary summary;
+    const folio::TensorFile file = folio::export_rgl(table, o, &summary);
+    file.write(out);
+    const double export_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    // Read back from the bytes written, as a renderer will, and measured against the table.
+    const folio::RglBsdf bsdf = folio::RglBsdf::load(out);
+    const folio::RglFidelity fid = folio::compare_rgl(bsdf, table, pairs, table.data().seed + 1);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    Json j{{"output", out},
+           {"bytes", file_size(out)},
+           {"table_bytes", file_size(path)},
+           {"resolution", summary.resolution},
+           {"theta_count", summary.theta_count},
+           {"phi_count", summary.phi_count},
+           {"channels", summary.channels},
+           {"rgb", o.rgb},
+           {"ndf_iterations", summary.ndf_iterations},
+           {"ndf_last_change", summary.ndf_last_change},
+           {"dropped", summary.dropped},
+           {"export_seconds", export_seconds},
+           {"seconds", seconds},
+           {"fidelity",
+            {{"pairs", fid.pairs},
+             {"max_theta_deg", fid.max_theta_deg},
+             {"rms_rel", fid.rms_rel},
+             {"median_abs_rel", fid.median_abs_rel},
+             {"p90_abs_rel", fid.p90_abs_rel},
+             {"retro_rms_rel", fid.retro_rms_rel},
+             {"mirror_rms_rel", fid.mirror_rms_rel}}}};
+    if (json) {
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    std::printf("wrote %s: %zu bytes (the table %zu), %s, %d x %d grids, %d theta_i x %d phi_i, in %.2f s\n",
+                out.c_str(), file_size(out), file_size(path),
+                o.rgb ? "RGB" : (std::to_string(summary.channels) + " wavelengths").c_str(),
+                summary.resolution, summary.resolution, summary.theta_count, summary.phi_count,
+                export_seconds);
+    std::printf(
+        "against the table at %d direction pairs (theta <= %.0f deg): RMS relative difference %.2f %% "
+        "(median %.2f %%, 90th percentile %.2f %%); at the retro direction %.2f %%, at the mirror %.2f %%\n",
+        fid.pairs, fid.max_theta_deg, 100 * fid.rms_rel, 100 * fid.median_abs_rel, 100 * fid.p90_abs_rel,
+        100 * fid.retro_rms_rel, 100 * fid.mirror_rms_rel);
+    for (const std::string& d : summary.dropped)
+        std::printf("not in the file: %s\n", d.c_str());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -281,10 +407,10 @@ int main(int argc, char** argv) {
         "stored averages)";
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
-    c_info->add_option("file", file, "table (.gbrdf)")->required();
+    c_info->add_option("file", file, "table (.gbrdf) or RGL file (.bsdf)")->required();
     c_info->add_flag("--json", json, "as JSON");
     CLI::App* c_eval = app.add_subcommand("eval", "the BRDF (1/sr) per wavelength");
-    c_eval->add_option("file", file, "table (.gbrdf)")->required();
+    c_eval->add_option("file", file, "table (.gbrdf) or RGL file (.bsdf)")->required();
     c_eval->add_option("--wi", wi, "towards the light: THETA,PHI (deg; THETA > 90: below the sheet)")
         ->required();
     c_eval->add_option("--wo", wo, "towards the viewer: THETA,PHI (deg; THETA > 90: below the sheet)")
@@ -307,6 +433,23 @@ int main(int argc, char** argv) {
     c_merge->add_option("first", file, "table (.gbrdf)")->required();
     c_merge->add_option("second", second, "table (.gbrdf)")->required();
     c_merge->add_option("-o,--output", out, "merged table")->required();
+    CLI::App* c_export =
+        app.add_subcommand("export", "write an RGL measured-BSDF file (.bsdf) for pbrt-v4 and Mitsuba 3");
+    c_export->add_option("file", file, "table (.gbrdf)")->required();
+    c_export->add_option("-o,--output", out, "the .bsdf file")->required();
+    folio::RglExportOptions rgl;
+    int pairs = 10000;
+    c_export->add_option("--resolution", rgl.resolution, "nodes a side of every grid (4..256)")
+        ->capture_default_str();
+    c_export->add_option("--theta-count", rgl.theta_count,
+                         "theta_i nodes over 0..89 deg (default resolution + 1)");
+    c_export->add_option("--phi-count", rgl.phi_count,
+                         "phi_i nodes over -180..180 deg, anisotropic tables (default resolution / 2 + 1)");
+    c_export->add_flag("--rgb", rgl.rgb, "an rgb field (linear sRGB) instead of spectra");
+    c_export->add_option("--pairs", pairs, "direction pairs the file is compared with the table at")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10000000));
+    c_export->add_flag("--json", json, "the report as JSON");
     return folio::tool_main("folio-table", app, argc, argv, [&] {
         if (c_info->parsed()) return info(file, json);
         const folio::TableLookup lookup = lookups.at(lookup_name);
@@ -314,6 +457,7 @@ int main(int argc, char** argv) {
         if (c_slice->parsed()) return slice(file, wi, step, out, lookup, transmitted);
         if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(file, second, out);
+        if (c_export->parsed()) return export_rgl(file, out, rgl, pairs, json);
         return 0;
     });
 }

@@ -83,6 +83,31 @@ grep -q "reciprocity (transmission front to back): .*(ok)" "$tmp/check2.txt" || 
 "$table" merge "$tmp/two.gbrdf" "$tmp/two_b.gbrdf" -o "$tmp/two_m.gbrdf" > /dev/null || fail "merge two-sided"
 "$table" info "$tmp/two_m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['back']['incidences'][1]['rays']==40000, d['back']" || fail "merged back ray count"
 
+# The RGL measured-BSDF export (docs/rgl-export.md): the file, its report, and info / eval on it.
+"$table" export "$tmp/a.gbrdf" -o "$tmp/a.bsdf" --resolution 16 --json > "$tmp/export.json" || fail "export"
+/usr/bin/python3 - "$tmp/export.json" <<'PY' || fail "export --json report"
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("output", "bytes", "table_bytes", "resolution", "theta_count", "phi_count", "seconds", "fidelity"):
+    assert k in d, k
+assert d["resolution"] == 16 and d["theta_count"] == 17 and d["phi_count"] == 1, d
+f = d["fidelity"]
+assert f["pairs"] == 10000 and 0 < f["rms_rel"] < 0.5 and f["median_abs_rel"] <= f["p90_abs_rel"], f
+PY
+"$table" info "$tmp/a.bsdf" --json | /usr/bin/python3 -c "
+import json, sys
+d = json.load(sys.stdin)
+assert d['format'] == 'rgl-bsdf' and d['isotropic'] and d['jacobian'] and d['wavelengths_nm'] == [550], d
+assert d['fields']['spectra']['shape'] == [1, 17, 1, 16, 16], d['fields']
+" || fail "info of an RGL file"
+"$table" eval "$tmp/a.bsdf" --wi 30,0 --wo 20,90 --json > "$tmp/eval_rgl.json" || fail "eval of an RGL file"
+/usr/bin/python3 -c "
+import json, sys
+a = json.load(open(sys.argv[1]))['brdf'][0]; b = json.load(open(sys.argv[2]))['brdf'][0]
+assert abs(a - b) < 0.1 * b, (a, b)" "$tmp/eval_rgl.json" "$tmp/eval.json" || fail "the RGL file's f near the table's"
+"$table" export "$tmp/a.gbrdf" -o "$tmp/a_rgb.bsdf" --resolution 8 --rgb > /dev/null || fail "export --rgb"
+"$table" eval "$tmp/a_rgb.bsdf" --wi 30,0 --wo 20,90 | grep -q "^G: " || fail "eval of an RGB file names its channels"
+
 expect() {  # expect CODE FRAGMENT ARGS...
   local code=$1 fragment=$2; shift 2
   "$table" "$@" >"$tmp/out" 2>"$tmp/err"; local rc=$?
@@ -109,6 +134,10 @@ expect 1 "cannot merge tables of different models: the wavelengths differ" merge
 expect 1 "one is two-sided" merge "$tmp/a.gbrdf" "$tmp/two.gbrdf" -o "$tmp/x.gbrdf"
 expect 2 "" eval "$tmp/a.gbrdf"
 expect 2 "--lookup: nearest not in {smooth,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
+expect 1 "--resolution 2: expected 4..256" export "$tmp/a.gbrdf" -o "$tmp/x.bsdf" --resolution 2
+expect 1 "reflects only" eval "$tmp/a.bsdf" --wi 30,0 --wo 120,0
+head -c 200 "$tmp/a.bsdf" > "$tmp/cut.bsdf"
+expect 1 "$tmp/cut.bsdf: field" info "$tmp/cut.bsdf"
 expect 2 "" frobnicate
 echo "$fails failed"
 [[ $fails == 0 ]]
