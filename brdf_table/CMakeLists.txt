@@ -19,7 +19,8 @@ add_library(folio_table STATIC
   src/rgl/rgl_bsdf.cpp
   src/rgl/rgl_export.cpp
   src/lobes/ggx.cpp
-  src/lobes/fit_model.cpp)
+  src/lobes/fit_model.cpp
+  src/lobes/gltf_pbr.cpp)
 target_include_directories(folio_table PUBLIC include)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_core folio_sanitize)
 

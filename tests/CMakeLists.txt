@@ -29,7 +29,8 @@ folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
   brdf_table/output_file_test.cpp
-  brdf_table/rgl_export_test.cpp)
+  brdf_table/rgl_export_test.cpp
+  brdf_table/gltf_pbr_test.cpp)
 
 folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/fresnel_test.cpp
@@ -67,7 +68,8 @@ folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
 
 if(FOLIO_WITH_FIT)
   folio_gtest(folio_fit_tests unit LIBRARIES folio_fit Ceres::ceres SOURCES
-    fit/fit_test.cpp)
+    fit/fit_test.cpp
+    fit/gltf_export_test.cpp)
   add_test(NAME cli.folio_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fit/cli_fit_test.sh $<TARGET_FILE:folio-fit> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.folio_fit PROPERTIES LABELS unit)
 endif()

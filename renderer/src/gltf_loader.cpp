@@ -215,6 +215,17 @@ double number(const tinygltf::Value& v, const char* key, double fallback) {
     return v.IsObject() && v.Has(key) && v.Get(key).IsNumber() ? v.Get(key).GetNumberAsDouble() : fallback;
 }
 
+/// An extension's array of three numbers (a colour), or the fallback when it is not one.
+Rgb rgb_value(const tinygltf::Value& v, const char* key, const Rgb& fallback) {
+    if (!v.IsObject() || !v.Has(key)) return fallback;
+    const tinygltf::Value& a = v.Get(key);
+    if (!a.IsArray() || a.ArrayLen() != 3) return fallback;
+    Rgb out = fallback;
+    for (int c = 0; c < 3; ++c)
+        if (a.Get(c).IsNumber()) out[static_cast<size_t>(c)] = a.Get(c).GetNumberAsDouble();
+    return out;
+}
+
 }  // namespace
 
 int SceneDesc::find_material(const std::string& name) const {
@@ -311,8 +322,16 @@ class Importer {
         d.emissive = rgb_of(m.emissiveFactor, {0, 0, 0});
         for (double& e : d.emissive)
             e *= strength;
-        if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end())
+        if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end()) {
             d.specular = number(it->second, "specularFactor", 1.0);
+            d.specular_color = rgb_value(it->second, "specularColorFactor", {1, 1, 1});
+        }
+        if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end()) {
+            d.ior = number(it->second, "ior", 1.5);
+            if (!(d.ior == 0 || d.ior >= 1))
+                m_reader.fail("material \"" + m.name + "\": KHR_materials_ior ior " + std::to_string(d.ior) +
+                              " must be 0 or at least 1");
+        }
         d.double_sided = m.doubleSided;
         for (const char* key : {"folio_bind", "folio_bind_back"}) {
             if (!m.extras.IsObject() || !m.extras.Has(key)) continue;
@@ -526,6 +545,29 @@ class Importer {
 SceneDesc load_gltf(const std::string& path) {
     const tinygltf::Model model = read_model(path);
     return Importer(model, path).run();
+}
+
+void replace_material(SceneDesc& scene, const std::string& name, const std::string& path) {
+    const int at = scene.find_material(name);
+    if (at < 0) {
+        std::string names;
+        for (const MaterialDesc& m : scene.materials)
+            names += (names.empty() ? "\"" : ", \"") + m.name + "\"";
+        throw Error("--material " + name + "=" + path + ": no material of that name (the scene has " +
+                    (names.empty() ? std::string("none") : names) + ")");
+    }
+    const SceneDesc other = load_gltf(path);
+    if (other.materials.empty())
+        throw Error(path + ": the file has no material to dress \"" + name + "\" in");
+    MaterialDesc m = other.materials.front();
+    if (m.base_color_texture >= 0 || m.metallic_roughness_texture >= 0)
+        throw Error(path + ": material \"" + m.name +
+                    "\" is textured; only untextured materials can be moved into "
+                    "another scene");
+    m.name = name;
+    m.default_binding.clear();
+    m.default_back_binding.clear();
+    scene.materials[static_cast<size_t>(at)] = m;
 }
 
 }  // namespace folio::render

@@ -16,44 +16,6 @@ double luminance(const Rgb& c) {
 
 }  // namespace
 
-Spectrum MetallicRoughnessBsdf::f(const Vec3& wi, const Vec3& wo) const {
-    const int n = m_p.diffuse.n;
-    Spectrum out(n);
-    if (!(wi.z > 0) || !(wo.z > 0)) return out;
-    for (int c = 0; c < n; ++c)
-        out[c] = static_cast<double>(m_p.diffuse[c]) * kInvPi;
-    if (m_p.specular_probability > 0) {
-        const Vec3 h = normalize(wi + wo);
-        const double shape = GgxShape(m_p.alpha, m_p.alpha).value(wi, wo);
-        // Schlick: F = F0 + (1 - F0) (1 - wo.h)^5.
-        const double x = std::clamp(1 - dot(wo, h), 0.0, 1.0), x2 = x * x;
-        const double m = x2 * x2 * x;
-        for (int c = 0; c < n; ++c) {
-            const double f0 = static_cast<double>(m_p.f0[c]);
-            out[c] += (f0 + (1.0 - f0) * m) * shape;
-        }
-    }
-    return out;
-}
-
-double MetallicRoughnessBsdf::pdf(const Vec3& wi, const Vec3& wo) const {
-    if (!(wi.z > 0) || !(wo.z > 0)) return 0;
-    double pdf = (1 - m_p.specular_probability) * cosine_hemisphere_pdf(wi.z);
-    if (m_p.specular_probability > 0)
-        pdf += m_p.specular_probability * GgxShape(m_p.alpha, m_p.alpha).pdf(wi, wo);
-    return pdf;
-}
-
-std::optional<BsdfSample> MetallicRoughnessBsdf::sample(const Vec3& wo, double uc, double u1,
-                                                        double u2) const {
-    if (!(wo.z > 0)) return std::nullopt;
-    const std::optional<Vec3> wi = uc < m_p.specular_probability
-                                       ? GgxShape(m_p.alpha, m_p.alpha).sample(wo, u1, u2)
-                                       : std::optional<Vec3>(sample_cosine_hemisphere(u1, u2));
-    if (!wi) return std::nullopt;
-    return make_sample(*wi, eval(*wi, wo));
-}
-
 MetallicRoughnessMaterial::MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene,
                                                      const ColorSystem& colour)
     : m_desc(desc), m_colour(colour) {
@@ -62,33 +24,45 @@ MetallicRoughnessMaterial::MetallicRoughnessMaterial(const MaterialDesc& desc, c
     if (desc.metallic_roughness_texture >= 0)
         m_mr_texture = &scene.textures[static_cast<size_t>(desc.metallic_roughness_texture)];
     if (!m_base_texture && !m_mr_texture)
-        m_constant = std::make_unique<MetallicRoughnessBsdf>(
-            params_of(desc.base_color, desc.metallic, desc.roughness));
+        m_constant = std::make_unique<GltfPbrBsdf>(params_of(desc.base_color, desc.metallic, desc.roughness));
 }
 
-MetallicRoughnessBsdf::Params MetallicRoughnessMaterial::params_of(const Rgb& base_in, double metallic,
-                                                                   double roughness) const {
-    Rgb base;
+GltfPbrBsdf::Params MetallicRoughnessMaterial::params_of(const Rgb& base_in, double metallic,
+                                                         double roughness) const {
+    Rgb base, f0;
     for (size_t c = 0; c < 3; ++c)
         base[c] = std::clamp(base_in[c], 0.0, 1.0);
     metallic = std::clamp(metallic, 0.0, 1.0);
     roughness = std::clamp(roughness, 0.0, 1.0);
-    const double dielectric_f0 = std::clamp(0.04 * m_desc.specular, 0.0, 1.0);
-    Rgb diffuse, f0;
+    const double specular = std::clamp(m_desc.specular, 0.0, 1.0), f0_ior = gltf_f0_of_ior(m_desc.ior);
+    for (size_t c = 0; c < 3; ++c)
+        f0[c] = std::min(f0_ior * std::max(0.0, m_desc.specular_color[c]), 1.0) * specular;
+    auto spectrum = [](const Channels& ch) {
+        Spectrum s(ch.n);
+        for (int i = 0; i < ch.n; ++i)
+            s[i] = static_cast<double>(ch[i]);
+        return s;
+    };
+    GltfPbrBsdf::Params p;
+    p.base = spectrum(m_colour.from_rgb_reflectance(base));
+    p.dielectric_f0 = spectrum(m_colour.from_rgb_reflectance(f0));
+    p.dielectric_f90 = specular;
+    p.metallic = metallic;
+    p.alpha = std::max(roughness * roughness, 1e-3);
+    // The specular lobe's share of the energy at normal incidence, against the diffuse's.
+    Rgb spec, diffuse;
     for (size_t c = 0; c < 3; ++c) {
-        diffuse[c] = (1 - metallic) * (1 - dielectric_f0) * base[c];
-        f0[c] = dielectric_f0 * (1 - metallic) + base[c] * metallic;
+        spec[c] = (1 - metallic) * f0[c] + metallic * base[c];
+        diffuse[c] = (1 - metallic) * (1 - f0[c]) * base[c];
     }
-    MetallicRoughnessBsdf::Params p{m_colour.from_rgb_reflectance(diffuse), m_colour.from_rgb_reflectance(f0),
-                                    std::max(roughness * roughness, 1e-3), 0};
-    const double f0_lum = luminance(f0), diffuse_lum = luminance(diffuse);
-    if (!(f0_lum > 0))
+    const double spec_lum = luminance(spec), diffuse_lum = luminance(diffuse);
+    if (!(spec_lum > 0))
         p.specular_probability = 0;
     else if (!(diffuse_lum > 0))
         p.specular_probability = 1;
     else
-        p.specular_probability =
-            std::clamp(2 * f0_lum / (f0_lum + diffuse_lum), 0.1, 0.9);  // speculars are peaked: favour them
+        p.specular_probability = std::clamp(2 * spec_lum / (spec_lum + diffuse_lum), 0.1,
+                                            0.9);  // speculars are peaked: favour them
     return p;
 }
 
@@ -106,7 +80,7 @@ const Bsdf& MetallicRoughnessMaterial::bsdf(const ShadingPoint& sp, Side, BsdfAr
         roughness *= t[1];
         metallic *= t[2];
     }
-    return arena.make<MetallicRoughnessBsdf>(params_of(base, metallic, roughness));
+    return arena.make<GltfPbrBsdf>(params_of(base, metallic, roughness));
 }
 
 Channels MetallicRoughnessMaterial::to_channels(const Spectrum& f) const {

@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
     std::string scene_path = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/page.gltf";
     std::string out = "render.exr", size = "960x640", reference_path, report_path, strategy = "mis",
                 sampling = "table", env;
-    std::vector<std::string> binds, fits;
+    std::vector<std::string> binds, fits, dress;
+    std::vector<double> wavelengths;
     int spp = 64, threads = 0, max_depth = 12;
     double time_limit = 0, exposure = 0, env_strength = 1;
     int64_t seed = 1;
@@ -70,6 +71,13 @@ int main(int argc, char** argv) {
     app.add_option("--bind-back", back_binds,
                    "MATERIAL=TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]: what the sheet's back shows (each table "
                    "read from its front: the sheet turned over, printed on top)");
+    app.add_option("--material", dress,
+                   "MATERIAL=FILE.gltf: the scene's material takes the first material of FILE.gltf (e.g. "
+                   "folio-fit --export-gltf), its tables unbound");
+    app.add_option("--wavelengths", wavelengths,
+                   "NM,NM,...: render spectrally at these wavelengths when no bound table or fit sets them "
+                   "(to compare a glTF-only scene with a table render)")
+        ->delimiter(',');
     app.add_option(
         "--fit", fits,
         "MATERIAL=FIT.json[,INKED.fit.json,COVERAGE.png]: fitted lobes (folio-fit) instead of tables");
@@ -101,6 +109,7 @@ int main(int argc, char** argv) {
         for (const std::string& b : back_binds)
             so.bindings.push_back(parse_binding(b, false, true));
         so.cosine_table_sampling = sampling == "cosine";
+        so.wavelengths_nm = wavelengths;
         so.environment_exr = env;
         so.environment_strength = env_strength;
         RenderOptions ro;
@@ -127,7 +136,19 @@ int main(int argc, char** argv) {
                                    "x" + std::to_string(reference.height) + ", the render " + size);
             ro.reference = &reference;
         }
-        const RenderScene scene(load_gltf(scene_path), so);
+        SceneDesc desc = load_gltf(scene_path);
+        for (const std::string& d : dress) {
+            const size_t eq = d.find('=');
+            if (eq == std::string::npos || eq == 0 || eq + 1 == d.size())
+                throw folio::Error("--material " + d + ": expected MATERIAL=FILE.gltf");
+            const std::string name = d.substr(0, eq);
+            for (const TableBinding& b : so.bindings)
+                if (b.material == name)
+                    throw folio::Error("--material " + d + ": \"" + name +
+                                       "\" is also bound by --bind, --bind-back or --fit");
+            replace_material(desc, name, d.substr(eq + 1));
+        }
+        const RenderScene scene(std::move(desc), so);
         const double load_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const RenderResult r = render(scene, ro);

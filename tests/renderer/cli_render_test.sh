@@ -32,6 +32,12 @@ grep -q 'window/paper.gbrdf' "$out/w.json" || { echo "FAIL: the window scene's e
 expect 0 "" -- "$win/window.gltf" -o "$out/w2.exr" --size 24x16 --spp 2 --quiet --bind-back "sheet=$win/paper.gbrdf"
 expect 1 "the material's front is not bound" -- "$data/quad.gltf" --bind-back "paper=$win/paper.gbrdf" -o "$out/x.exr"
 expect 1 "--bind-back paper=x,,y: a coverage image needs an inked table" -- "$data/quad.gltf" --bind-back "paper=x,,y" -o "$out/x.exr"
+# --material: the scene's material dressed in another file's (e.g. folio-fit --export-gltf).
+expect 0 "" -- "$data/quad.gltf" -o "$out/m.exr" --size 16x12 --spp 2 --quiet --material "paper=$data/quad.gltf" --wavelengths 450,550,650 --report "$out/m.json"
+/usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1]))['colour']; assert c.startswith('spectral: 3'), c" "$out/m.json" || { echo "FAIL: --wavelengths makes the render spectral"; fails=$((fails+1)); }
+expect 1 "--material ink=.*no material of that name" -- "$data/quad.gltf" -o "$out/x.exr" --material "ink=$data/quad.gltf"
+expect 1 "expected MATERIAL=FILE.gltf" -- "$data/quad.gltf" -o "$out/x.exr" --material "paper"
+expect 1 "is also bound by --bind" -- "$data/quad.gltf" -o "$out/x.exr" --material "paper=$data/quad.gltf" --bind paper=x.gbrdf
 expect 1 "expected WIDTHxHEIGHT" -- "$data/quad.gltf" --size 16by12 -o "$out/x.exr"
 expect 1 "reference is 16x12" -- "$data/quad.gltf" --size 8x8 --reference "$out/q.exr" -o "$out/x.exr"
 # Outputs that cannot be written: a clear error, nothing left beside a device.

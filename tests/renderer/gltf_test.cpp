@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "folio/error.h"
+#include "folio/fit/gltf_material.h"
 #include "folio/render/gltf_loader.h"
 #include "folio/render/render_scene.h"
 #include "render_support.h"
@@ -185,6 +186,86 @@ TEST(Subdivision, ASceneWithoutItNeverRefines) {
     const std::string path = test::temp_path("flat.gltf");
     b.write(path);
     EXPECT_EQ(load_gltf(path).subdivided_meshes, 0);
+}
+
+}  // namespace
+}  // namespace folio::render
+
+namespace folio::render {
+namespace {
+
+// The loop of folio-fit --export-gltf: the document it writes, loaded by the renderer's glTF
+// path, shades with exactly the BRDF the fit judged (fit::gltf_bsdf), KHR_materials_specular's
+// factor and KHR_materials_ior's ior read.
+TEST(Gltf, AnExportedMaterialRendersWithTheBrdfItWasFittedAs) {
+    fit::GltfFit f;
+    f.material.base_color = {0.79, 0.78, 0.71};
+    f.material.roughness = 0.55;
+    f.material.specular = 0.7;
+    f.material.ior = 3.9;
+    const std::string path = test::temp_path("exported.gltf");
+    std::ofstream(path) << fit::gltf_material_document(f, {});
+    SceneDesc s = load_gltf(path);
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_DOUBLE_EQ(s.materials[0].specular, 0.7);
+    EXPECT_DOUBLE_EQ(s.materials[0].ior, 3.9);
+    const RenderScene scene(std::move(s), RenderSceneOptions{});
+    ASSERT_FALSE(scene.colour().is_spectral());
+    BsdfArena arena;
+    const Bsdf& rendered = scene.material_of_mesh(0).bsdf(ShadingPoint{0.5, 0.5}, Side::Front, arena);
+    const GltfPbrBsdf judged = fit::gltf_bsdf(f.material);
+    for (double ti : {0.0, 30.0, 70.0})
+        for (double to : {10.0, 45.0, 85.0})
+            for (double dphi : {0.0, 90.0, 180.0}) {
+                const Vec3 wi = direction_deg(ti, 0), wo = direction_deg(to, dphi);
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_NEAR(rendered.f(wi, wo)[c], judged.f(wi, wo)[c], 1e-6 * judged.f(wi, wo)[c]);
+            }
+}
+
+TEST(Gltf, SpecularColourAndIorAreRead) {
+    test::GltfBuilder b;
+    b.material(nlohmann::json{{"name", "m"},
+                              {"extensions",
+                               {{"KHR_materials_specular", {{"specularColorFactor", {0.5, 1.0, 2.0}}}},
+                                {"KHR_materials_ior", {{"ior", 1.8}}}}}});
+    b.mesh("q", test::quad_xz(1, 1), 0);
+    const std::string path = test::temp_path("specular-colour.gltf");
+    b.write(path);
+    const SceneDesc s = load_gltf(path);
+    EXPECT_DOUBLE_EQ(s.materials[0].specular, 1.0);
+    EXPECT_DOUBLE_EQ(s.materials[0].specular_color[2], 2.0);
+    EXPECT_DOUBLE_EQ(s.materials[0].ior, 1.8);
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+    j["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
+    std::ofstream(path) << j.dump();
+    const std::string msg = test::error_of([&] { load_gltf(path); });
+    EXPECT_NE(msg.find("KHR_materials_ior ior 0.5"), std::string::npos) << msg;
+}
+
+TEST(Gltf, ReplaceMaterialDressesASceneMaterialAndNamesWhatIsMissing) {
+    test::GltfBuilder scene;
+    const int paper = scene.material("paper", {1, 1, 1}, 0, 1);
+    scene.json()["materials"][0]["extras"] = {{"folio_bind", "paper.gbrdf"}};
+    scene.mesh("page", test::quad_xz(1, 1), paper);
+    const std::string scene_path = test::temp_path("dress-scene.gltf");
+    scene.write(scene_path);
+    test::GltfBuilder other;
+    other.material("exported", {0.2, 0.3, 0.4}, 0.0, 0.6, {0, 0, 0}, 0.5);
+    other.mesh("sheet", test::quad_xz(1, 1), 0);
+    const std::string other_path = test::temp_path("dress-material.gltf");
+    other.write(other_path);
+    SceneDesc s = load_gltf(scene_path);
+    ASSERT_EQ(s.materials[0].default_binding.size(), 1u);
+    replace_material(s, "paper", other_path);
+    EXPECT_EQ(s.materials[0].name, "paper");
+    EXPECT_DOUBLE_EQ(s.materials[0].base_color[2], 0.4);
+    EXPECT_DOUBLE_EQ(s.materials[0].roughness, 0.6);
+    EXPECT_DOUBLE_EQ(s.materials[0].specular, 0.5);
+    EXPECT_TRUE(s.materials[0].default_binding.empty());
+    const std::string msg = test::error_of([&] { replace_material(s, "ink", other_path); });
+    EXPECT_NE(msg.find("--material ink="), std::string::npos) << msg;
+    EXPECT_NE(msg.find("the scene has \"paper\""), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "folio/error.h"
 #include "folio/fit/fit_json.h"
+#include "folio/fit/gltf_export.h"
 #include "folio/fit/lobe_fit.h"
 #include "folio/output_file.h"
 #include "folio/tool_main.h"
@@ -71,6 +72,11 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "solver threads")->check(CLI::PositiveNumber);
     app.add_option("--seed", seed, "accepted for uniformity; the fit is deterministic")
         ->check(CLI::NonNegativeNumber);
+    std::string gltf_out, gltf_name = "paper";
+    app.add_option("--export-gltf", gltf_out,
+                   "also the closest glTF 2.0 material (metallic-roughness, KHR_materials_specular, "
+                   "KHR_materials_ior) on an A4 sheet (.gltf)");
+    app.add_option("--gltf-name", gltf_name, "the exported material's name")->capture_default_str();
     app.add_flag("--quiet", quiet, "no summary");
     return tool_main("folio-fit", app, argc, argv, [&] {
         fit::FitOptions o;
@@ -111,6 +117,24 @@ int main(int argc, char** argv) {
                           {"cost", s.cost},
                           {"iterations", s.iterations}});
         j["starts"] = st;
+        fit::GltfFit gltf;
+        if (!gltf_out.empty()) {
+            gltf = fit::fit_gltf_material(table, FitModel(r.params), gltf_name, threads);
+            const nlohmann::json origin = {{"table", table_path}, {"fit", out}, {"seconds", gltf.seconds}};
+            write_output_text(gltf_out, fit::gltf_material_document(gltf, origin) + "\n");
+            const fit::GltfMaterialParams& m = gltf.material;
+            j["gltf"] = {{"file", gltf_out},
+                         {"material",
+                          {{"name", m.name},
+                           {"base_color", m.base_color},
+                           {"roughness", m.roughness},
+                           {"specular", m.specular},
+                           {"ior", m.ior}}},
+                         {"error_linear_srgb", errors_json(gltf.errors)},
+                         {"lobe_error_linear_srgb", errors_json(gltf.lobe_errors)},
+                         {"samples", gltf.samples},
+                         {"seconds", gltf.seconds}};
+        }
         write_output_text(out, j.dump(2) + "\n");
         if (!compare.empty()) {
             write_compare(compare, table, FitModel(r.params), step);
@@ -130,6 +154,18 @@ int main(int argc, char** argv) {
             if (r.params.lobes.contains(Lobe::Retro)) std::printf(" alpha_r %.4f", r.params.alpha_r);
             if (r.params.oren_nayar) std::printf(" sigma %.4f", r.params.sigma);
             std::printf("; kd[0] %.4f ks[0] %.4f\n", r.params.kd[0], r.params.ks[0]);
+            if (!gltf_out.empty()) {
+                const fit::GltfMaterialParams& m = gltf.material;
+                std::printf(
+                    "folio-fit: glTF material -> %s (%.2f s): baseColor %.4f %.4f %.4f roughness %.4f "
+                    "specular %.4f ior %.4f\n",
+                    gltf_out.c_str(), gltf.seconds, m.base_color[0], m.base_color[1], m.base_color[2],
+                    m.roughness, m.specular, m.ior);
+                std::printf(
+                    "  in linear sRGB: glTF l2_cos %.4f log_rmse %.4f; the lobes l2_cos %.4f log_rmse %.4f\n",
+                    gltf.errors.l2_cos, gltf.errors.log_rmse, gltf.lobe_errors.l2_cos,
+                    gltf.lobe_errors.log_rmse);
+            }
         }
         return 0;
     });

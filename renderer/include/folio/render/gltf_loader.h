@@ -11,4 +11,10 @@ namespace folio::render {
 
 SceneDesc load_gltf(const std::string& path);
 
+/// Dresses the scene's material `name` in the first material of the glTF file `path` (e.g. one
+/// folio-fit --export-gltf wrote): its factors and extensions, its name kept, its table bindings
+/// (extras.folio_bind) dropped. Errors name the material or the file: no such material in the
+/// scene, none in the file, or a textured one (its textures belong to the other file).
+void replace_material(SceneDesc& scene, const std::string& name, const std::string& path);
+
 }  // namespace folio::render

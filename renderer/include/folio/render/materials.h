@@ -11,6 +11,7 @@
 
 #include "folio/blend_bsdf.h"
 #include "folio/bsdf.h"
+#include "folio/lobes/gltf_pbr.h"
 #include "folio/render/bsdf_arena.h"
 #include "folio/render/color_system.h"
 #include "folio/render/scene_desc.h"
@@ -35,28 +36,6 @@ class Material {
     virtual bool anisotropic() const { return false; }
 };
 
-/// glTF metallic-roughness: Lambertian diffuse (1 - metallic) base / pi plus GGX with Smith
-/// masking and Schlick's Fresnel, F0 = mix(0.04 specular, base, metallic), alpha = roughness^2
-/// (glTF 2.0 spec, Appendix B). Sampling picks the lobes in proportion to their albedo
-/// estimates. Values are per film channel.
-class MetallicRoughnessBsdf final : public Bsdf {
-  public:
-    struct Params {
-        Channels diffuse;  ///< (1 - metallic)(1 - F0_dielectric) base: the diffuse albedo
-        Channels f0;       ///< Fresnel at normal incidence
-        double alpha = 1;
-        double specular_probability = 0;
-    };
-    explicit MetallicRoughnessBsdf(const Params& p) : m_p(p) {}
-    int wavelength_count() const override { return m_p.diffuse.n; }
-    Spectrum f(const Vec3& wi, const Vec3& wo) const override;
-    double pdf(const Vec3& wi, const Vec3& wo) const override;
-    std::optional<BsdfSample> sample(const Vec3& wo, double uc, double u1, double u2) const override;
-
-  private:
-    Params m_p;
-};
-
 class MetallicRoughnessMaterial final : public Material {
   public:
     MetallicRoughnessMaterial(const MaterialDesc& desc, const SceneDesc& scene, const ColorSystem& colour);
@@ -64,12 +43,13 @@ class MetallicRoughnessMaterial final : public Material {
     Channels to_channels(const Spectrum& f) const override;
 
   private:
-    MetallicRoughnessBsdf::Params params_of(const Rgb& base, double metallic, double roughness) const;
+    /// The glTF BRDF (lobes/gltf_pbr.h) of these factors, per film channel.
+    GltfPbrBsdf::Params params_of(const Rgb& base, double metallic, double roughness) const;
     MaterialDesc m_desc;
     const Texture* m_base_texture = nullptr;
     const Texture* m_mr_texture = nullptr;
     const ColorSystem& m_colour;
-    std::unique_ptr<MetallicRoughnessBsdf> m_constant;  ///< the BSDF when no texture varies it
+    std::unique_ptr<GltfPbrBsdf> m_constant;  ///< the BSDF when no texture varies it
 };
 
 /// One side of a printed sheet: the paper's BSDF seen from that side, the sheet printed on that

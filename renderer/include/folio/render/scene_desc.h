@@ -14,7 +14,7 @@
 namespace folio::render {
 
 /// glTF metallic-roughness material (core spec, KHR_materials_emissive_strength,
-/// KHR_materials_specular's specularFactor: 0 makes a pure Lambertian).
+/// KHR_materials_specular -- specularFactor 0 makes a pure Lambertian -- and KHR_materials_ior).
 struct MaterialDesc {
     std::string name;
     Rgb base_color{1, 1, 1};
@@ -22,7 +22,9 @@ struct MaterialDesc {
     double metallic = 1, roughness = 1;
     int metallic_roughness_texture = -1;  ///< roughness in G, metallic in B (glTF)
     Rgb emissive{0, 0, 0};                ///< emissiveFactor x emissive strength (radiance)
-    double specular = 1;
+    double specular = 1;                  ///< KHR_materials_specular specularFactor (also F90)
+    Rgb specular_color{1, 1, 1};          ///< KHR_materials_specular specularColorFactor
+    double ior = 1.5;                     ///< KHR_materials_ior (F0 = ((ior - 1) / (ior + 1))^2)
     bool double_sided = false;
     /// extras.folio_bind: "TABLE.gbrdf[,INKED.gbrdf,COVERAGE.png]" relative to the glTF file --
     /// the tables this material renders with unless --bind says otherwise (paths resolved).
