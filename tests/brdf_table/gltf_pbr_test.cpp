@@ -75,14 +75,7 @@ TEST(GltfPbr, SamplingDrawsItsDensityAndTheAlbedoIsTheSpecs) {
         for (double theta : {0.0, 45.0, 80.0}) {
             const Vec3 wo = direction_deg(theta, 30);
             const test::SampledAlbedo a = test::sampled_albedo(b, wo, 100000, 3, 1);
-            double quad = 0;  // midpoints in (theta, phi), 1000 x 2000 (the lobe at 0.2 is 2 deg wide)
-            const int nt = 1000, np = 2000;
-            for (int i = 0; i < nt; ++i)
-                for (int j = 0; j < np; ++j) {
-                    const double t = kPi / 2 * (i + 0.5) / nt, ph = 2 * kPi * (j + 0.5) / np;
-                    quad += b.f(spherical_direction(t, ph), wo)[0] * std::cos(t) * std::sin(t);
-                }
-            quad *= (kPi / 2 / nt) * (2 * kPi / np);
+            const double quad = test::quadrature_albedo(b, wo, 1000, 2000);  // the lobe at 0.2 is 2 deg wide
             std::printf("roughness %.1f, theta %2.0f: albedo sampled %.4f +- %.4f, quadrature %.4f\n", rough,
                         theta, a.mean, a.stderr_, quad);
             EXPECT_NEAR(a.mean, quad, 4 * a.stderr_ + 2e-3 * quad) << rough << " " << theta;

@@ -217,14 +217,7 @@ TEST(RglExport, TheReadersSamplingDrawsItsDensity) {
             EXPECT_GT(r.p_value, test::sidak(0.01, 3)) << theta;
         }
         const test::SampledAlbedo a = test::sampled_albedo(m, wo, 200000, 7, 1);
-        double quad = 0;
-        const int nt = 2000, np = 400;
-        for (int i = 0; i < nt; ++i)
-            for (int j = 0; j < np; ++j) {
-                const double t = kPi / 2 * (i + 0.5) / nt, ph = 2 * kPi * (j + 0.5) / np;
-                quad += m.f(spherical_direction(t, ph), wo)[0] * std::cos(t) * std::sin(t);
-            }
-        quad *= (kPi / 2 / nt) * (2 * kPi / np);
+        const double quad = test::quadrature_albedo(m, wo, 2000, 400);
         std::printf("  albedo sampled %.5f +- %.5f, quadrature %.5f\n", a.mean, a.stderr_, quad);
         EXPECT_NEAR(a.mean, quad, 4 * a.stderr_ + 1e-3 * quad) << theta;
     }

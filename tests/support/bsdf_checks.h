@@ -71,4 +71,17 @@ inline SampledAlbedo sampled_albedo(const Bsdf& bsdf, const Vec3& wo, int n, uin
     return {mean, std::sqrt(std::max(0.0, s2 / n - mean * mean) / (n - 1))};
 }
 
+/// The albedo seen from wo by quadrature, int f cos over the hemisphere: midpoints in (theta,
+/// phi), nt x np (d omega = sin theta d theta d phi, which resolves peaks at the pole that cells
+/// in cos theta do not), channel 0.
+inline double quadrature_albedo(const Bsdf& bsdf, const Vec3& wo, int nt, int np) {
+    double sum = 0;
+    for (int i = 0; i < nt; ++i)
+        for (int j = 0; j < np; ++j) {
+            const double t = kPi / 2 * (i + 0.5) / nt, ph = 2 * kPi * (j + 0.5) / np;
+            sum += bsdf.f(spherical_direction(t, ph), wo)[0] * std::cos(t) * std::sin(t);
+        }
+    return sum * (kPi / 2 / nt) * (2 * kPi / np);
+}
+
 }  // namespace folio::test
