@@ -50,7 +50,8 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/platelets_test.cpp
   sim/material_library_test.cpp
   sim/radiative_transfer_test.cpp
-  sim/sheet_summary_test.cpp)
+  sim/sheet_summary_test.cpp
+  sim/adaptive_stop_test.cpp)
 
 folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_layers_test.cpp

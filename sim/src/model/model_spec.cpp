@@ -187,6 +187,15 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         m.capture.transmission = capture.boolean("transmission", false);
         m.capture.max_depth = static_cast<int>(capture.integer("max_depth", 0, 10, m.capture.max_depth));
         m.capture.target_rel_error = capture.positive("target_rel_error", m.capture.target_rel_error);
+        if (capture.has("stop_when")) {
+            const std::string stop = capture.string("stop_when");
+            if (stop == "median")
+                m.capture.stop_when = StopWhen::Median;
+            else if (stop == "p90")
+                m.capture.stop_when = StopWhen::P90;
+            else if (stop != "rays")
+                capture.fail("stop_when", "expected \"rays\", \"median\" or \"p90\", got \"" + stop + "\"");
+        }
         if (capture.has("film_mode")) {  // parsed into its enum once, here
             const std::string mode = capture.string("film_mode");
             if (mode == "branch")

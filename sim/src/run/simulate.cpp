@@ -49,6 +49,36 @@ struct RayBudget {
     }
 };
 
+/// The relative standard errors of an incidence's reflection facets, stderr / value over every
+/// facet and wavelength that rays reached (as folio-table info reports them from the table):
+/// the median and the 90th percentile.
+struct FacetErrorStats {
+    double median = 0, p90 = 0;
+    size_t facets = 0;  ///< facet-wavelength values counted
+};
+FacetErrorStats facet_errors(const IncidenceTally& t) {
+    const int w = t.wavelengths();
+    std::vector<double> rel;
+    const std::vector<RunningStats>& stats = t.dome_top().stats;
+    for (size_t e = 0; e < stats.size(); ++e) {
+        const RunningStats& s = stats[e];
+        if (s.n == 0) continue;
+        const int64_t total = t.rays_carrying(static_cast<int>(e % static_cast<size_t>(w)));
+        if (total <= 0) continue;
+        const double mean = s.sum() / static_cast<double>(total);
+        if (!(mean > 0)) continue;
+        const double var = s.with_zeros(total).variance();
+        rel.push_back(std::sqrt(var / static_cast<double>(total)) / mean);
+    }
+    FacetErrorStats out;
+    out.facets = rel.size();
+    if (rel.empty()) return out;
+    std::sort(rel.begin(), rel.end());
+    out.median = rel[rel.size() / 2];
+    out.p90 = rel[std::min(rel.size() - 1, rel.size() * 9 / 10)];
+    return out;
+}
+
 /// One run of simulate(), phase by phase: build the sample, set up each incidence's paths,
 /// the pilot and refinement of the table's dome, the main capture, the results.
 class Simulation {
@@ -61,6 +91,9 @@ class Simulation {
         m_report.wavelengths_nm = model.wavelengths_nm;
         m_report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
         m_report.threads = options.threads > 0 ? options.threads : hardware_threads();
+        m_report.stop_when = model.capture.stop_when == StopWhen::Median ? "median"
+                             : model.capture.stop_when == StopWhen::P90  ? "p90"
+                                                                         : "rays";
     }
 
     Report run() {
@@ -213,7 +246,12 @@ class Simulation {
         return IncidenceTally(wavelength_count(), top, bottom);
     }
 
-    /// The main pass: every chunk's tally merged into its incidence in chunk order.
+    /// The main pass: every chunk's tally merged into its incidence in chunk order. With
+    /// capture.stop_when "median" or "p90" it runs in rounds of 1/16 of the chunks (at least
+    /// one), and an incidence whose statistic of facet errors has reached target_rel_error after
+    /// a round traces no more. Chunk k of an incidence is the same rays whichever round traces
+    /// it and merges in the same order, so a run that never reaches its target is the run with
+    /// the fixed count, table byte for byte.
     void capture() {
         for (size_t i = 0; i < m_incidences.size(); ++i) {
             IncidenceResult r;
@@ -224,29 +262,58 @@ class Simulation {
         }
         const int64_t chunks = m_budget.main_chunks, rays = m_budget.rays;
         const int64_t done_before = m_budget.pilot_rays * m_budget.incidences;
-        run_ordered<IncidenceTally>(
-            m_report.threads, chunks * m_budget.incidences,
-            [&](int64_t chunk) {
-                const size_t inc = static_cast<size_t>(chunk / chunks);
-                const int64_t in_inc = chunk % chunks;
-                const int64_t first = in_inc * kChunkRays;
-                const int64_t count = std::min(kChunkRays, rays - first);
-                IncidenceTally tally = make_tally(inc);
-                Rng rng(m_report.seed,
-                        streams::capture_chunk(stream_incidence(inc), static_cast<uint64_t>(in_inc)));
-                PathOutcome outcome;
-                for (int64_t k = 0; k < count; ++k) {
-                    trace(inc, first + k, rng, outcome);
-                    tally.add(outcome);
-                }
-                return tally;
-            },
-            [&](int64_t chunk, IncidenceTally& tally) {
-                results()[static_cast<size_t>(chunk / chunks)].tally.merge(tally);
-            },
-            [&](int64_t merged) {
-                report_progress(done_before + std::min(merged * kChunkRays, rays * m_budget.incidences));
-            });
+        const bool adaptive = m_model.capture.stop_when != StopWhen::Rays && m_table;
+        const int64_t round = adaptive ? std::max<int64_t>(1, chunks / 16) : chunks;
+        std::vector<size_t> active(m_incidences.size());
+        for (size_t i = 0; i < active.size(); ++i)
+            active[i] = i;
+        int64_t traced = 0;  // rays of the main pass so far, for progress
+        for (int64_t begin = 0; begin < chunks && !active.empty(); begin += round) {
+            const int64_t n = std::min(round, chunks - begin);
+            run_ordered<IncidenceTally>(
+                m_report.threads, n * static_cast<int64_t>(active.size()),
+                [&](int64_t item) {
+                    const size_t inc = active[static_cast<size_t>(item / n)];
+                    const int64_t in_inc = begin + item % n;
+                    const int64_t first = in_inc * kChunkRays;
+                    const int64_t count = std::min(kChunkRays, rays - first);
+                    IncidenceTally tally = make_tally(inc);
+                    Rng rng(m_report.seed,
+                            streams::capture_chunk(stream_incidence(inc), static_cast<uint64_t>(in_inc)));
+                    PathOutcome outcome;
+                    for (int64_t k = 0; k < count; ++k) {
+                        trace(inc, first + k, rng, outcome);
+                        tally.add(outcome);
+                    }
+                    return tally;
+                },
+                [&](int64_t item, IncidenceTally& tally) {
+                    results()[active[static_cast<size_t>(item / n)]].tally.merge(tally);
+                },
+                [&](int64_t merged) {
+                    report_progress(done_before +
+                                    std::min(traced + merged * kChunkRays, rays * m_budget.incidences));
+                });
+            traced +=
+                std::min(n * kChunkRays, rays - begin * kChunkRays) * static_cast<int64_t>(active.size());
+            if (!adaptive) break;
+            std::vector<size_t> still;
+            for (size_t inc : active) {
+                IncidenceResult& r = results()[inc];
+                const FacetErrorStats e = facet_errors(r.tally);
+                const double stat = m_model.capture.stop_when == StopWhen::Median ? e.median : e.p90;
+                if (e.facets > 0 && stat <= m_model.capture.target_rel_error)
+                    r.reached_target = true;
+                else
+                    still.push_back(inc);
+            }
+            active = std::move(still);
+        }
+        for (IncidenceResult& r : results()) {
+            const FacetErrorStats e = facet_errors(r.tally);
+            r.facet_rel_stderr_median = e.median;
+            r.facet_rel_stderr_p90 = e.p90;
+        }
     }
 
     /// R, T, A and lost energy per incidence and wavelength, and the finished table.
@@ -400,6 +467,11 @@ Json incidence_list(const std::vector<IncidenceResult>& results) {
         if (!bounded.empty()) e["stderr_is_bound"] = bounded;
         e["rays"] = r.tally.rays();
         e["segments"] = r.tally.segments();
+        if (r.tally.dome_top().stats.size() > 0) {
+            e["facet_rel_stderr_median"] = r.facet_rel_stderr_median;
+            e["facet_rel_stderr_p90"] = r.facet_rel_stderr_p90;
+            e["reached_target_rel_error"] = r.reached_target;
+        }
         list.push_back(e);
     }
     return list;
@@ -415,6 +487,7 @@ Json Report::to_json() const {
     j["segments"] = segments;
     j["seconds"] = seconds;
     j["build_seconds"] = build_seconds;
+    j["stop_when"] = stop_when;
     j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
     j["threads"] = threads;
     j["seed"] = seed;

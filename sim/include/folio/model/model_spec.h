@@ -22,8 +22,14 @@ struct Incidence {
     double phi_deg = 0;
 };
 
+/// When the main pass stops: after rays_per_incidence rays, or -- in rounds, each incidence on
+/// its own -- once the median or the 90th percentile of its reflection facets' relative standard
+/// errors is at most target_rel_error (rays_per_incidence then the most it traces).
+enum class StopWhen { Rays, Median, P90 };
+
 struct CaptureSpec {
     bool transmission = false;
+    StopWhen stop_when = StopWhen::Rays;
     int max_depth = 5;
     double target_rel_error = 0.05;
     /// Thin-film stacks: "analytic" (Rouard's recursion) or "branch" (every partial wave).

@@ -36,6 +36,10 @@ struct IncidenceResult {
     PolarizationMode mode = PolarizationMode::Stokes;
     std::vector<Estimate> reflectance, transmittance, absorptance, lost;
     IncidenceTally tally;
+    /// Of the reflection facets (a table capture), at the end: stderr / value, median and 90th
+    /// percentile over facets and wavelengths; whether capture.stop_when's target was reached.
+    double facet_rel_stderr_median = 0, facet_rel_stderr_p90 = 0;
+    bool reached_target = false;
 };
 
 struct Report {
@@ -43,6 +47,7 @@ struct Report {
     std::vector<double> wavelengths_nm;
     int64_t rays = 0, segments = 0;
     double seconds = 0, build_seconds = 0;
+    std::string stop_when = "rays";  ///< capture.stop_when of the run
     int threads = 1;
     uint64_t seed = 0;
     bool dispersive = false;
