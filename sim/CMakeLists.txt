@@ -38,6 +38,7 @@ add_library(folio_sim STATIC
   src/transport/path_tracer.cpp
   src/capture/tally.cpp
   src/run/simulate.cpp
+  src/run/checkpoint.cpp
   src/run/experiment.cpp
   src/run/measure.cpp
   src/instruments/colorimetry.cpp

@@ -1,5 +1,7 @@
 // folio-sim: the virtual goniospectrophotometer's command line (docs/tools.md).
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/gbrdf_format.h"
+#include "folio/model/json_reader.h"
 #include "folio/model/model_spec.h"
 #include "folio/output_file.h"
 #include "folio/run/experiment.h"
@@ -60,8 +63,20 @@ void print_summary(const folio::Report& r, std::ostream& os) {
     }
 }
 
+/// Set by SIGINT and SIGTERM: the capture writes its checkpoint and stops.
+std::atomic<bool> g_stop{false};
+extern "C" void request_stop(int) {
+    g_stop.store(true);
+}
+
+struct CheckpointArgs {
+    std::string path, resume;
+    double every_s = 60;
+};
+
 int run_command(const std::string& model_path, const std::string& table_path, const std::string& report_path,
-                int64_t rays, int64_t seed, int threads, bool quiet, bool print_json, int pad_sheets = 1) {
+                int64_t rays, int64_t seed, int threads, bool quiet, bool print_json, int pad_sheets = 1,
+                const CheckpointArgs& ck = {}) {
     const folio::ModelSpec model = folio::load_model(model_path);
     if (rays > folio::kMaxRaysPerIncidence)
         throw folio::Error(model_path + ": --rays " + std::to_string(rays) + " is above the limit of " +
@@ -72,6 +87,25 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     options.threads = threads;
     options.capture_table = !table_path.empty();
     options.pad_sheets = pad_sheets;
+    folio::Checkpoint resumed;
+    if (!ck.path.empty() || !ck.resume.empty()) {
+        // The key a checkpoint must match: this Folio, this model (its JSON, canonically), seed,
+        // rays and whether a table is captured.
+        options.checkpoint_key.version = FOLIO_VERSION;
+        options.checkpoint_key.model_hash = folio::fnv1a_64(folio::parse_json_file(model_path).dump());
+        options.checkpoint_key.seed = seed >= 0 ? static_cast<uint64_t>(seed) : model.seed;
+        options.checkpoint_key.rays = rays > 0 ? rays : model.rays_per_incidence;
+        options.checkpoint_key.table = options.capture_table;
+        options.checkpoint_path = ck.path.empty() ? ck.resume : ck.path;
+        options.checkpoint_every_s = ck.every_s;
+        options.stop_requested = &g_stop;
+        std::signal(SIGINT, request_stop);
+        std::signal(SIGTERM, request_stop);
+        if (!ck.resume.empty()) {
+            resumed = folio::read_checkpoint(ck.resume, options.checkpoint_key);
+            options.resume = &resumed;
+        }
+    }
     const auto start = std::chrono::steady_clock::now();
     if (!quiet) {
         options.progress = [start](int64_t done, int64_t all) {
@@ -277,6 +311,15 @@ int main(int argc, char** argv) {
     run->add_option("--seed", seed, "random seed (overrides the model's)")->check(CLI::NonNegativeNumber);
     run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     run->add_flag("--quiet", quiet, "no progress bar or summary");
+    CheckpointArgs ck;
+    run->add_option("--checkpoint", ck.path,
+                    "write the capture's state here every --checkpoint-every seconds and on SIGINT/SIGTERM");
+    run->add_option("--checkpoint-every", ck.every_s, "seconds between checkpoints")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    run->add_option("--resume", ck.resume,
+                    "continue the capture saved in this checkpoint (same model, --seed, --rays and -o); "
+                    "it keeps checkpointing there unless --checkpoint names another file");
     run->add_flag("--json", print_json, "print the report as JSON on stdout");
     int run_pad = 1;
     run->add_option("--pad", run_pad, "trace a pad of this many copies of the sheet (backing none)")
@@ -376,7 +419,7 @@ int main(int argc, char** argv) {
     return folio::tool_main("folio-sim", app, argc, argv, [&] {
         if (run->parsed())
             return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json,
-                               run_pad);
+                               run_pad, ck);
         if (meas->parsed()) return folio::cli::measure_command(ma);
         if (sweep->parsed()) return folio::cli::sweep_command(sa);
         if (materials->parsed()) return folio::cli::materials_command(mat);

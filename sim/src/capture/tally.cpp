@@ -1,6 +1,7 @@
 #include "folio/capture/tally.h"
 
 #include <cmath>
+#include <cstring>
 
 namespace folio {
 
@@ -64,6 +65,71 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     add(m_a, other.m_a);
     add(m_dome_top.stats, other.m_dome_top.stats);
     add(m_dome_bottom.stats, other.m_dome_bottom.stats);
+}
+
+namespace {
+
+template <class T> void put(std::vector<uint8_t>& out, T v) {
+    uint8_t b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.insert(out.end(), b, b + sizeof(T));
+}
+
+/// Reads what put() wrote; false past the end.
+struct Reader {
+    const uint8_t* p;
+    const uint8_t* end;
+    template <class T> bool get(T& v) {
+        if (static_cast<size_t>(end - p) < sizeof(T)) return false;
+        std::memcpy(&v, p, sizeof(T));
+        p += sizeof(T);
+        return true;
+    }
+};
+
+void put_stats(std::vector<uint8_t>& out, const std::vector<RunningStats>& v) {
+    put<uint64_t>(out, v.size());
+    for (const RunningStats& s : v) {
+        put<int64_t>(out, s.n);
+        put<double>(out, s.mean);
+        put<double>(out, s.m2);
+    }
+}
+
+bool get_stats(Reader& r, std::vector<RunningStats>& v) {
+    uint64_t n = 0;
+    if (!r.get(n) || n != v.size()) return false;
+    for (RunningStats& s : v)
+        if (!r.get(s.n) || !r.get(s.mean) || !r.get(s.m2)) return false;
+    return true;
+}
+
+}  // namespace
+
+void IncidenceTally::save(std::vector<uint8_t>& out) const {
+    static_assert(sizeof(double) == 8, "checkpoints store IEEE doubles");
+    put<int32_t>(out, m_wavelengths);
+    put<int64_t>(out, m_rays);
+    put<int64_t>(out, m_segments);
+    put<uint64_t>(out, m_carried.size());
+    for (int64_t c : m_carried)
+        put<int64_t>(out, c);
+    for (const auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
+        put_stats(out, *v);
+}
+
+bool IncidenceTally::load(const uint8_t* data, size_t size) {
+    Reader r{data, data + size};
+    int32_t w = 0;
+    uint64_t carried = 0;
+    if (!r.get(w) || w != m_wavelengths || !r.get(m_rays) || !r.get(m_segments) || !r.get(carried) ||
+        carried != m_carried.size())
+        return false;
+    for (int64_t& c : m_carried)
+        if (!r.get(c)) return false;
+    for (auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
+        if (!get_stats(r, *v)) return false;
+    return r.p == r.end;
 }
 
 Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {

@@ -1,6 +1,7 @@
 #include "folio/run/simulate.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 
 #include "folio/conventions.h"
@@ -98,15 +99,31 @@ class Simulation {
 
     Report run() {
         const Clock::time_point t0 = Clock::now();
+        m_last_checkpoint = t0;
+        const Checkpoint* resume = m_options.resume;
+        if (!m_options.checkpoint_path.empty() && m_model.capture.stop_when != StopWhen::Rays)
+            throw Error(m_model.name + ": --checkpoint needs capture.stop_when \"rays\" (a fixed ray count)");
+        if (resume) {
+            m_report.resumed_side = resume->side;
+            m_report.resumed_items = resume->merged;
+        }
         build_sample();
         m_report.build_seconds = seconds_since(t0);
-        run_side();
+        if (resume && resume->side == 1) {
+            if (!m_model.capture.both_sides)
+                throw Error(m_model.name + ": the checkpoint is of a two-sided capture");
+            restore_front(*resume);
+        } else {
+            run_side(resume);
+        }
         if (m_model.capture.both_sides) {
             // The same sample turned over: every phase again, with its own dome.
             m_back = true;
             m_setups.clear();
             m_table.reset();
-            run_side();
+            const bool resuming_back = resume && resume->side == 1;
+            if (!resuming_back && !m_options.checkpoint_path.empty()) write_checkpoint_now(0, true);
+            run_side(resuming_back ? resume : nullptr);
         }
         m_report.seconds = seconds_since(t0);
         return std::move(m_report);
@@ -115,11 +132,61 @@ class Simulation {
   private:
     int wavelength_count() const { return static_cast<int>(m_model.wavelengths_nm.size()); }
 
-    void run_side() {
+    void run_side(const Checkpoint* resume) {
         set_up_paths();
         if (m_options.capture_table) pilot_and_refine();
-        capture();
+        capture(resume);
         collect_results();
+    }
+
+    /// A two-sided capture resumed on its back: the finished front from the checkpoint.
+    void restore_front(const Checkpoint& c) {
+        m_front = std::make_unique<TableData>(decode_gbrdf(c.front_table.data(), c.front_table.size(),
+                                                           m_options.checkpoint_path + " (front table)"));
+        if (c.front_tallies.size() != m_incidences.size() || c.front_modes.size() != m_incidences.size())
+            throw Error(m_model.name + ": the checkpoint's front does not fit this model's incidences");
+        for (size_t i = 0; i < m_incidences.size(); ++i) {
+            IncidenceResult r;
+            r.incidence = m_incidences[i];
+            r.mode = static_cast<PolarizationMode>(c.front_modes[i]);
+            DomeCapture top{&m_front->reflection.dome, {}}, bottom;
+            if (m_front->has_transmission) bottom = {&m_front->transmission.dome, {}};
+            r.tally = IncidenceTally(wavelength_count(), top, bottom);
+            if (!r.tally.load(c.front_tallies[i].bytes.data(), c.front_tallies[i].bytes.size()))
+                throw Error(m_model.name + ": the checkpoint's front tallies do not fit this capture");
+            fill_estimates(r);
+            m_report.rays += r.tally.rays();
+            m_report.segments += r.tally.segments();
+            m_report.incidences.push_back(std::move(r));
+        }
+        m_report.dropped_energy += c.front_dropped_energy;
+        m_report.table = *m_front;
+    }
+
+    /// The state after `merged` main-pass items of the side being captured (front_done: the
+    /// front finished, the back not begun), written atomically.
+    void write_checkpoint_now(int64_t merged, bool front_done = false) {
+        Checkpoint c;
+        c.key = m_options.checkpoint_key;
+        c.side = m_back ? 1 : 0;
+        c.merged = front_done ? 0 : merged;
+        if (!front_done)
+            for (const IncidenceResult& r : results()) {
+                c.tallies.emplace_back();
+                r.tally.save(c.tallies.back().bytes);
+            }
+        if (m_back) {
+            c.front_table = encode_gbrdf(*m_report.table);
+            for (const IncidenceResult& r : m_report.incidences) {
+                c.front_tallies.emplace_back();
+                r.tally.save(c.front_tallies.back().bytes);
+                c.front_modes.push_back(static_cast<int>(r.mode));
+            }
+            c.front_dropped_energy = m_front_dropped_energy;
+        }
+        write_checkpoint(c, m_options.checkpoint_path);
+        ++m_report.checkpoints_written;
+        m_last_checkpoint = Clock::now();
     }
 
     /// The results of the side being captured.
@@ -252,14 +319,20 @@ class Simulation {
     /// a round traces no more. Chunk k of an incidence is the same rays whichever round traces
     /// it and merges in the same order, so a run that never reaches its target is the run with
     /// the fixed count, table byte for byte.
-    void capture() {
+    void capture(const Checkpoint* resume) {
         for (size_t i = 0; i < m_incidences.size(); ++i) {
             IncidenceResult r;
             r.incidence = m_incidences[i];
             r.mode = m_setups[i].mode;
             r.tally = make_tally(i);
+            // A checkpoint taken between the sides holds the finished front and nothing of the back.
+            const bool load = resume && !(resume->merged == 0 && resume->tallies.empty());
+            if (load && (resume->tallies.size() != m_incidences.size() ||
+                         !r.tally.load(resume->tallies[i].bytes.data(), resume->tallies[i].bytes.size())))
+                throw Error(m_model.name + ": the checkpoint's tallies do not fit this capture");
             results().push_back(std::move(r));
         }
+        const int64_t skip = resume ? resume->merged : 0;  // items the checkpoint holds
         const int64_t chunks = m_budget.main_chunks, rays = m_budget.rays;
         const int64_t done_before = m_budget.pilot_rays * m_budget.incidences;
         const bool adaptive = m_model.capture.stop_when != StopWhen::Rays && m_table;
@@ -270,10 +343,15 @@ class Simulation {
         int64_t traced = 0;  // rays of the main pass so far, for progress
         for (int64_t begin = 0; begin < chunks && !active.empty(); begin += round) {
             const int64_t n = std::min(round, chunks - begin);
+            const int64_t items = n * static_cast<int64_t>(active.size());
+            if (skip > items)
+                throw Error(m_model.name + ": the checkpoint holds more rays than this capture");
             run_ordered<IncidenceTally>(
-                m_report.threads, n * static_cast<int64_t>(active.size()),
-                [&](int64_t item) {
+                m_report.threads, items - skip,
+                [&](int64_t item_) {
+                    const int64_t item = item_ + skip;
                     const size_t inc = active[static_cast<size_t>(item / n)];
+                    if (m_interrupted) return make_tally(inc);
                     const int64_t in_inc = begin + item % n;
                     const int64_t first = in_inc * kChunkRays;
                     const int64_t count = std::min(kChunkRays, rays - first);
@@ -287,13 +365,25 @@ class Simulation {
                     }
                     return tally;
                 },
-                [&](int64_t item, IncidenceTally& tally) {
+                [&](int64_t item_, IncidenceTally& tally) {
+                    const int64_t item = item_ + skip;
                     results()[active[static_cast<size_t>(item / n)]].tally.merge(tally);
+                    // A stop is saved here, at the item just merged, and the pass then runs out
+                    // (items not begun return at once; the caller throws). Throwing from here
+                    // would leave the merged item pending, to be merged again.
+                    if (m_options.checkpoint_path.empty() || m_interrupted) return;
+                    const bool stop = m_options.stop_requested && m_options.stop_requested->load();
+                    if (stop || seconds_since(m_last_checkpoint) >= m_options.checkpoint_every_s)
+                        write_checkpoint_now(item + 1);
+                    if (stop) m_interrupted = true;
                 },
                 [&](int64_t merged) {
-                    report_progress(done_before +
-                                    std::min(traced + merged * kChunkRays, rays * m_budget.incidences));
+                    report_progress(done_before + std::min(traced + (merged + skip) * kChunkRays,
+                                                           rays * m_budget.incidences));
                 });
+            if (m_interrupted)
+                throw Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
+                            "; continue it with --resume " + m_options.checkpoint_path);
             traced +=
                 std::min(n * kChunkRays, rays - begin * kChunkRays) * static_cast<int64_t>(active.size());
             if (!adaptive) break;
@@ -309,24 +399,26 @@ class Simulation {
             }
             active = std::move(still);
         }
-        for (IncidenceResult& r : results()) {
-            const FacetErrorStats e = facet_errors(r.tally);
-            r.facet_rel_stderr_median = e.median;
-            r.facet_rel_stderr_p90 = e.p90;
-        }
     }
 
     /// R, T, A and lost energy per incidence and wavelength, and the finished table.
-    void collect_results() {
+    void fill_estimates(IncidenceResult& r) const {
         const int nl = wavelength_count();
+        for (int l = 0; l < nl; ++l) {
+            r.reflectance.push_back(r.tally.reflectance(l));
+            r.transmittance.push_back(r.tally.transmittance(l));
+            r.absorptance.push_back(r.tally.absorptance(l));
+            r.lost.push_back(r.tally.lost(l));
+        }
+        const FacetErrorStats e = facet_errors(r.tally);
+        r.facet_rel_stderr_median = e.median;
+        r.facet_rel_stderr_p90 = e.p90;
+    }
+
+    void collect_results() {
         for (size_t i = 0; i < results().size(); ++i) {
             IncidenceResult& r = results()[i];
-            for (int l = 0; l < nl; ++l) {
-                r.reflectance.push_back(r.tally.reflectance(l));
-                r.transmittance.push_back(r.tally.transmittance(l));
-                r.absorptance.push_back(r.tally.absorptance(l));
-                r.lost.push_back(r.tally.lost(l));
-            }
+            fill_estimates(r);
             m_report.rays += r.tally.rays();
             m_report.segments += r.tally.segments();
             if (m_table) hand_to_table(i, r);
@@ -335,6 +427,7 @@ class Simulation {
         TableData side = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
                                          m_model.isotropic(), m_model.isotropy_assumed());
         m_report.dropped_energy += m_table->dropped_energy();
+        if (!m_back) m_front_dropped_energy = m_table->dropped_energy();
         if (m_back)
             m_report.table->back = std::make_shared<const TableData>(std::move(side));
         else
@@ -363,6 +456,10 @@ class Simulation {
     std::vector<PathSetup> m_setups;
     std::optional<TableBuilder> m_table;
     bool m_back = false;  // capturing the back (capture.sides "both", after the front)
+    Clock::time_point m_last_checkpoint;
+    std::atomic<bool> m_interrupted{false};  // a stop was saved: the pass runs out
+    double m_front_dropped_energy = 0;
+    std::unique_ptr<TableData> m_front;  // a resumed back's front, whose domes its tallies use
 };
 
 }  // namespace
@@ -488,6 +585,9 @@ Json Report::to_json() const {
     j["seconds"] = seconds;
     j["build_seconds"] = build_seconds;
     j["stop_when"] = stop_when;
+    if (resumed_side >= 0)
+        j["resumed"] = {{"side", resumed_side == 1 ? "back" : "front"}, {"items", resumed_items}};
+    if (checkpoints_written > 0) j["checkpoints_written"] = checkpoints_written;
     j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
     j["threads"] = threads;
     j["seed"] = seed;

@@ -3,6 +3,7 @@
 // running statistics (running_stats.h), so every estimate has its Monte Carlo standard error,
 // and -- when a table is captured -- the exits tallied on the shared dome in the incidence's
 // specular-aligned frame.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -30,6 +31,11 @@ class IncidenceTally {
     void add(const PathOutcome& outcome);
     /// Adds another tally of the same incidence (rays of later chunks).
     void merge(const IncidenceTally& other);
+    /// Its counters and statistics, little-endian (a checkpoint's; checkpoint.h).
+    void save(std::vector<uint8_t>& out) const;
+    /// The counters and statistics saved by save() into this tally, which has the saved one's
+    /// wavelengths and domes (sizes checked); false when the bytes do not fit it.
+    bool load(const uint8_t* data, size_t size);
 
     int64_t rays() const { return m_rays; }
     int64_t segments() const { return m_segments; }

@@ -3,6 +3,7 @@
 // threads, and reports reflectance, transmittance and absorptance with standard errors.
 // The same seed gives the same estimates whatever the thread count: rays come in fixed chunks,
 // each with its own random stream, and chunks are summed in order.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "folio/capture/tally.h"
 #include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
+#include "folio/run/checkpoint.h"
 
 namespace folio {
 
@@ -29,6 +31,14 @@ struct SimOptions {
     TransportLimits limits;
     /// Called now and then with (rays done, rays in all); from the calling thread.
     std::function<void(int64_t, int64_t)> progress;
+    /// Checkpoints (checkpoint.h): written to checkpoint_path every checkpoint_every_s seconds of
+    /// the main pass, at the end of a two-sided capture's front, and when *stop_requested turns
+    /// true (the run then throws folio::Error saying where its state is); resume continues one.
+    std::string checkpoint_path;
+    double checkpoint_every_s = 60;
+    CheckpointKey checkpoint_key;
+    const Checkpoint* resume = nullptr;
+    const std::atomic<bool>* stop_requested = nullptr;
 };
 
 struct IncidenceResult {
@@ -48,6 +58,11 @@ struct Report {
     int64_t rays = 0, segments = 0;
     double seconds = 0, build_seconds = 0;
     std::string stop_when = "rays";  ///< capture.stop_when of the run
+    /// A resumed run: the checkpoint's side and main-pass items it continued from (side -1: not
+    /// resumed); checkpoints this run wrote.
+    int resumed_side = -1;
+    int64_t resumed_items = 0;
+    int checkpoints_written = 0;
     int threads = 1;
     uint64_t seed = 0;
     bool dispersive = false;

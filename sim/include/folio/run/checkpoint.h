@@ -1,0 +1,63 @@
+#pragma once
+// A capture's checkpoint (folio-sim run --checkpoint / --resume; docs/tools.md): what a run has
+// merged so far, so that a run killed at any moment continues from its last checkpoint to the
+// table of an uninterrupted run, byte for byte.
+//
+// Why that holds: the main pass is a sequence of work items (incidence-major, chunk order),
+// chunk k of incidence i always the same rays (its random stream is (seed, i, k)), merged into
+// the incidence's tally in item order. The state after M items is therefore a function of M
+// alone, and a run that loads it and merges items M, M+1, ... repeats the uninterrupted run's
+// arithmetic exactly. The sample, the paths and the pilot with its refinement are deterministic
+// too: a resumed run rebuilds them instead of storing them. No random-number state is stored --
+// there is none beyond the item index.
+//
+// Layout, little-endian: "FOLIOCKP", u32 version 1, the key (folio version string, u64 model
+// hash, u64 seed, i64 rays per incidence, u8 table), u8 side (0 front, 1 back), i64 items merged
+// on that side, u32 incidences and their tallies (IncidenceTally::save); on the back side also
+// the finished front: its table (.gbrdf bytes), its tallies and polarisation modes, and the
+// front's dropped energy; then u32 CRC-32 of everything before it. Written to a temporary name
+// and renamed into place (output_file.h), so a kill while writing leaves the previous one.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "folio/capture/tally.h"
+
+namespace folio {
+
+/// What a checkpoint must match to be resumed: the same Folio, model, seed, rays and capture.
+struct CheckpointKey {
+    std::string version;
+    uint64_t model_hash = 0;  ///< fnv1a_64 of the model file's JSON, canonically dumped
+    uint64_t seed = 0;
+    int64_t rays = 0;
+    bool table = false;
+};
+
+/// A tally's counters and statistics without its dome pointers (the resumed run's own domes,
+/// rebuilt by the same pilot, are attached when it is loaded).
+struct SavedTally {
+    std::vector<uint8_t> bytes;
+};
+
+struct Checkpoint {
+    CheckpointKey key;
+    int side = 0;        ///< 0: the front (or the only side); 1: the back of a two-sided capture
+    int64_t merged = 0;  ///< main-pass items of this side merged into `tallies`
+    std::vector<SavedTally> tallies;
+    // side 1 only: the finished front
+    std::vector<uint8_t> front_table;
+    std::vector<SavedTally> front_tallies;
+    std::vector<int> front_modes;  ///< PolarizationMode per front incidence
+    double front_dropped_energy = 0;
+};
+
+/// FNV-1a, 64 bits, of the bytes.
+uint64_t fnv1a_64(const std::string& bytes);
+
+void write_checkpoint(const Checkpoint& c, const std::string& path);
+/// Reads and validates (magic, version, checksum, sizes) and refuses a checkpoint whose key
+/// differs from `expected`, naming the file and what differs.
+Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expected);
+
+}  // namespace folio

@@ -1,0 +1,153 @@
+#include "folio/run/checkpoint.h"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "folio/crc32.h"
+#include "folio/error.h"
+#include "folio/output_file.h"
+
+namespace folio {
+namespace {
+
+constexpr char kMagic[8] = {'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'};
+constexpr uint32_t kVersion = 1;
+
+template <class T> void put(std::vector<uint8_t>& out, T v) {
+    uint8_t b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out.insert(out.end(), b, b + sizeof(T));
+}
+void put_bytes(std::vector<uint8_t>& out, const std::vector<uint8_t>& b) {
+    put<uint64_t>(out, b.size());
+    out.insert(out.end(), b.begin(), b.end());
+}
+
+class Reader {
+  public:
+    Reader(const std::vector<uint8_t>& b, const std::string& path) : m_b(b), m_path(path) {}
+    template <class T> T get() {
+        need(sizeof(T));
+        T v;
+        std::memcpy(&v, m_b.data() + m_at, sizeof(T));
+        m_at += sizeof(T);
+        return v;
+    }
+    std::vector<uint8_t> bytes() {
+        const uint64_t n = get<uint64_t>();
+        need(n);
+        std::vector<uint8_t> out(m_b.begin() + static_cast<std::ptrdiff_t>(m_at),
+                                 m_b.begin() + static_cast<std::ptrdiff_t>(m_at + n));
+        m_at += n;
+        return out;
+    }
+
+  private:
+    void need(uint64_t n) const {
+        if (m_b.size() - m_at < n)
+            throw Error(m_path + ": checkpoint truncated at byte " + std::to_string(m_at));
+    }
+    const std::vector<uint8_t>& m_b;
+    const std::string& m_path;
+    size_t m_at = 8;
+};
+
+void put_tallies(std::vector<uint8_t>& out, const std::vector<SavedTally>& t) {
+    put<uint32_t>(out, static_cast<uint32_t>(t.size()));
+    for (const SavedTally& s : t)
+        put_bytes(out, s.bytes);
+}
+std::vector<SavedTally> get_tallies(Reader& r) {
+    std::vector<SavedTally> t(r.get<uint32_t>());
+    for (SavedTally& s : t)
+        s.bytes = r.bytes();
+    return t;
+}
+
+}  // namespace
+
+uint64_t fnv1a_64(const std::string& bytes) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (unsigned char c : bytes) {
+        h ^= c;
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+void write_checkpoint(const Checkpoint& c, const std::string& path) {
+    std::vector<uint8_t> out(kMagic, kMagic + sizeof(kMagic));
+    put<uint32_t>(out, kVersion);
+    put_bytes(out, std::vector<uint8_t>(c.key.version.begin(), c.key.version.end()));
+    put<uint64_t>(out, c.key.model_hash);
+    put<uint64_t>(out, c.key.seed);
+    put<int64_t>(out, c.key.rays);
+    put<uint8_t>(out, c.key.table ? 1 : 0);
+    put<uint8_t>(out, static_cast<uint8_t>(c.side));
+    put<int64_t>(out, c.merged);
+    put_tallies(out, c.tallies);
+    if (c.side == 1) {
+        put_bytes(out, c.front_table);
+        put_tallies(out, c.front_tallies);
+        put<uint32_t>(out, static_cast<uint32_t>(c.front_modes.size()));
+        for (int m : c.front_modes)
+            put<int32_t>(out, m);
+        put<double>(out, c.front_dropped_energy);
+    }
+    put<uint32_t>(out, crc32(out.data(), out.size()));
+    write_output_bytes(path, out.data(), out.size());
+}
+
+Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expected) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot open the checkpoint");
+    const std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (b.size() < 16 || std::memcmp(b.data(), kMagic, sizeof(kMagic)) != 0)
+        throw Error(path + ": not a folio-sim checkpoint (expected \"FOLIOCKP\" at byte 0)");
+    uint32_t stored = 0;
+    std::memcpy(&stored, b.data() + b.size() - 4, 4);
+    if (crc32(b.data(), b.size() - 4) != stored)
+        throw Error(path + ": checkpoint checksum mismatch (damaged file)");
+    Reader r(b, path);
+    const uint32_t version = r.get<uint32_t>();
+    if (version != kVersion)
+        throw Error(path + ": checkpoint format " + std::to_string(version) + ", this folio-sim reads " +
+                    std::to_string(kVersion));
+    Checkpoint c;
+    const std::vector<uint8_t> v = r.bytes();
+    c.key.version.assign(v.begin(), v.end());
+    c.key.model_hash = r.get<uint64_t>();
+    c.key.seed = r.get<uint64_t>();
+    c.key.rays = r.get<int64_t>();
+    c.key.table = r.get<uint8_t>() != 0;
+    const auto refuse = [&](const std::string& what, const std::string& saved, const std::string& now) {
+        throw Error(path + ": the checkpoint is of another " + what + " (" + saved + ", this run " + now +
+                    "); resume with the same model file, --seed, --rays and -o as the run that wrote it");
+    };
+    if (c.key.version != expected.version) refuse("folio-sim version", c.key.version, expected.version);
+    if (c.key.model_hash != expected.model_hash) refuse("model", "a different model file", "this one");
+    if (c.key.seed != expected.seed)
+        refuse("seed", std::to_string(c.key.seed), std::to_string(expected.seed));
+    if (c.key.rays != expected.rays)
+        refuse("ray count", std::to_string(c.key.rays), std::to_string(expected.rays));
+    if (c.key.table != expected.table)
+        refuse("capture", c.key.table ? "with a table" : "without a table",
+               expected.table ? "with" : "without");
+    c.side = r.get<uint8_t>();
+    c.merged = r.get<int64_t>();
+    c.tallies = get_tallies(r);
+    if (c.side == 1) {
+        c.front_table = r.bytes();
+        c.front_tallies = get_tallies(r);
+        c.front_modes.resize(r.get<uint32_t>());
+        for (int& m : c.front_modes)
+            m = r.get<int32_t>();
+        c.front_dropped_energy = r.get<double>();
+    } else if (c.side != 0) {
+        throw Error(path + ": checkpoint side " + std::to_string(c.side) + ", expected 0 or 1");
+    }
+    return c;
+}
+
+}  // namespace folio

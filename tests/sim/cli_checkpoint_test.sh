@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# folio-sim run --checkpoint / --resume: a two-sided capture killed (SIGKILL) at a random moment
+# of its main pass, or stopped by SIGTERM, and resumed gives the uninterrupted run's table byte
+# for byte and its report's numbers; checkpoints of another seed, ray count, model or a damaged
+# one are refused by name.
+set -u
+sim=$1
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails+1)); }
+cat > "$tmp/two.json" <<'JSON'
+{"name": "two", "light": {"wavelengths_nm": [550, 650]}, "incidence": {"theta_deg": [0, 50], "phi_deg": [0]},
+ "rays_per_incidence": 80000, "seed": 1,
+ "materials": {"cellulose": {"ior": 1.56}, "calcite": {"ior": 1.6}, "binder": {"ior": 1.5}},
+ "sample": {"tile_um": [20, 20], "backing": "none", "components": [
+   {"type": "layers", "count": 2, "material": "cellulose", "thickness_um": 5, "gap_um": 5},
+   {"type": "coating", "radius_um": 0.5, "volume_fraction": 0.3, "thickness_um": 6, "pigment": "calcite",
+    "binder": "binder", "binder_fill": 0.6}]},
+ "capture": {"sides": "both", "max_depth": 4}}
+JSON
+"$sim" run "$tmp/two.json" -o "$tmp/full.gbrdf" --report "$tmp/full.json" --threads 2 --quiet || fail "uninterrupted run"
+
+same_report() {  # same_report A.json B.json: the same R, T and rays per incidence on both sides
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for side in ("incidences", "back_incidences"):
+    for x, y in zip(a[side], b[side]):
+        assert x["reflectance"] == y["reflectance"] and x["transmittance"] == y["transmittance"], side
+        assert x["rays"] == y["rays"], side
+assert a["rays"] == b["rays"], (a["rays"], b["rays"])
+PY
+}
+
+# SIGKILL at random moments once the first checkpoint exists (every 0.05 s): whatever the moment,
+# the resumed run must be the uninterrupted one.
+RANDOM=17
+for attempt in 1 2 3; do
+  rm -f "$tmp/ck.bin"
+  "$sim" run "$tmp/two.json" -o "$tmp/part.gbrdf" --threads 2 --quiet --checkpoint "$tmp/ck.bin" --checkpoint-every 0.05 &
+  pid=$!
+  for _ in $(seq 600); do [[ -f $tmp/ck.bin ]] && break; sleep 0.05; done
+  sleep "$((RANDOM % 5)).$((RANDOM % 10))"  # anywhere in the front or the back
+  kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+  [[ -f $tmp/ck.bin ]] || { fail "attempt $attempt: no checkpoint written"; continue; }
+  rm -f "$tmp/resumed.json"
+  "$sim" run "$tmp/two.json" -o "$tmp/resumed.gbrdf" --report "$tmp/resumed.json" --threads 1 --quiet --resume "$tmp/ck.bin" \
+    2>"$tmp/resume.err" || { fail "attempt $attempt: resume: $(cat "$tmp/resume.err")"; continue; }
+  cmp -s "$tmp/full.gbrdf" "$tmp/resumed.gbrdf" || fail "attempt $attempt: the resumed table differs from the uninterrupted one"
+  same_report "$tmp/full.json" "$tmp/resumed.json" || fail "attempt $attempt: the resumed report differs"
+  /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['resumed']; print('killed and resumed at', r)" "$tmp/resumed.json"
+done
+
+# Killed between the sides: the only checkpoint is the one written when the front finished.
+rm -f "$tmp/ck.bin"
+"$sim" run "$tmp/two.json" -o "$tmp/part.gbrdf" --threads 2 --quiet --checkpoint "$tmp/ck.bin" --checkpoint-every 1000 &
+pid=$!
+for _ in $(seq 600); do [[ -f $tmp/ck.bin ]] && break; sleep 0.05; done
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+"$sim" run "$tmp/two.json" -o "$tmp/resumed.gbrdf" --threads 2 --quiet --resume "$tmp/ck.bin" 2>"$tmp/resume.err" \
+  || fail "resume from the front's checkpoint: $(cat "$tmp/resume.err")"
+cmp -s "$tmp/full.gbrdf" "$tmp/resumed.gbrdf" || fail "resumed from the front's checkpoint, the table differs"
+
+# SIGTERM: the run saves where it is, says so and exits 1; the resumed run is the uninterrupted one.
+rm -f "$tmp/ck.bin"
+"$sim" run "$tmp/two.json" -o "$tmp/part.gbrdf" --threads 2 --quiet --checkpoint "$tmp/ck.bin" --checkpoint-every 100 2>"$tmp/err" &
+pid=$!
+for _ in $(seq 600); do [[ -f $tmp/ck.bin ]] && break; sleep 0.05; done  # the front finished
+sleep 0.2
+kill -TERM "$pid"; wait "$pid"; code=$?
+if [[ $code == 0 ]]; then
+  echo "(the run finished before SIGTERM reached it)"
+else
+  [[ $code == 1 ]] && grep -q "interrupted: the capture so far is in $tmp/ck.bin; continue it with --resume" "$tmp/err" \
+    || fail "SIGTERM: exit $code, $(cat "$tmp/err")"
+fi
+"$sim" run "$tmp/two.json" -o "$tmp/resumed.gbrdf" --threads 2 --quiet --resume "$tmp/ck.bin" || fail "resume after SIGTERM"
+cmp -s "$tmp/full.gbrdf" "$tmp/resumed.gbrdf" || fail "after SIGTERM the resumed table differs"
+
+expect() {  # expect FRAGMENT ARGS...: exit 1 naming the fragment
+  local fragment=$1; shift
+  "$sim" "$@" >/dev/null 2>"$tmp/err"; local rc=$?
+  if [[ $rc != 1 ]] || ! grep -qF -- "$fragment" "$tmp/err"; then fail "folio-sim $* -> exit $rc: $(cat "$tmp/err")"; fi
+}
+expect "the checkpoint is of another seed (1, this run 5)" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin" --seed 5
+expect "the checkpoint is of another ray count (80000, this run 4096)" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin" --rays 4096
+sed 's/"thickness_um": 5/"thickness_um": 6/' "$tmp/two.json" > "$tmp/other.json"
+expect "the checkpoint is of another model" run "$tmp/other.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin"
+expect "the checkpoint is of another capture (with a table" run "$tmp/two.json" --quiet --resume "$tmp/ck.bin"
+cp "$tmp/ck.bin" "$tmp/bad.bin"; printf '\x55' | dd of="$tmp/bad.bin" bs=1 seek=40 conv=notrunc 2>/dev/null
+expect "checkpoint checksum mismatch" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/bad.bin"
+expect "not a folio-sim checkpoint" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/two.json"
+sed 's/"max_depth": 4}/"max_depth": 4, "stop_when": "median"}/' "$tmp/two.json" > "$tmp/adaptive.json"
+expect "--checkpoint needs capture.stop_when \"rays\"" run "$tmp/adaptive.json" -o "$tmp/x.gbrdf" --quiet --checkpoint "$tmp/c2.bin"
+echo "$fails failed"
+[[ $fails == 0 ]]
