@@ -105,7 +105,7 @@ add_test(NAME cli.folio_sim_errors
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_errors_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_sim_errors PROPERTIES LABELS unit)
 add_test(NAME cli.folio_sim_checkpoint
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_checkpoint_test.sh $<TARGET_FILE:folio-sim>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_checkpoint_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_sim_checkpoint PROPERTIES LABELS validation)
 
 if(FOLIO_WITH_BENCHMARKS)

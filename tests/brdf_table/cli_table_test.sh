@@ -51,16 +51,7 @@ a = json.load(open(sys.argv[1]))['incidences'][1]['facet_rel_stderr_median']
 assert m < 0.85 * a, (m, a)" "$tmp/info.json" || fail "merged facet error"
 
 # A two-sided sheet (capture.sides "both"): two clear walls under a coating, its four parts.
-cat > "$tmp/two.json" <<'JSON'
-{"name": "two", "light": {"wavelengths_nm": [550]}, "incidence": {"theta_deg": [0, 50], "phi_deg": [0]},
- "rays_per_incidence": 20000, "seed": 1,
- "materials": {"cellulose": {"ior": 1.56}, "calcite": {"ior": 1.6}, "binder": {"ior": 1.5}},
- "sample": {"tile_um": [20, 20], "backing": "none", "components": [
-   {"type": "layers", "count": 2, "material": "cellulose", "thickness_um": 5, "gap_um": 5},
-   {"type": "coating", "radius_um": 0.5, "volume_fraction": 0.3, "thickness_um": 6, "pigment": "calcite",
-    "binder": "binder", "binder_fill": 0.6}]},
- "capture": {"sides": "both", "max_depth": 4}}
-JSON
+cp "$src/tests/data/models/two-walls-coated.model.json" "$tmp/two.json"  # two clear walls under a coating, both sides
 "$sim" run "$tmp/two.json" -o "$tmp/two.gbrdf" --quiet || fail "folio-sim sides both"
 "$sim" run "$tmp/two.json" -o "$tmp/two_b.gbrdf" --seed 2 --quiet || fail "folio-sim sides both (seed 2)"
 "$table" info "$tmp/two.gbrdf" --json | /usr/bin/python3 -c "

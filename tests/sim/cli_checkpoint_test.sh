@@ -4,20 +4,14 @@
 # for byte and its report's numbers; checkpoints of another seed, ray count, model or a damaged
 # one are refused by name.
 set -u
-sim=$1
+sim=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fails=0
 fail() { echo "FAIL: $*"; fails=$((fails+1)); }
-cat > "$tmp/two.json" <<'JSON'
-{"name": "two", "light": {"wavelengths_nm": [550, 650]}, "incidence": {"theta_deg": [0, 50], "phi_deg": [0]},
- "rays_per_incidence": 80000, "seed": 1,
- "materials": {"cellulose": {"ior": 1.56}, "calcite": {"ior": 1.6}, "binder": {"ior": 1.5}},
- "sample": {"tile_um": [20, 20], "backing": "none", "components": [
-   {"type": "layers", "count": 2, "material": "cellulose", "thickness_um": 5, "gap_um": 5},
-   {"type": "coating", "radius_um": 0.5, "volume_fraction": 0.3, "thickness_um": 6, "pigment": "calcite",
-    "binder": "binder", "binder_fill": 0.6}]},
- "capture": {"sides": "both", "max_depth": 4}}
-JSON
+# The two clear walls under a coating captured from both sides, at two wavelengths and 80 000
+# rays per incidence (20 chunks a side and incidence).
+sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [550, 650]/; s/"rays_per_incidence": 20000/"rays_per_incidence": 80000/' \
+  "$src/tests/data/models/two-walls-coated.model.json" > "$tmp/two.json"
 "$sim" run "$tmp/two.json" -o "$tmp/full.gbrdf" --report "$tmp/full.json" --threads 2 --quiet || fail "uninterrupted run"
 
 same_report() {  # same_report A.json B.json: the same R, T and rays per incidence on both sides
