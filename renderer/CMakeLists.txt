@@ -13,7 +13,8 @@ add_library(folio_render STATIC
   src/materials.cpp
   src/render_scene.cpp
   src/integrator.cpp
-  src/renderer.cpp)
+  src/renderer.cpp
+  src/film_state.cpp)
 target_include_directories(folio_render PUBLIC include PRIVATE ${FOLIO_OSD_INCLUDE_DIR})
 target_link_libraries(folio_render PUBLIC folio_table folio_fit_io embree Threads::Threads folio_sanitize
                       PRIVATE TinyGLTF::TinyGLTF OpenEXR::OpenEXR ${FOLIO_OSD_CPU_LIBRARY} PkgConfig::FOLIO_STB folio_warnings)

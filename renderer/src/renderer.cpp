@@ -73,6 +73,20 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
                         scene.accel().bounds_max());
     Film film(opt.width, opt.height);
     RenderResult result;
+    int first_pass = 0;
+    if (opt.resume) {
+        if (opt.resume->width != opt.width || opt.resume->height != opt.height ||
+            opt.resume->stats.size() != film.stats.size())
+            throw Error("the saved film is " + std::to_string(opt.resume->width) + "x" +
+                        std::to_string(opt.resume->height) + ", the render " + std::to_string(opt.width) +
+                        "x" + std::to_string(opt.height));
+        if (opt.resume->spp >= opt.spp)
+            throw Error("the saved film has " + std::to_string(opt.resume->spp) +
+                        " spp already: ask for more (--spp)");
+        film.stats = opt.resume->stats;
+        first_pass = opt.resume->spp;
+        result.resumed_spp = first_pass;
+    }
     result.threads = opt.threads > 0 ? opt.threads : hardware_threads();
     const int tiles_x = (opt.width + kTile - 1) / kTile, tiles_y = (opt.height + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
@@ -82,9 +96,11 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
     int next_report = 1;
+    while (next_report <= first_pass)
+        next_report *= 2;
     double last_progress = -1;
 
-    for (int pass = 0; pass < opt.spp; ++pass) {
+    for (int pass = first_pass; pass < opt.spp; ++pass) {
         std::vector<PathStats> stats(static_cast<size_t>(result.threads));
         std::vector<uint64_t> bad(stats.size(), 0);
         parallel_for(result.threads, tiles, [&](int64_t tile_index, int thread) {
@@ -131,6 +147,12 @@ RenderResult render(const RenderScene& scene, const RenderOptions& opt) {
         }
     }
     result.seconds = elapsed();
+    if (opt.keep_film) {
+        result.film.width = opt.width;
+        result.film.height = opt.height;
+        result.film.spp = result.spp;
+        result.film.stats = film.stats;
+    }
     result.image = film.image(result.spp);
     result.standard_error = film.standard_error(result.spp);
     double sq = 0;

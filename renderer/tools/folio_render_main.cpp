@@ -4,11 +4,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "folio/error.h"
+#include "folio/fnv1a.h"
 #include "folio/output_file.h"
 #include "folio/render/gltf_loader.h"
 #include "folio/render/renderer.h"
@@ -40,6 +43,12 @@ void parse_size(const std::string& s, int& w, int& h) {
     } catch (const std::exception&) {
         throw folio::Error("--size " + s + ": expected WIDTHxHEIGHT, e.g. 960x640");
     }
+}
+
+/// The file's bytes (for its fingerprint); empty when it cannot be read (the loader says why).
+std::string read_file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace
@@ -98,6 +107,11 @@ int main(int argc, char** argv) {
     app.add_option("--env-strength", env_strength, "scale of the environment")->check(CLI::NonNegativeNumber);
     app.add_option("--exposure", exposure, "preview exposure in stops");
     app.add_flag("--quiet", quiet, "no progress or summary");
+    std::string save_film, resume_film;
+    app.add_option("--save-film", save_film,
+                   "save the film (every pixel's sample statistics) here, to continue the render later");
+    app.add_option("--resume-film", resume_film,
+                   "continue the render saved in this film to --spp (same scene, options and bindings)");
 
     return folio::tool_main("folio-render", app, argc, argv, [&] {
         const auto t0 = std::chrono::steady_clock::now();
@@ -151,13 +165,35 @@ int main(int argc, char** argv) {
         const RenderScene scene(std::move(desc), so);
         const double load_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const RenderResult r = render(scene, ro);
+        // What a saved film must have been rendered with to be continued: one line each.
+        std::ostringstream key;
+        key << "folio-render=" << FOLIO_VERSION << "\nscene=" << scene_path << " " << std::hex
+            << folio::fnv1a_64(read_file_bytes(scene_path)) << std::dec << "\nsize=" << size
+            << "\nseed=" << seed << "\nmax-depth=" << max_depth << "\nstrategy=" << strategy
+            << "\ntable-sampling=" << sampling << "\nenv=" << env << " " << env_strength << "\nwavelengths=";
+        for (double w : wavelengths)
+            key << w << ",";
+        for (const auto* list : {&binds, &back_binds, &fits, &dress})
+            for (const std::string& b : *list)
+                key << "\nbinding=" << b;
+        FilmState resumed;
+        if (!resume_film.empty()) {
+            resumed = read_film_state(resume_film, key.str());
+            ro.resume = &resumed;
+        }
+        ro.keep_film = !save_film.empty();
+        RenderResult r = render(scene, ro);
+        if (!save_film.empty()) {
+            r.film.key = key.str();
+            write_film_state(r.film, save_film);
+        }
         write_exr(out, r.image);
         const std::string png = preview_path(out);
         if (!png.empty()) write_png(png, r.image, exposure);
 
         nlohmann::json j;
         j["scene"] = scene_path;
+        if (r.resumed_spp > 0) j["resumed_from_spp"] = r.resumed_spp;
         j["output"] = out;
         j["preview"] = png;
         j["size"] = {ro.width, ro.height};

@@ -32,6 +32,16 @@ grep -q 'window/paper.gbrdf' "$out/w.json" || { echo "FAIL: the window scene's e
 expect 0 "" -- "$win/window.gltf" -o "$out/w2.exr" --size 24x16 --spp 2 --quiet --bind-back "sheet=$win/paper.gbrdf"
 expect 1 "the material's front is not bound" -- "$data/quad.gltf" --bind-back "paper=$win/paper.gbrdf" -o "$out/x.exr"
 expect 1 "--bind-back paper=x,,y: a coverage image needs an inked table" -- "$data/quad.gltf" --bind-back "paper=x,,y" -o "$out/x.exr"
+# --save-film / --resume-film: a time-limited or short render continued to more samples is the
+# uninterrupted render, byte for byte; a film of another render is refused by name.
+expect 0 "" -- "$data/quad.gltf" -o "$out/f8.exr" --size 16x12 --spp 8 --quiet
+expect 0 "" -- "$data/quad.gltf" -o "$out/f3.exr" --size 16x12 --spp 3 --quiet --save-film "$out/f3.film"
+expect 0 "" -- "$data/quad.gltf" -o "$out/f8r.exr" --size 16x12 --spp 8 --quiet --resume-film "$out/f3.film" --report "$out/f8r.json"
+cmp -s "$out/f8.exr" "$out/f8r.exr" || { echo "FAIL: the resumed render differs from the uninterrupted one"; fails=$((fails+1)); }
+/usr/bin/python3 -c "import json,sys; assert json.load(open(sys.argv[1]))['resumed_from_spp'] == 3" "$out/f8r.json" || { echo "FAIL: resumed_from_spp"; fails=$((fails+1)); }
+expect 1 "the saved film is of another render (seed=1 against this render's seed=4)" -- "$data/quad.gltf" -o "$out/x.exr" --size 16x12 --spp 8 --seed 4 --resume-film "$out/f3.film"
+expect 1 "the saved film has 3 spp already" -- "$data/quad.gltf" -o "$out/x.exr" --size 16x12 --spp 3 --resume-film "$out/f3.film"
+expect 1 "not a folio-render film" -- "$data/quad.gltf" -o "$out/x.exr" --size 16x12 --spp 8 --resume-film "$data/quad.gltf"
 # --material: the scene's material dressed in another file's (e.g. folio-fit --export-gltf).
 expect 0 "" -- "$data/quad.gltf" -o "$out/m.exr" --size 16x12 --spp 2 --quiet --material "paper=$data/quad.gltf" --wavelengths 450,550,650 --report "$out/m.json"
 /usr/bin/python3 -c "import json,sys; c=json.load(open(sys.argv[1]))['colour']; assert c.startswith('spectral: 3'), c" "$out/m.json" || { echo "FAIL: --wavelengths makes the render spectral"; fails=$((fails+1)); }

@@ -67,15 +67,6 @@ std::vector<SavedTally> get_tallies(Reader& r) {
 
 }  // namespace
 
-uint64_t fnv1a_64(const std::string& bytes) {
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (unsigned char c : bytes) {
-        h ^= c;
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
-
 void write_checkpoint(const Checkpoint& c, const std::string& path) {
     std::vector<uint8_t> out(kMagic, kMagic + sizeof(kMagic));
     put<uint32_t>(out, kVersion);

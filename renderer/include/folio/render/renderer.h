@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "folio/render/film_state.h"
 #include "folio/render/image.h"
 #include "folio/render/integrator.h"
 
@@ -26,6 +27,10 @@ struct RenderOptions {
     std::function<void(int spp_done, int spp_total, double seconds, bool finished)> progress;
     IntegratorOptions integrator;
     const Image* reference = nullptr;  ///< RMSE against it after passes 1, 2, 4, ... and the last
+    /// Continue this film (film_state.h): its passes are done, the render goes on from there to
+    /// `spp` (or the time limit); its size must be the render's.
+    const FilmState* resume = nullptr;
+    bool keep_film = false;  ///< RenderResult::film holds the film at the end (to save it)
 };
 
 struct ProgressPoint {
@@ -52,6 +57,8 @@ struct RenderResult {
         0;  ///< root mean square over pixels and channels of the pixels' standard errors
     double rmse_vs_reference = -1;
     std::vector<ProgressPoint> progress;
+    int resumed_spp = 0;  ///< passes the resumed film had
+    FilmState film;       ///< with keep_film: the film at the end (its key is the caller's to set)
 };
 
 RenderResult render(const RenderScene& scene, const RenderOptions& options);

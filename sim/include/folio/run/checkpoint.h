@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "folio/capture/tally.h"
+#include "folio/fnv1a.h"
 
 namespace folio {
 
@@ -51,9 +52,6 @@ struct Checkpoint {
     std::vector<int> front_modes;  ///< PolarizationMode per front incidence
     double front_dropped_energy = 0;
 };
-
-/// FNV-1a, 64 bits, of the bytes.
-uint64_t fnv1a_64(const std::string& bytes);
 
 void write_checkpoint(const Checkpoint& c, const std::string& path);
 /// Reads and validates (magic, version, checksum, sizes) and refuses a checkpoint whose key
