@@ -5,6 +5,7 @@
 #include <iterator>
 #include <sstream>
 
+#include "folio/byte_io.h"
 #include "folio/crc32.h"
 #include "folio/error.h"
 #include "folio/output_file.h"
@@ -14,12 +15,6 @@ namespace {
 
 constexpr char kMagic[8] = {'F', 'O', 'L', 'I', 'O', 'F', 'L', 'M'};
 constexpr uint32_t kVersion = 1;
-
-template <class T> void put(std::vector<uint8_t>& out, T v) {
-    uint8_t b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    out.insert(out.end(), b, b + sizeof(T));
-}
 
 /// The first line of `a` that `b` does not have at the same place, or "" when they agree.
 std::string first_difference(const std::string& a, const std::string& b) {
@@ -38,18 +33,18 @@ std::string first_difference(const std::string& a, const std::string& b) {
 void write_film_state(const FilmState& f, const std::string& path) {
     std::vector<uint8_t> out(kMagic, kMagic + sizeof(kMagic));
     out.reserve(f.stats.size() * 24 + f.key.size() + 64);
-    put<uint32_t>(out, kVersion);
-    put<uint64_t>(out, f.key.size());
+    put_value<uint32_t>(out, kVersion);
+    put_value<uint64_t>(out, f.key.size());
     out.insert(out.end(), f.key.begin(), f.key.end());
-    put<int32_t>(out, f.width);
-    put<int32_t>(out, f.height);
-    put<int32_t>(out, f.spp);
+    put_value<int32_t>(out, f.width);
+    put_value<int32_t>(out, f.height);
+    put_value<int32_t>(out, f.spp);
     for (const RunningStats& s : f.stats) {
-        put<int64_t>(out, s.n);
-        put<double>(out, s.mean);
-        put<double>(out, s.m2);
+        put_value<int64_t>(out, s.n);
+        put_value<double>(out, s.mean);
+        put_value<double>(out, s.m2);
     }
-    put<uint32_t>(out, crc32(out.data(), out.size()));
+    put_value<uint32_t>(out, crc32(out.data(), out.size()));
     write_output_bytes(path, out.data(), out.size());
 }
 
@@ -63,12 +58,10 @@ FilmState read_film_state(const std::string& path, const std::string& expected) 
     std::memcpy(&stored, b.data() + b.size() - 4, 4);
     if (crc32(b.data(), b.size() - 4) != stored)
         throw Error(path + ": film checksum mismatch (damaged file)");
-    size_t at = 8;
+    ByteReader r(b.data(), b.size() - 4);
+    r.take(8);  // the magic
     auto get = [&](auto& v) {
-        if (b.size() - 4 - at < sizeof(v))
-            throw Error(path + ": saved film truncated at byte " + std::to_string(at));
-        std::memcpy(&v, b.data() + at, sizeof(v));
-        at += sizeof(v);
+        if (!r.get(v)) throw Error(path + ": saved film truncated at byte " + std::to_string(r.position()));
     };
     uint32_t version = 0;
     get(version);
@@ -78,9 +71,9 @@ FilmState read_film_state(const std::string& path, const std::string& expected) 
     FilmState f;
     uint64_t key_size = 0;
     get(key_size);
-    if (b.size() - 4 - at < key_size) throw Error(path + ": saved film truncated in its key");
-    f.key.assign(reinterpret_cast<const char*>(b.data() + at), key_size);
-    at += key_size;
+    const uint8_t* key = key_size <= r.remaining() ? r.take(static_cast<size_t>(key_size)) : nullptr;
+    if (!key) throw Error(path + ": saved film truncated in its key");
+    f.key.assign(reinterpret_cast<const char*>(key), static_cast<size_t>(key_size));
     const std::string diff = first_difference(f.key, expected);
     if (!diff.empty())
         throw Error(path + ": the saved film is of another render (" + diff +
@@ -89,7 +82,7 @@ FilmState read_film_state(const std::string& path, const std::string& expected) 
     get(f.height);
     get(f.spp);
     const uint64_t count = static_cast<uint64_t>(f.width) * static_cast<uint64_t>(f.height) * 3;
-    if (f.width < 1 || f.height < 1 || f.spp < 1 || (b.size() - 4 - at) != count * 24)
+    if (f.width < 1 || f.height < 1 || f.spp < 1 || r.remaining() != count * 24)
         throw Error(path + ": the saved film's size does not match its pixels");
     f.stats.resize(count);
     for (RunningStats& s : f.stats) {

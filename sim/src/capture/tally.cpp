@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "folio/byte_io.h"
+
 namespace folio {
 
 IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bottom)
@@ -69,34 +71,16 @@ void IncidenceTally::merge(const IncidenceTally& other) {
 
 namespace {
 
-template <class T> void put(std::vector<uint8_t>& out, T v) {
-    uint8_t b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    out.insert(out.end(), b, b + sizeof(T));
-}
-
-/// Reads what put() wrote; false past the end.
-struct Reader {
-    const uint8_t* p;
-    const uint8_t* end;
-    template <class T> bool get(T& v) {
-        if (static_cast<size_t>(end - p) < sizeof(T)) return false;
-        std::memcpy(&v, p, sizeof(T));
-        p += sizeof(T);
-        return true;
-    }
-};
-
 void put_stats(std::vector<uint8_t>& out, const std::vector<RunningStats>& v) {
-    put<uint64_t>(out, v.size());
+    put_value<uint64_t>(out, v.size());
     for (const RunningStats& s : v) {
-        put<int64_t>(out, s.n);
-        put<double>(out, s.mean);
-        put<double>(out, s.m2);
+        put_value<int64_t>(out, s.n);
+        put_value<double>(out, s.mean);
+        put_value<double>(out, s.m2);
     }
 }
 
-bool get_stats(Reader& r, std::vector<RunningStats>& v) {
+bool get_stats(ByteReader& r, std::vector<RunningStats>& v) {
     uint64_t n = 0;
     if (!r.get(n) || n != v.size()) return false;
     for (RunningStats& s : v)
@@ -108,18 +92,18 @@ bool get_stats(Reader& r, std::vector<RunningStats>& v) {
 
 void IncidenceTally::save(std::vector<uint8_t>& out) const {
     static_assert(sizeof(double) == 8, "checkpoints store IEEE doubles");
-    put<int32_t>(out, m_wavelengths);
-    put<int64_t>(out, m_rays);
-    put<int64_t>(out, m_segments);
-    put<uint64_t>(out, m_carried.size());
+    put_value<int32_t>(out, m_wavelengths);
+    put_value<int64_t>(out, m_rays);
+    put_value<int64_t>(out, m_segments);
+    put_value<uint64_t>(out, m_carried.size());
     for (int64_t c : m_carried)
-        put<int64_t>(out, c);
+        put_value<int64_t>(out, c);
     for (const auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
         put_stats(out, *v);
 }
 
 bool IncidenceTally::load(const uint8_t* data, size_t size) {
-    Reader r{data, data + size};
+    ByteReader r(data, size);
     int32_t w = 0;
     uint64_t carried = 0;
     if (!r.get(w) || w != m_wavelengths || !r.get(m_rays) || !r.get(m_segments) || !r.get(carried) ||
@@ -129,7 +113,7 @@ bool IncidenceTally::load(const uint8_t* data, size_t size) {
         if (!r.get(c)) return false;
     for (auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
         if (!get_stats(r, *v)) return false;
-    return r.p == r.end;
+    return r.remaining() == 0;
 }
 
 Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "folio/byte_io.h"
 #include "folio/crc32.h"
 #include "folio/error.h"
 #include "folio/output_file.h"
@@ -14,47 +15,40 @@ namespace {
 constexpr char kMagic[8] = {'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'};
 constexpr uint32_t kVersion = 1;
 
-template <class T> void put(std::vector<uint8_t>& out, T v) {
-    uint8_t b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    out.insert(out.end(), b, b + sizeof(T));
-}
 void put_bytes(std::vector<uint8_t>& out, const std::vector<uint8_t>& b) {
-    put<uint64_t>(out, b.size());
+    put_value<uint64_t>(out, b.size());
     out.insert(out.end(), b.begin(), b.end());
 }
 
+/// The checkpoint's values in order; running out of bytes is an error naming the file.
 class Reader {
   public:
-    Reader(const std::vector<uint8_t>& b, const std::string& path) : m_b(b), m_path(path) {}
+    Reader(const std::vector<uint8_t>& b, const std::string& path)
+        : m_r(b.data(), b.size() - 4), m_path(path) {
+        m_r.take(8);  // the magic, checked by the caller
+    }
     template <class T> T get() {
-        need(sizeof(T));
-        T v;
-        std::memcpy(&v, m_b.data() + m_at, sizeof(T));
-        m_at += sizeof(T);
+        T v{};
+        if (!m_r.get(v)) truncated();
         return v;
     }
     std::vector<uint8_t> bytes() {
         const uint64_t n = get<uint64_t>();
-        need(n);
-        std::vector<uint8_t> out(m_b.begin() + static_cast<std::ptrdiff_t>(m_at),
-                                 m_b.begin() + static_cast<std::ptrdiff_t>(m_at + n));
-        m_at += n;
-        return out;
+        const uint8_t* at = n <= m_r.remaining() ? m_r.take(static_cast<size_t>(n)) : nullptr;
+        if (!at) truncated();
+        return std::vector<uint8_t>(at, at + n);
     }
 
   private:
-    void need(uint64_t n) const {
-        if (m_b.size() - m_at < n)
-            throw Error(m_path + ": checkpoint truncated at byte " + std::to_string(m_at));
+    [[noreturn]] void truncated() const {
+        throw Error(m_path + ": checkpoint truncated at byte " + std::to_string(m_r.position()));
     }
-    const std::vector<uint8_t>& m_b;
+    ByteReader m_r;
     const std::string& m_path;
-    size_t m_at = 8;
 };
 
 void put_tallies(std::vector<uint8_t>& out, const std::vector<SavedTally>& t) {
-    put<uint32_t>(out, static_cast<uint32_t>(t.size()));
+    put_value<uint32_t>(out, static_cast<uint32_t>(t.size()));
     for (const SavedTally& s : t)
         put_bytes(out, s.bytes);
 }
@@ -69,24 +63,24 @@ std::vector<SavedTally> get_tallies(Reader& r) {
 
 void write_checkpoint(const Checkpoint& c, const std::string& path) {
     std::vector<uint8_t> out(kMagic, kMagic + sizeof(kMagic));
-    put<uint32_t>(out, kVersion);
+    put_value<uint32_t>(out, kVersion);
     put_bytes(out, std::vector<uint8_t>(c.key.version.begin(), c.key.version.end()));
-    put<uint64_t>(out, c.key.model_hash);
-    put<uint64_t>(out, c.key.seed);
-    put<int64_t>(out, c.key.rays);
-    put<uint8_t>(out, c.key.table ? 1 : 0);
-    put<uint8_t>(out, static_cast<uint8_t>(c.side));
-    put<int64_t>(out, c.merged);
+    put_value<uint64_t>(out, c.key.model_hash);
+    put_value<uint64_t>(out, c.key.seed);
+    put_value<int64_t>(out, c.key.rays);
+    put_value<uint8_t>(out, c.key.table ? 1 : 0);
+    put_value<uint8_t>(out, static_cast<uint8_t>(c.side));
+    put_value<int64_t>(out, c.merged);
     put_tallies(out, c.tallies);
     if (c.side == 1) {
         put_bytes(out, c.front_table);
         put_tallies(out, c.front_tallies);
-        put<uint32_t>(out, static_cast<uint32_t>(c.front_modes.size()));
+        put_value<uint32_t>(out, static_cast<uint32_t>(c.front_modes.size()));
         for (int m : c.front_modes)
-            put<int32_t>(out, m);
-        put<double>(out, c.front_dropped_energy);
+            put_value<int32_t>(out, m);
+        put_value<double>(out, c.front_dropped_energy);
     }
-    put<uint32_t>(out, crc32(out.data(), out.size()));
+    put_value<uint32_t>(out, crc32(out.data(), out.size()));
     write_output_bytes(path, out.data(), out.size());
 }
 
