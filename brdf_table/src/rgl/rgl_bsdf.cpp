@@ -209,7 +209,10 @@ Spectrum RglMaterial::f(const Vec3& wi, const Vec3& wo) const {
 std::optional<BsdfSample> RglMaterial::sample(const Vec3& wo, double /*uc*/, double u1, double u2) const {
     const std::optional<RglSample> s = m_file.sample(wo, u1, u2);
     if (!s) return std::nullopt;
-    return make_sample(s->wo, {f(s->wo, wo), s->pdf});
+    Spectrum f(static_cast<int>(s->f.size()));
+    for (size_t c = 0; c < s->f.size(); ++c)
+        f[static_cast<int>(c)] = s->f[c];
+    return make_sample(s->wo, {f, s->pdf});
 }
 
 }  // namespace folio

@@ -182,7 +182,7 @@ class Simulation {
                 r.tally.save(c.front_tallies.back().bytes);
                 c.front_modes.push_back(static_cast<int>(r.mode));
             }
-            c.front_dropped_energy = m_front_dropped_energy;
+            c.front_dropped_energy = m_report.dropped_energy;  // the back's is added when it ends
         }
         write_checkpoint(c, m_options.checkpoint_path);
         ++m_report.checkpoints_written;
@@ -427,7 +427,6 @@ class Simulation {
         TableData side = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
                                          m_model.isotropic(), m_model.isotropy_assumed());
         m_report.dropped_energy += m_table->dropped_energy();
-        if (!m_back) m_front_dropped_energy = m_table->dropped_energy();
         if (m_back)
             m_report.table->back = std::make_shared<const TableData>(std::move(side));
         else
@@ -458,8 +457,7 @@ class Simulation {
     bool m_back = false;  // capturing the back (capture.sides "both", after the front)
     Clock::time_point m_last_checkpoint;
     std::atomic<bool> m_interrupted{false};  // a stop was saved: the pass runs out
-    double m_front_dropped_energy = 0;
-    std::unique_ptr<TableData> m_front;  // a resumed back's front, whose domes its tallies use
+    std::unique_ptr<TableData> m_front;      // a resumed back's front, whose domes its tallies use
 };
 
 }  // namespace
