@@ -1,7 +1,6 @@
 # folio_table: the .gbrdf contract between simulator and renderers -- the table and the analytic
 # lobes alone, on folio_core. Standard library only: a renderer plugin takes these two.
 add_library(folio_table STATIC
-  src/crc32.cpp
   src/frame.cpp
   src/geodesic_dome.cpp
   src/dome_mesh.cpp
@@ -26,5 +25,6 @@ target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_core folio
 
 add_executable(folio-table tools/folio_table_main.cpp)
 target_compile_definitions(folio-table PRIVATE FOLIO_VERSION="${PROJECT_VERSION}")
-target_link_libraries(folio-table PRIVATE folio_table folio_tool nlohmann_json::nlohmann_json folio_warnings)
+# merge finishes the shards of a capture with the simulator's tallies (sim/run/shard.h).
+target_link_libraries(folio-table PRIVATE folio_table folio_sim folio_tool nlohmann_json::nlohmann_json folio_warnings)
 add_subdirectory(fit)

@@ -20,6 +20,13 @@ if(FOLIO_WITH_FIT)
   endif()
 endif()
 
+if(FOLIO_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)   # libopenmpi-dev 4.1, openmpi-bin (mpirun); the C API
+  if(NOT MPI_CXX_FOUND)
+    folio_optional_off(FOLIO_WITH_MPI "MPI not found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+endif()
+
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(FOLIO_STB QUIET IMPORTED_TARGET stb)          # libstb-dev: stb's implementation as a library

@@ -5,6 +5,8 @@ add_library(folio_core STATIC
   src/blend_bsdf.cpp
   src/cie.cpp
   src/cie_tables.cpp
+  src/crc32.cpp
+  src/state_file.cpp
   src/output_file.cpp
   src/parallel.cpp
   src/polarization.cpp)

@@ -39,6 +39,7 @@ add_library(folio_sim STATIC
   src/capture/tally.cpp
   src/run/simulate.cpp
   src/run/checkpoint.cpp
+  src/run/shard.cpp
   src/run/experiment.cpp
   src/run/measure.cpp
   src/instruments/colorimetry.cpp
@@ -51,3 +52,8 @@ add_executable(folio-sim tools/folio_sim_main.cpp tools/measure_command.cpp tool
                tools/materials_command.cpp)
 target_compile_definitions(folio-sim PRIVATE FOLIO_VERSION="${PROJECT_VERSION}" FOLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(folio-sim PRIVATE folio_sim folio_tool folio_warnings)
+if(FOLIO_WITH_MPI)
+  target_sources(folio-sim PRIVATE tools/mpi_rank_group.cpp)
+  target_compile_definitions(folio-sim PRIVATE FOLIO_WITH_MPI=1)
+  target_link_libraries(folio-sim PRIVATE MPI::MPI_CXX)
+endif()

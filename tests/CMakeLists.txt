@@ -51,7 +51,8 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/material_library_test.cpp
   sim/radiative_transfer_test.cpp
   sim/sheet_summary_test.cpp
-  sim/adaptive_stop_test.cpp)
+  sim/adaptive_stop_test.cpp
+  sim/shared_capture_test.cpp)
 
 folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_layers_test.cpp
@@ -107,6 +108,15 @@ set_tests_properties(cli.folio_sim_errors PROPERTIES LABELS unit)
 add_test(NAME cli.folio_sim_checkpoint
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_checkpoint_test.sh $<TARGET_FILE:folio-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.folio_sim_checkpoint PROPERTIES LABELS validation)
+# Shards merged and (with FOLIO_WITH_MPI) mpirun -np 2 and 3: the table of one process.
+set(folio_mpirun "")
+if(FOLIO_WITH_MPI)
+  set(folio_mpirun ${MPIEXEC_EXECUTABLE})
+endif()
+add_test(NAME cli.folio_sim_shards
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli_shard_test.sh $<TARGET_FILE:folio-sim> $<TARGET_FILE:folio-table>
+                 ${PROJECT_SOURCE_DIR} ${folio_mpirun})
+set_tests_properties(cli.folio_sim_shards PROPERTIES LABELS validation)
 
 if(FOLIO_WITH_BENCHMARKS)
   add_executable(folio_bench bench/transport_bench.cpp)

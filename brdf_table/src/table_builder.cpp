@@ -135,6 +135,13 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
     pilots.shrink_to_fit();
 }
 
+void TableBuilder::set_domes(GeodesicDome reflection, GeodesicDome transmission) {
+    m_reflection_dome = std::move(reflection);
+    m_transmission_dome = std::move(transmission);
+    m_reflection_dome.renumber_leaves_depth_first();
+    m_transmission_dome.renumber_leaves_depth_first();
+}
+
 void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& reflection,
                               const DomeTally* transmission, const std::vector<double>& albedo,
                               const std::vector<double>& albedo_stderr,

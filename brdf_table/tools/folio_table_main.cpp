@@ -16,6 +16,7 @@
 #include "folio/log_quantizer.h"
 #include "folio/output_file.h"
 #include "folio/rgl/rgl_export.h"
+#include "folio/run/shard.h"
 #include "folio/table_check.h"
 #include "folio/table_merge.h"
 #include "folio/tool_main.h"
@@ -323,11 +324,38 @@ int check(const std::string& path) {
     return passed ? 0 : 1;
 }
 
-int merge(const std::string& a, const std::string& b, const std::string& out) {
-    const folio::TableData m = folio::merge_tables(folio::read_gbrdf(a), folio::read_gbrdf(b));
+/// Shards of one capture (folio-sim run --shard): the table of one process, byte for byte, and
+/// its report. Tables of one model with different seeds: their ray-weighted average.
+int merge(const std::vector<std::string>& files, const std::string& out, const std::string& report_path) {
+    size_t shards = 0;
+    for (const std::string& f : files)
+        shards += folio::is_shard_file(f) ? 1 : 0;
+    if (shards == files.size()) {
+        const folio::Report r = folio::merge_shards(files);
+        folio::BrdfTable check(*r.table, out);  // the merged table is a valid table
+        folio::write_gbrdf(*r.table, out);
+        folio::Json j = r.to_json();
+        j["table"]["file"] = out;
+        if (!report_path.empty()) folio::write_output_text(report_path, j.dump(2) + "\n");
+        std::printf("merged %zu shards of %s into %s (%d facets, %lld rays)\n", files.size(),
+                    r.model_name.c_str(), out.c_str(), r.table->reflection.dome.leaf_count(),
+                    static_cast<long long>(r.rays));
+        return 0;
+    }
+    if (shards > 0)
+        throw folio::Error("merge: give either shards of one capture or tables (.gbrdf), not both");
+    if (!report_path.empty())
+        throw folio::Error("merge: --report is the merged shards' report; these are tables");
+    if (files.size() < 2) throw folio::Error("merge: two or more tables, or the shards of one capture");
+    folio::TableData m = folio::read_gbrdf(files[0]);
+    for (size_t k = 1; k < files.size(); ++k)
+        m = folio::merge_tables(m, folio::read_gbrdf(files[k]));
     folio::BrdfTable check(m, out);  // the merged table is a valid table
     folio::write_gbrdf(m, out);
-    std::printf("merged %s and %s into %s (%d facets)\n", a.c_str(), b.c_str(), out.c_str(),
+    std::string names = files[0];
+    for (size_t k = 1; k < files.size(); ++k)
+        names += (k + 1 == files.size() ? " and " : ", ") + files[k];
+    std::printf("merged %s into %s (%d facets)\n", names.c_str(), out.c_str(),
                 m.reflection.dome.leaf_count());
     return 0;
 }
@@ -395,7 +423,7 @@ int main(int argc, char** argv) {
     CLI::App app{"folio-table: inspect, evaluate and check .gbrdf BRDF tables"};
     app.set_version_flag("--version", std::string("folio-table ") + FOLIO_VERSION);
     app.require_subcommand(1);
-    std::string file, wi, wo, out, second;
+    std::string file, wi, wo, out;
     bool json = false;
     double step = 1.0;
     std::string lookup_name = "smooth";
@@ -429,10 +457,15 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
-    CLI::App* c_merge = app.add_subcommand("merge", "merge two tables of one model (different seeds)");
-    c_merge->add_option("first", file, "table (.gbrdf)")->required();
-    c_merge->add_option("second", second, "table (.gbrdf)")->required();
+    CLI::App* c_merge = app.add_subcommand(
+        "merge", "the shards of one capture into its table, or tables of one model (different seeds)");
+    std::vector<std::string> merge_files;
+    std::string merge_report;
+    c_merge->add_option("files", merge_files, "shards (folio-sim run --shard) or tables (.gbrdf)")
+        ->required();
     c_merge->add_option("-o,--output", out, "merged table")->required();
+    c_merge->add_option("--report", merge_report,
+                        "the merged shards' report (JSON), as folio-sim run writes");
     CLI::App* c_export =
         app.add_subcommand("export", "write an RGL measured-BSDF file (.bsdf) for pbrt-v4 and Mitsuba 3");
     c_export->add_option("file", file, "table (.gbrdf)")->required();
@@ -456,7 +489,7 @@ int main(int argc, char** argv) {
         if (c_eval->parsed()) return eval(file, wi, wo, json, lookup);
         if (c_slice->parsed()) return slice(file, wi, step, out, lookup, transmitted);
         if (c_check->parsed()) return check(file);
-        if (c_merge->parsed()) return merge(file, second, out);
+        if (c_merge->parsed()) return merge(merge_files, out, merge_report);
         if (c_export->parsed()) return export_rgl(file, out, rgl, pairs, json);
         return 0;
     });

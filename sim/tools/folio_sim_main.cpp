@@ -21,12 +21,16 @@
 #include "folio/model/model_spec.h"
 #include "folio/output_file.h"
 #include "folio/run/experiment.h"
+#include "folio/run/shard.h"
 #include "folio/run/simulate.h"
 #include "folio/theory/adding_doubling.h"
 #include "folio/theory/clear_slab.h"
 #include "folio/theory/stack_of_plates.h"
 #include "folio/tool_main.h"
 #include "sim_commands.h"
+#ifdef FOLIO_WITH_MPI
+#include "mpi_rank_group.h"
+#endif
 
 #ifndef FOLIO_VERSION
 #define FOLIO_VERSION "0"
@@ -74,9 +78,28 @@ struct CheckpointArgs {
     double every_s = 60;
 };
 
+/// How the capture is shared: --shard I/N, or the ranks of mpirun.
+struct ShareArgs {
+    std::string shard;
+    folio::RankGroup* ranks = nullptr;
+};
+
+/// The key a checkpoint or shard must match: this Folio, this model (its JSON, canonically),
+/// seed, rays and whether a table is captured.
+folio::CheckpointKey capture_key(const std::string& model_path, const folio::ModelSpec& model, int64_t seed,
+                                 int64_t rays, bool table) {
+    folio::CheckpointKey key;
+    key.version = FOLIO_VERSION;
+    key.model_hash = folio::fnv1a_64(folio::parse_json_file(model_path).dump());
+    key.seed = seed >= 0 ? static_cast<uint64_t>(seed) : model.seed;
+    key.rays = rays > 0 ? rays : model.rays_per_incidence;
+    key.table = table;
+    return key;
+}
+
 int run_command(const std::string& model_path, const std::string& table_path, const std::string& report_path,
                 int64_t rays, int64_t seed, int threads, bool quiet, bool print_json, int pad_sheets = 1,
-                const CheckpointArgs& ck = {}) {
+                const CheckpointArgs& ck = {}, const ShareArgs& share = {}) {
     const folio::ModelSpec model = folio::load_model(model_path);
     if (rays > folio::kMaxRaysPerIncidence)
         throw folio::Error(model_path + ": --rays " + std::to_string(rays) + " is above the limit of " +
@@ -87,15 +110,20 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     options.threads = threads;
     options.capture_table = !table_path.empty();
     options.pad_sheets = pad_sheets;
+    options.ranks = share.ranks;
+    const bool root = !share.ranks || share.ranks->rank() == 0;
+    quiet = quiet || !root;
+    if (!share.shard.empty()) {
+        options.shard = folio::parse_shard_spec(share.shard, "--shard");
+        if (share.ranks)
+            throw folio::Error("--shard splits a capture without MPI: under mpirun leave it out");
+        if (table_path.empty()) throw folio::Error("--shard captures a share of a table: give -o SHARD");
+    }
+    const bool sharded = options.shard.count > 1;
+    if (sharded || !ck.path.empty() || !ck.resume.empty())
+        options.checkpoint_key = capture_key(model_path, model, seed, rays, options.capture_table);
     folio::Checkpoint resumed;
     if (!ck.path.empty() || !ck.resume.empty()) {
-        // The key a checkpoint must match: this Folio, this model (its JSON, canonically), seed,
-        // rays and whether a table is captured.
-        options.checkpoint_key.version = FOLIO_VERSION;
-        options.checkpoint_key.model_hash = folio::fnv1a_64(folio::parse_json_file(model_path).dump());
-        options.checkpoint_key.seed = seed >= 0 ? static_cast<uint64_t>(seed) : model.seed;
-        options.checkpoint_key.rays = rays > 0 ? rays : model.rays_per_incidence;
-        options.checkpoint_key.table = options.capture_table;
         options.checkpoint_path = ck.path.empty() ? ck.resume : ck.path;
         options.checkpoint_every_s = ck.every_s;
         options.stop_requested = &g_stop;
@@ -118,15 +146,23 @@ int run_command(const std::string& model_path, const std::string& table_path, co
         folio::cli::progress_bar(1, 1, report.seconds);
         if (isatty(fileno(stderr))) std::fprintf(stderr, "\n");
     }
+    if (!root) return 0;  // rank 0 writes what all ranks captured
+    if (report.shard) {
+        folio::write_shard(folio::shard_file(report, model, options.checkpoint_key), table_path);
+        if (!quiet)
+            std::cout << "shard " << options.shard.index + 1 << " of " << options.shard.count << ": "
+                      << report.rays << " rays in " << report.seconds << " s, written to " << table_path
+                      << "; merge all shards with folio-table merge SHARD... -o TABLE.gbrdf\n";
+    }
     if (report.table) folio::write_gbrdf(*report.table, table_path);
     folio::Json j = report.to_json();
-    if (report.table) j["table"]["file"] = table_path;
+    if (report.table || report.shard) j[report.shard ? "shard" : "table"]["file"] = table_path;
     if (!report_path.empty()) {
         folio::write_output_text(report_path, j.dump(2) + "\n");
     }
     if (print_json)
         std::cout << j.dump(2) << "\n";
-    else if (!quiet)
+    else if (!quiet && !report.shard)
         print_summary(report, std::cout);
     return 0;
 }
@@ -292,7 +328,25 @@ int experiment(const std::string& name, const std::string& out_dir, int64_t rays
 
 }  // namespace
 
+/// An MPI launcher started this process as one of several (mpirun sets these).
+bool started_as_mpi_rank() {
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+        if (const char* n = std::getenv(v); n && std::atoi(n) > 1) return true;
+    return false;
+}
+
 int main(int argc, char** argv) {
+    std::unique_ptr<folio::RankGroup> ranks;
+#ifdef FOLIO_WITH_MPI
+    ranks = folio::cli::join_mpi_ranks(argc, argv);
+#else
+    if (started_as_mpi_rank()) {
+        std::cerr << "folio-sim: error: started by mpirun as one of several processes, but this folio-sim "
+                     "was built without MPI (FOLIO_WITH_MPI, needs libopenmpi-dev): each process would "
+                     "write the same table; run one process, or --shard I/N\n";
+        return 1;
+    }
+#endif
     CLI::App app{"folio-sim: Monte Carlo simulation of light in a paper microstructure"};
     app.set_version_flag("--version", std::string("folio-sim ") + FOLIO_VERSION);
     app.require_subcommand(1);
@@ -312,6 +366,7 @@ int main(int argc, char** argv) {
     run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     run->add_flag("--quiet", quiet, "no progress bar or summary");
     CheckpointArgs ck;
+    ShareArgs share;
     run->add_option("--checkpoint", ck.path,
                     "write the capture's state here every --checkpoint-every seconds and on SIGINT/SIGTERM");
     run->add_option("--checkpoint-every", ck.every_s, "seconds between checkpoints")
@@ -416,10 +471,21 @@ int main(int argc, char** argv) {
     ex->add_option("--threads", ex_threads, "worker threads")->check(CLI::PositiveNumber);
     ex->add_flag("--quiet", ex_quiet, "no progress bar or summary");
 
-    return folio::tool_main("folio-sim", app, argc, argv, [&] {
+    run->add_option("--shard", share.shard,
+                    "trace share I of N (1 <= I <= N) and write it to -o; folio-table merge of all N "
+                    "shards is the table of one process");
+    const int code = folio::tool_main("folio-sim", app, argc, argv, [&] {
+        if (ranks && !run->parsed())
+            throw folio::Error("under mpirun only folio-sim run shares its work over the ranks");
+        if (ranks) {
+            share.ranks = ranks.get();
+#ifdef FOLIO_WITH_MPI
+            if (threads == 0) threads = folio::cli::threads_per_rank(*ranks);
+#endif
+        }
         if (run->parsed())
             return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json,
-                               run_pad, ck);
+                               run_pad, ck, share);
         if (meas->parsed()) return folio::cli::measure_command(ma);
         if (sweep->parsed()) return folio::cli::sweep_command(sa);
         if (materials->parsed()) return folio::cli::materials_command(mat);
@@ -429,4 +495,8 @@ int main(int argc, char** argv) {
         if (ex->parsed()) return experiment(ex_name, ex_out, ex_rays, ex_threads, ex_quiet);
         return 0;
     });
+#ifdef FOLIO_WITH_MPI
+    if (ranks && code != 0) folio::cli::abort_ranks(*ranks, code);
+#endif
+    return code;
 }

@@ -15,15 +15,7 @@ sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [550, 650]/; s/"rays_per_inci
 "$sim" run "$tmp/two.json" -o "$tmp/full.gbrdf" --report "$tmp/full.json" --threads 2 --quiet || fail "uninterrupted run"
 
 same_report() {  # same_report A.json B.json: the same R, T and rays per incidence on both sides
-  /usr/bin/python3 - "$1" "$2" <<'PY'
-import json, sys
-a, b = (json.load(open(p)) for p in sys.argv[1:3])
-for side in ("incidences", "back_incidences"):
-    for x, y in zip(a[side], b[side]):
-        assert x["reflectance"] == y["reflectance"] and x["transmittance"] == y["transmittance"], side
-        assert x["rays"] == y["rays"], side
-assert a["rays"] == b["rays"], (a["rays"], b["rays"])
-PY
+  /usr/bin/python3 "$src/tests/support/same_report.py" "$1" "$2"
 }
 
 # SIGKILL at random moments once the first checkpoint exists (every 0.05 s): whatever the moment,

@@ -51,6 +51,9 @@ class TableBuilder {
     void set_ray_counts(uint64_t pilot_rays, uint64_t main_rays);
     /// Builds the subdivision trees from the pilot exits (deterministic).
     void refine();
+    /// The trees of a refinement made elsewhere (the same pilot refined in another process, the
+    /// domes rebuilt from their split bits), in place of refine().
+    void set_domes(GeodesicDome reflection, GeodesicDome transmission);
 
     const GeodesicDome& dome(bool transmitted) const {
         return transmitted ? m_transmission_dome : m_reflection_dome;

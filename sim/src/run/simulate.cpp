@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 
+#include "folio/byte_io.h"
 #include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/geometry/scene_builder.h"
@@ -30,11 +31,16 @@ struct PilotExit {
 };
 
 /// The rays of one capture and how they fall into chunks: the pilot (only when a table is
-/// captured) decides where the shared dome subdivides, the main pass fills it.
+/// captured) decides where the shared dome subdivides, the main pass fills it. The main pass's
+/// chunks of an incidence fall into blocks of block_chunks = max(1, main_chunks / 16)
+/// consecutive chunks (so at most 31 blocks): a block's tally is the sum of its chunks, the
+/// incidence's the sum of its blocks, each in order (shard_state.h). A block is what shares of
+/// the capture trace and what capture.stop_when decides after.
 struct RayBudget {
     int64_t rays = 0;        ///< main-pass rays per incidence
     int64_t pilot_rays = 0;  ///< pilot rays per incidence (0 without a table)
     int64_t pilot_chunks = 0, main_chunks = 0;
+    int64_t block_chunks = 1, blocks = 0;
     int64_t incidences = 0;
     int64_t all_rays = 0;  ///< what progress counts to
 
@@ -46,8 +52,12 @@ struct RayBudget {
                 std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
         pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
         main_chunks = (rays + kChunkRays - 1) / kChunkRays;
+        block_chunks = std::max<int64_t>(1, main_chunks / 16);
+        blocks = (main_chunks + block_chunks - 1) / block_chunks;
         all_rays = (pilot_rays + rays) * incidences;
     }
+    int64_t block_end(int64_t block) const { return std::min(main_chunks, (block + 1) * block_chunks); }
+    int64_t chunk_rays(int64_t chunk) const { return std::min(kChunkRays, rays - chunk * kChunkRays); }
 };
 
 /// The relative standard errors of an incidence's reflection facets, stderr / value over every
@@ -80,6 +90,29 @@ FacetErrorStats facet_errors(const IncidenceTally& t) {
     return out;
 }
 
+}  // namespace
+
+TableRecipe table_recipe(const ModelSpec& model, uint64_t seed) {
+    TableRecipe r;
+    r.name = model.name;
+    r.seed = seed;
+    r.polarization = model.polarization;
+    r.isotropic = model.isotropic();
+    r.isotropy_assumed = model.isotropy_assumed();
+    r.transmission = model.capture.transmission;
+    return r;
+}
+
+CaptureSettings capture_settings(const ModelSpec& model) {
+    CaptureSettings s;
+    s.max_depth = model.capture.max_depth;
+    s.target_rel_error = model.capture.target_rel_error;
+    s.transmission = model.capture.transmission;
+    return s;
+}
+
+namespace {
+
 /// One run of simulate(), phase by phase: build the sample, set up each incidence's paths,
 /// the pilot and refinement of the table's dome, the main capture, the results.
 class Simulation {
@@ -103,6 +136,20 @@ class Simulation {
         const Checkpoint* resume = m_options.resume;
         if (!m_options.checkpoint_path.empty() && m_model.capture.stop_when != StopWhen::Rays)
             throw Error(m_model.name + ": --checkpoint needs capture.stop_when \"rays\" (a fixed ray count)");
+        if (shares() > 1 && !m_options.checkpoint_path.empty())
+            throw Error(m_model.name + ": --checkpoint is for a capture in one process; a share of one "
+                                       "(--shard, mpirun) that fails is run again");
+        if (sharded() && m_model.capture.stop_when != StopWhen::Rays)
+            throw Error(m_model.name + ": --shard needs capture.stop_when \"rays\": shares that cannot "
+                                       "talk cannot stop together (mpirun can)");
+        if (sharded() && !m_options.capture_table)
+            throw Error(m_model.name + ": --shard captures a share of a table: give -o");
+        if (sharded()) {
+            m_report.shard.emplace();
+            m_report.shard->spec = m_options.shard;
+            m_report.shard->blocks_per_incidence = m_budget.blocks;
+        }
+        m_report.ranks = m_options.ranks ? m_options.ranks->size() : 1;
         if (resume) {
             m_report.resumed_side = resume->side;
             m_report.resumed_items = resume->merged;
@@ -132,8 +179,20 @@ class Simulation {
   private:
     int wavelength_count() const { return static_cast<int>(m_model.wavelengths_nm.size()); }
 
+    /// The shares the capture is split into and this process's (shard_state.h).
+    int shares() const { return m_options.ranks ? m_options.ranks->size() : m_options.shard.count; }
+    int share() const { return m_options.ranks ? m_options.ranks->rank() : m_options.shard.index; }
+    bool sharded() const { return !m_options.ranks && m_options.shard.count > 1; }
+    /// This process finishes the results: the only one, or rank 0.
+    bool finishes() const { return !sharded() && share() == 0; }
+    bool owns_block(size_t inc, int64_t block) const {
+        const int64_t unit = static_cast<int64_t>(inc) * m_budget.blocks + block;
+        return unit % shares() == share();
+    }
+
     void run_side(const Checkpoint* resume) {
         set_up_paths();
+        count_progress();
         if (m_options.capture_table) pilot_and_refine();
         capture(resume);
         collect_results();
@@ -171,9 +230,11 @@ class Simulation {
         c.side = m_back ? 1 : 0;
         c.merged = front_done ? 0 : merged;
         if (!front_done)
-            for (const IncidenceResult& r : results()) {
+            for (size_t i = 0; i < results().size(); ++i) {
                 c.tallies.emplace_back();
-                r.tally.save(c.tallies.back().bytes);
+                results()[i].tally.save(c.tallies.back().bytes);
+                c.open_blocks.emplace_back();
+                m_open[i].save(c.open_blocks.back().bytes);
             }
         if (m_back) {
             c.front_table = encode_gbrdf(*m_report.table);
@@ -253,7 +314,57 @@ class Simulation {
     }
 
     void report_progress(int64_t done) const {
-        if (m_options.progress) m_options.progress(done, m_budget.all_rays);
+        if (m_options.progress) m_options.progress(std::min(done, m_progress_all), m_progress_all);
+    }
+
+    /// What this process traces of the side, in rays: its pilot and its blocks.
+    void count_progress() {
+        const bool split = m_options.ranks && shares() > 1;
+        m_progress_pilot = m_budget.pilot_rays * m_budget.incidences / (split ? shares() : 1);
+        m_progress_all = m_progress_pilot;
+        for (size_t i = 0; i < m_incidences.size(); ++i)
+            for (int64_t b = 0; b < m_budget.blocks; ++b)
+                if (owns_block(i, b))
+                    for (int64_t c = b * m_budget.block_chunks; c < m_budget.block_end(b); ++c)
+                        m_progress_all += m_budget.chunk_rays(c);
+    }
+
+    /// Every rank's pilot exits on every rank. Each sends its chunks as u64 chunk, u64 exits and
+    /// per exit the direction (3 f64), the weight (f64) and u8 transmitted.
+    void share_pilot_exits(const std::vector<int64_t>& mine, std::vector<std::vector<PilotExit>>& exits) {
+        std::vector<uint8_t> out;
+        for (int64_t c : mine) {
+            const std::vector<PilotExit>& list = exits[static_cast<size_t>(c)];
+            put_value<uint64_t>(out, static_cast<uint64_t>(c));
+            put_value<uint64_t>(out, list.size());
+            for (const PilotExit& e : list) {
+                for (double v : {e.direction.x, e.direction.y, e.direction.z, e.weight})
+                    put_value<double>(out, v);
+                put_value<uint8_t>(out, e.transmitted ? 1 : 0);
+            }
+        }
+        const std::vector<std::vector<uint8_t>> all = m_options.ranks->all_gather(out);
+        for (size_t r = 0; r < all.size(); ++r) {
+            if (static_cast<int>(r) == share()) continue;
+            ByteReader in(all[r].data(), all[r].size());
+            const auto damaged = [&] {
+                return Error(m_model.name + ": rank " + std::to_string(r) +
+                             "'s pilot exits do not fit this capture");
+            };
+            while (in.remaining() > 0) {
+                uint64_t c = 0, n = 0;
+                if (!in.get(c) || !in.get(n) || c >= exits.size() || n > in.remaining() / 33) throw damaged();
+                std::vector<PilotExit>& list = exits[static_cast<size_t>(c)];
+                list.resize(static_cast<size_t>(n));
+                for (PilotExit& e : list) {
+                    uint8_t t = 0;
+                    if (!in.get(e.direction.x) || !in.get(e.direction.y) || !in.get(e.direction.z) ||
+                        !in.get(e.weight) || !in.get(t))
+                        throw damaged();
+                    e.transmitted = t != 0;
+                }
+            }
+        }
     }
 
     /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
@@ -262,21 +373,25 @@ class Simulation {
         std::vector<std::pair<double, double>> incs;
         for (const Incidence& inc : m_incidences)
             incs.emplace_back(inc.theta_deg, inc.phi_deg);
-        CaptureSettings settings;
-        settings.max_depth = m_model.capture.max_depth;
-        settings.target_rel_error = m_model.capture.target_rel_error;
-        settings.transmission = m_model.capture.transmission;
-        m_table.emplace(m_model.wavelengths_nm, incs, settings);
+        m_table.emplace(m_model.wavelengths_nm, incs, capture_settings(m_model));
         const int64_t chunks = m_budget.pilot_chunks, pilot_rays = m_budget.pilot_rays;
+        // Under mpirun each rank traces the chunks c with c mod ranks == rank and every rank gets
+        // every chunk's exits; shards trace the whole pilot. All then add them in chunk order.
+        const bool split = m_options.ranks && shares() > 1;
+        std::vector<int64_t> mine;
+        for (int64_t c = 0; c < chunks * m_budget.incidences; ++c)
+            if (!split || c % shares() == share()) mine.push_back(c);
+        std::vector<std::vector<PilotExit>> exits(static_cast<size_t>(chunks * m_budget.incidences));
         run_ordered<std::vector<PilotExit>>(
-            m_report.threads, chunks * m_budget.incidences,
-            [&](int64_t chunk) {
+            m_report.threads, static_cast<int64_t>(mine.size()),
+            [&](int64_t item) {
+                const int64_t chunk = mine[static_cast<size_t>(item)];
                 const size_t inc = static_cast<size_t>(chunk / chunks);
                 const int64_t first = (chunk % chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
                 Rng rng(m_report.seed,
                         streams::pilot_chunk(stream_incidence(inc), static_cast<uint64_t>(chunk % chunks)));
-                std::vector<PilotExit> exits;
+                std::vector<PilotExit> out;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
                     trace(inc, first + k, rng, o);
@@ -284,18 +399,22 @@ class Simulation {
                     double w = 0;
                     for (int i = 0; i < o.wavelength_count; ++i)
                         w += o.weight[i];
-                    exits.push_back({o.direction, w / o.wavelength_count, o.kind == ExitKind::Bottom});
+                    out.push_back({o.direction, w / o.wavelength_count, o.kind == ExitKind::Bottom});
                 }
-                return exits;
+                return out;
             },
-            [&](int64_t chunk, std::vector<PilotExit>& exits) {
-                const size_t inc = static_cast<size_t>(chunk / chunks);
-                for (const PilotExit& e : exits)
-                    m_table->add_pilot(inc, e.transmitted, e.direction, e.weight);
+            [&](int64_t item, std::vector<PilotExit>& out) {
+                exits[static_cast<size_t>(mine[static_cast<size_t>(item)])] = std::move(out);
             },
-            [&](int64_t merged) {
-                report_progress(std::min(merged * kChunkRays, pilot_rays * m_budget.incidences));
-            });
+            [&](int64_t merged) { report_progress(std::min(merged * kChunkRays, m_progress_pilot)); });
+        if (split) {
+            const Clock::time_point tx = Clock::now();
+            share_pilot_exits(mine, exits);
+            m_report.exchange_seconds += seconds_since(tx);
+        }
+        for (size_t chunk = 0; chunk < exits.size(); ++chunk)
+            for (const PilotExit& e : exits[chunk])
+                m_table->add_pilot(chunk / static_cast<size_t>(chunks), e.transmitted, e.direction, e.weight);
         m_report.pilot_rays_per_incidence = pilot_rays;
         m_report.pilot_seconds += seconds_since(tp);
         const Clock::time_point tr = Clock::now();
@@ -313,61 +432,81 @@ class Simulation {
         return IncidenceTally(wavelength_count(), top, bottom);
     }
 
-    /// The main pass: every chunk's tally merged into its incidence in chunk order. With
-    /// capture.stop_when "median" or "p90" it runs in rounds of 1/16 of the chunks (at least
-    /// one), and an incidence whose statistic of facet errors has reached target_rel_error after
-    /// a round traces no more. Chunk k of an incidence is the same rays whichever round traces
-    /// it and merges in the same order, so a run that never reaches its target is the run with
-    /// the fixed count, table byte for byte.
+    /// The main pass: every chunk's tally merged into its incidence's open block in chunk order,
+    /// a block merged into the incidence's tally when its last chunk is in. With
+    /// capture.stop_when "median" or "p90" it runs a block at a time, and an incidence whose
+    /// statistic of facet errors has reached target_rel_error after a block traces no more.
+    /// Chunk k of an incidence is the same rays whichever round traces it and merges in the same
+    /// order, so a run that never reaches its target is the run with the fixed count, table byte
+    /// for byte. A share traces only its blocks (owns_block); under mpirun rank 0 merges every
+    /// rank's blocks in order after each round.
     void capture(const Checkpoint* resume) {
+        m_open.clear();
         for (size_t i = 0; i < m_incidences.size(); ++i) {
             IncidenceResult r;
             r.incidence = m_incidences[i];
             r.mode = m_setups[i].mode;
             r.tally = make_tally(i);
+            m_open.push_back(make_tally(i));
             // A checkpoint taken between the sides holds the finished front and nothing of the back.
             const bool load = resume && !(resume->merged == 0 && resume->tallies.empty());
-            if (load && (resume->tallies.size() != m_incidences.size() ||
-                         !r.tally.load(resume->tallies[i].bytes.data(), resume->tallies[i].bytes.size())))
+            if (load &&
+                (resume->tallies.size() != m_incidences.size() ||
+                 resume->open_blocks.size() != m_incidences.size() ||
+                 !r.tally.load(resume->tallies[i].bytes.data(), resume->tallies[i].bytes.size()) ||
+                 !m_open[i].load(resume->open_blocks[i].bytes.data(), resume->open_blocks[i].bytes.size())))
                 throw Error(m_model.name + ": the checkpoint's tallies do not fit this capture");
             results().push_back(std::move(r));
         }
         const int64_t skip = resume ? resume->merged : 0;  // items the checkpoint holds
-        const int64_t chunks = m_budget.main_chunks, rays = m_budget.rays;
-        const int64_t done_before = m_budget.pilot_rays * m_budget.incidences;
         const bool adaptive = m_model.capture.stop_when != StopWhen::Rays && m_table;
-        const int64_t round = adaptive ? std::max<int64_t>(1, chunks / 16) : chunks;
+        const int64_t step = adaptive ? 1 : m_budget.blocks;  // blocks per round
         std::vector<size_t> active(m_incidences.size());
         for (size_t i = 0; i < active.size(); ++i)
             active[i] = i;
-        int64_t traced = 0;  // rays of the main pass so far, for progress
-        for (int64_t begin = 0; begin < chunks && !active.empty(); begin += round) {
-            const int64_t n = std::min(round, chunks - begin);
-            const int64_t items = n * static_cast<int64_t>(active.size());
-            if (skip > items)
+        int64_t traced = m_progress_pilot;  // rays of this process so far, for progress
+        struct Item {
+            size_t inc;
+            int64_t chunk, block;
+            bool last;  // the block's last chunk
+        };
+        for (int64_t b0 = 0; b0 < m_budget.blocks && !active.empty(); b0 += step) {
+            std::vector<Item> items;  // incidence-major, chunk order
+            for (size_t inc : active)
+                for (int64_t b = b0; b < std::min(m_budget.blocks, b0 + step); ++b)
+                    if (owns_block(inc, b))
+                        for (int64_t c = b * m_budget.block_chunks; c < m_budget.block_end(b); ++c)
+                            items.push_back({inc, c, b, c + 1 == m_budget.block_end(b)});
+            if (skip > static_cast<int64_t>(items.size()))
                 throw Error(m_model.name + ": the checkpoint holds more rays than this capture");
+            std::vector<int64_t> rays_before(items.size() + 1, 0);  // for progress
+            for (size_t k = 0; k < items.size(); ++k)
+                rays_before[k + 1] = rays_before[k] + m_budget.chunk_rays(items[k].chunk);
             run_ordered<IncidenceTally>(
-                m_report.threads, items - skip,
-                [&](int64_t item_) {
-                    const int64_t item = item_ + skip;
-                    const size_t inc = active[static_cast<size_t>(item / n)];
-                    if (m_interrupted) return make_tally(inc);
-                    const int64_t in_inc = begin + item % n;
-                    const int64_t first = in_inc * kChunkRays;
-                    const int64_t count = std::min(kChunkRays, rays - first);
-                    IncidenceTally tally = make_tally(inc);
-                    Rng rng(m_report.seed,
-                            streams::capture_chunk(stream_incidence(inc), static_cast<uint64_t>(in_inc)));
+                m_report.threads, static_cast<int64_t>(items.size()) - skip,
+                [&](int64_t item) {
+                    const Item& it = items[static_cast<size_t>(item + skip)];
+                    if (m_interrupted) return make_tally(it.inc);
+                    const int64_t first = it.chunk * kChunkRays;
+                    const int64_t count = m_budget.chunk_rays(it.chunk);
+                    IncidenceTally tally = make_tally(it.inc);
+                    Rng rng(m_report.seed, streams::capture_chunk(stream_incidence(it.inc),
+                                                                  static_cast<uint64_t>(it.chunk)));
                     PathOutcome outcome;
                     for (int64_t k = 0; k < count; ++k) {
-                        trace(inc, first + k, rng, outcome);
+                        trace(it.inc, first + k, rng, outcome);
                         tally.add(outcome);
                     }
                     return tally;
                 },
                 [&](int64_t item_, IncidenceTally& tally) {
                     const int64_t item = item_ + skip;
-                    results()[active[static_cast<size_t>(item / n)]].tally.merge(tally);
+                    const Item& it = items[static_cast<size_t>(item)];
+                    m_open[it.inc].merge(tally);
+                    if (it.last) {
+                        close_block(it.inc, it.block);
+                        m_open[it.inc] = make_tally(it.inc);
+                    }
                     // A stop is saved here, at the item just merged, and the pass then runs out
                     // (items not begun return at once; the caller throws). Throwing from here
                     // would leave the merged item pending, to be merged again.
@@ -378,72 +517,128 @@ class Simulation {
                     if (stop) m_interrupted = true;
                 },
                 [&](int64_t merged) {
-                    report_progress(done_before + std::min(traced + (merged + skip) * kChunkRays,
-                                                           rays * m_budget.incidences));
+                    report_progress(traced + rays_before[static_cast<size_t>(merged + skip)] -
+                                    rays_before[static_cast<size_t>(skip)]);
                 });
             if (m_interrupted)
                 throw Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
                             "; continue it with --resume " + m_options.checkpoint_path);
-            traced +=
-                std::min(n * kChunkRays, rays - begin * kChunkRays) * static_cast<int64_t>(active.size());
-            if (!adaptive) break;
-            std::vector<size_t> still;
-            for (size_t inc : active) {
-                IncidenceResult& r = results()[inc];
-                const FacetErrorStats e = facet_errors(r.tally);
-                const double stat = m_model.capture.stop_when == StopWhen::Median ? e.median : e.p90;
-                if (e.facets > 0 && stat <= m_model.capture.target_rel_error)
-                    r.reached_target = true;
-                else
-                    still.push_back(inc);
+            traced += rays_before.back();
+            const Clock::time_point tx = Clock::now();
+            if (m_options.ranks && shares() > 1)
+                gather_blocks(active, b0, std::min(m_budget.blocks, b0 + step));
+            if (!adaptive) {
+                m_report.exchange_seconds += seconds_since(tx);
+                break;
             }
+            std::vector<size_t> still;
+            if (finishes())
+                for (size_t inc : active) {
+                    IncidenceResult& r = results()[inc];
+                    const FacetErrorStats e = facet_errors(r.tally);
+                    const double stat = m_model.capture.stop_when == StopWhen::Median ? e.median : e.p90;
+                    if (e.facets > 0 && stat <= m_model.capture.target_rel_error)
+                        r.reached_target = true;
+                    else
+                        still.push_back(inc);
+                }
+            if (m_options.ranks && shares() > 1) share_active(still);
+            m_report.exchange_seconds += seconds_since(tx);
             active = std::move(still);
         }
     }
 
-    /// R, T, A and lost energy per incidence and wavelength, and the finished table.
-    void fill_estimates(IncidenceResult& r) const {
-        const int nl = wavelength_count();
-        for (int l = 0; l < nl; ++l) {
-            r.reflectance.push_back(r.tally.reflectance(l));
-            r.transmittance.push_back(r.tally.transmittance(l));
-            r.absorptance.push_back(r.tally.absorptance(l));
-            r.lost.push_back(r.tally.lost(l));
+    /// Block `block` of incidence inc is complete in m_open[inc]: merged into the incidence's
+    /// tally in one process, kept (as bytes) for the merge when the capture is shared.
+    void close_block(size_t inc, int64_t block) {
+        m_traced_rays += m_open[inc].rays();
+        m_traced_segments += m_open[inc].segments();
+        if (shares() == 1) {
+            results()[inc].tally.merge(m_open[inc]);
+            return;
         }
-        const FacetErrorStats e = facet_errors(r.tally);
-        r.facet_rel_stderr_median = e.median;
-        r.facet_rel_stderr_p90 = e.p90;
+        ShardBlock b;
+        b.incidence = static_cast<uint32_t>(inc);
+        b.block = static_cast<uint32_t>(block);
+        m_open[inc].save(b.tally);
+        m_blocks.push_back(std::move(b));
     }
 
+    /// Under mpirun, after a round of blocks [b0, b1) of the active incidences: every rank sends
+    /// its blocks to rank 0, which merges all of them in (incidence, block) order -- the order
+    /// one process merges them in.
+    void gather_blocks(const std::vector<size_t>& active, int64_t b0, int64_t b1) {
+        RankGroup& ranks = *m_options.ranks;
+        if (!finishes()) {
+            for (const ShardBlock& b : m_blocks)
+                ranks.send(0, b.tally);
+            m_blocks.clear();
+            return;
+        }
+        size_t own = 0;
+        for (size_t inc : active)
+            for (int64_t b = b0; b < b1; ++b) {
+                const int owner =
+                    static_cast<int>((static_cast<int64_t>(inc) * m_budget.blocks + b) % shares());
+                const std::vector<uint8_t> bytes =
+                    owner == 0 ? std::move(m_blocks.at(own++).tally) : ranks.receive(owner);
+                IncidenceTally t = make_tally(inc);
+                if (!t.load(bytes.data(), bytes.size()))
+                    throw Error(m_model.name + ": rank " + std::to_string(owner) + "'s block " +
+                                std::to_string(b) + " of incidence " + std::to_string(inc) +
+                                " does not fit this capture");
+                results()[inc].tally.merge(t);
+            }
+        m_blocks.clear();
+    }
+
+    /// Rank 0's decision of which incidences trace on (capture.stop_when), on every rank.
+    void share_active(std::vector<size_t>& still) {
+        std::vector<uint8_t> bytes;
+        for (size_t inc : still)
+            put_value<uint32_t>(bytes, static_cast<uint32_t>(inc));
+        m_options.ranks->broadcast(bytes);
+        ByteReader in(bytes.data(), bytes.size());
+        still.clear();
+        for (uint32_t inc = 0; in.get(inc);)
+            still.push_back(inc);
+    }
+
+    /// The side's estimates and its table; a shard's blocks and domes instead; nothing on the
+    /// ranks that do not finish.
     void collect_results() {
-        for (size_t i = 0; i < results().size(); ++i) {
-            IncidenceResult& r = results()[i];
-            fill_estimates(r);
+        if (sharded()) {
+            ShardSide side;
+            side.reflection_splits = m_table->dome(false).split_bits();
+            side.transmission_splits = m_table->dome(true).split_bits();
+            for (const PathSetup& s : m_setups)
+                side.modes.push_back(static_cast<int32_t>(s.mode));
+            side.blocks = std::move(m_blocks);
+            m_report.shard->sides.push_back(std::move(side));
+        }
+        if (!finishes()) {
+            results().clear();
+            m_report.rays += m_traced_rays;
+            m_report.segments += m_traced_segments;
+            m_traced_rays = m_traced_segments = 0;
+            return;
+        }
+        m_traced_rays = m_traced_segments = 0;
+        for (IncidenceResult& r : results()) {
             m_report.rays += r.tally.rays();
             m_report.segments += r.tally.segments();
-            if (m_table) hand_to_table(i, r);
         }
-        if (!m_table) return;
-        TableData side = m_table->finish(m_model.name, m_report.seed, m_model.polarization,
-                                         m_model.isotropic(), m_model.isotropy_assumed());
-        m_report.dropped_energy += m_table->dropped_energy();
+        if (!m_table) {
+            for (IncidenceResult& r : results())
+                fill_estimates(r);
+            return;
+        }
+        TableData side =
+            finish_side(*m_table, results(), table_recipe(m_model, m_report.seed), m_report.dropped_energy);
         if (m_back)
             m_report.table->back = std::make_shared<const TableData>(std::move(side));
         else
             m_report.table = std::move(side);
-    }
-
-    void hand_to_table(size_t i, const IncidenceResult& r) {
-        std::vector<double> a, ae, t, te;
-        for (size_t l = 0; l < r.reflectance.size(); ++l) {
-            a.push_back(r.reflectance[l].mean);
-            ae.push_back(r.reflectance[l].stderr_);
-            t.push_back(r.transmittance[l].mean);
-            te.push_back(r.transmittance[l].stderr_);
-        }
-        m_table->set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
-                            m_model.capture.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
-                            r.tally.rays_per_wavelength());
     }
 
     const ModelSpec& m_model;
@@ -456,8 +651,12 @@ class Simulation {
     std::optional<TableBuilder> m_table;
     bool m_back = false;  // capturing the back (capture.sides "both", after the front)
     Clock::time_point m_last_checkpoint;
-    std::atomic<bool> m_interrupted{false};  // a stop was saved: the pass runs out
-    std::unique_ptr<TableData> m_front;      // a resumed back's front, whose domes its tallies use
+    std::atomic<bool> m_interrupted{false};            // a stop was saved: the pass runs out
+    std::unique_ptr<TableData> m_front;                // a resumed back's front, whose domes its tallies use
+    std::vector<IncidenceTally> m_open;                // per incidence, the block being merged
+    std::vector<ShardBlock> m_blocks;                  // a share's closed blocks, in (incidence, block) order
+    int64_t m_traced_rays = 0, m_traced_segments = 0;  // traced by this process on this side
+    int64_t m_progress_pilot = 0, m_progress_all = 1;  // this process's rays of the side
 };
 
 }  // namespace
@@ -517,6 +716,45 @@ bool floor_open_to_air(const SampleScene& scene) {
 
 Report simulate(const ModelSpec& model, const SimOptions& options) {
     return Simulation(model, options).run();
+}
+
+void fill_estimates(IncidenceResult& r) {
+    const int nl = r.tally.wavelengths();
+    r.reflectance.clear();
+    r.transmittance.clear();
+    r.absorptance.clear();
+    r.lost.clear();
+    for (int l = 0; l < nl; ++l) {
+        r.reflectance.push_back(r.tally.reflectance(l));
+        r.transmittance.push_back(r.tally.transmittance(l));
+        r.absorptance.push_back(r.tally.absorptance(l));
+        r.lost.push_back(r.tally.lost(l));
+    }
+    const FacetErrorStats e = facet_errors(r.tally);
+    r.facet_rel_stderr_median = e.median;
+    r.facet_rel_stderr_p90 = e.p90;
+}
+
+TableData finish_side(TableBuilder& builder, std::vector<IncidenceResult>& results, const TableRecipe& recipe,
+                      double& dropped) {
+    for (size_t i = 0; i < results.size(); ++i) {
+        IncidenceResult& r = results[i];
+        fill_estimates(r);
+        std::vector<double> a, ae, t, te;
+        for (size_t l = 0; l < r.reflectance.size(); ++l) {
+            a.push_back(r.reflectance[l].mean);
+            ae.push_back(r.reflectance[l].stderr_);
+            t.push_back(r.transmittance[l].mean);
+            te.push_back(r.transmittance[l].stderr_);
+        }
+        builder.set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
+                           recipe.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
+                           r.tally.rays_per_wavelength());
+    }
+    TableData side = builder.finish(recipe.name, recipe.seed, recipe.polarization, recipe.isotropic,
+                                    recipe.isotropy_assumed);
+    dropped += builder.dropped_energy();
+    return side;
 }
 
 namespace {
@@ -588,6 +826,17 @@ Json Report::to_json() const {
     if (checkpoints_written > 0) j["checkpoints_written"] = checkpoints_written;
     j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
     j["threads"] = threads;
+    if (ranks > 1) j["ranks"] = ranks;
+    if (exchange_seconds > 0) j["exchange_seconds"] = exchange_seconds;
+    if (shard) {
+        size_t blocks = 0;
+        for (const ShardSide& side : shard->sides)
+            blocks += side.blocks.size();
+        j["shard"] = {{"index", shard->spec.index + 1},
+                      {"count", shard->spec.count},
+                      {"blocks", blocks},
+                      {"blocks_per_incidence", shard->blocks_per_incidence}};
+    }
     j["seed"] = seed;
     j["primitives"] = primitives;
     j["sample_height_um"] = z_top_um;

@@ -4,19 +4,20 @@
 // table of an uninterrupted run, byte for byte.
 //
 // Why that holds: the main pass is a sequence of work items (incidence-major, chunk order),
-// chunk k of incidence i always the same rays (its random stream is (seed, i, k)), merged into
-// the incidence's tally in item order. The state after M items is therefore a function of M
-// alone, and a run that loads it and merges items M, M+1, ... repeats the uninterrupted run's
-// arithmetic exactly. The sample, the paths and the pilot with its refinement are deterministic
-// too: a resumed run rebuilds them instead of storing them. No random-number state is stored --
+// chunk k of incidence i always the same rays (its random stream is (seed, i, k)), merged in
+// item order into the open block of its incidence, a block merged into the incidence's tally
+// when its last chunk is in (simulate.cpp). The state after M items -- the tallies and the open
+// blocks -- is therefore a function of M alone, and a run that loads it and merges items M, M+1, ... repeats
+// the uninterrupted run's arithmetic exactly. The sample, the paths and the pilot with its refinement are
+// deterministic too: a resumed run rebuilds them instead of storing them. No random-number state is stored --
 // there is none beyond the item index.
 //
-// Layout, little-endian: "FOLIOCKP", u32 version 1, the key (folio version string, u64 model
-// hash, u64 seed, i64 rays per incidence, u8 table), u8 side (0 front, 1 back), i64 items merged
-// on that side, u32 incidences and their tallies (IncidenceTally::save); on the back side also
-// the finished front: its table (.gbrdf bytes), its tallies and polarisation modes, and the
-// front's dropped energy; then u32 CRC-32 of everything before it. Written to a temporary name
-// and renamed into place (output_file.h), so a kill while writing leaves the previous one.
+// Layout (a state file, state_file.h: little-endian, checksummed, written atomically):
+// "FOLIOCKP", u32 version 2, the key (folio version string, u64 model hash, u64 seed, i64 rays
+// per incidence, u8 table), u8 side (0 front, 1 back), i64 items merged on that side, u32
+// incidences and their tallies (IncidenceTally::save), the same for their open blocks; on the
+// back side also the finished front: its table (.gbrdf bytes), its tallies and polarisation
+// modes, and the front's dropped energy; then the CRC-32.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,12 +47,23 @@ struct Checkpoint {
     int side = 0;        ///< 0: the front (or the only side); 1: the back of a two-sided capture
     int64_t merged = 0;  ///< main-pass items of this side merged into `tallies`
     std::vector<SavedTally> tallies;
+    std::vector<SavedTally> open_blocks;  ///< per incidence, the chunks merged since its last block
     // side 1 only: the finished front
     std::vector<uint8_t> front_table;
     std::vector<SavedTally> front_tallies;
     std::vector<int> front_modes;  ///< PolarizationMode per front incidence
     double front_dropped_energy = 0;
 };
+
+class StateWriter;
+class StateReader;
+/// The key in a state file (a checkpoint's, a shard's) and the check that refuses another's,
+/// naming the file, what differs (the expected value called `expected_is`, e.g. "this run") and
+/// what to do (`advice`).
+void put_capture_key(StateWriter& w, const CheckpointKey& key);
+CheckpointKey get_capture_key(StateReader& r);
+void check_capture_key(const CheckpointKey& saved, const CheckpointKey& expected, const std::string& path,
+                       const std::string& what, const std::string& expected_is, const std::string& advice);
 
 void write_checkpoint(const Checkpoint& c, const std::string& path);
 /// Reads and validates (magic, version, checksum, sizes) and refuses a checkpoint whose key

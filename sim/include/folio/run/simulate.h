@@ -15,6 +15,9 @@
 #include "folio/gbrdf_format.h"
 #include "folio/model/model_spec.h"
 #include "folio/run/checkpoint.h"
+#include "folio/run/rank_group.h"
+#include "folio/run/shard_state.h"
+#include "folio/table_builder.h"
 
 namespace folio {
 
@@ -39,6 +42,14 @@ struct SimOptions {
     CheckpointKey checkpoint_key;
     const Checkpoint* resume = nullptr;
     const std::atomic<bool>* stop_requested = nullptr;
+    /// A share of the capture (shard_state.h): with shard.count > 1 the run traces the whole
+    /// pilot and only its share's blocks, and returns them (Report::shard) instead of a table;
+    /// merge_shards() (shard.h) makes the table of all shares.
+    ShardSpec shard;
+    /// Processes sharing the capture (mpirun): each traces its share of the pilot and of the
+    /// blocks; rank 0 merges them in order and returns the report and table of a single process,
+    /// byte for byte; the other ranks' reports hold no results.
+    RankGroup* ranks = nullptr;
 };
 
 struct IncidenceResult {
@@ -64,6 +75,10 @@ struct Report {
     int64_t resumed_items = 0;
     int checkpoints_written = 0;
     int threads = 1;
+    int ranks = 1;  ///< processes that shared the capture (mpirun), or shards merged
+    /// Under mpirun: this rank's time exchanging pilot exits and blocks (waits for the others
+    /// included) and merging the others' blocks.
+    double exchange_seconds = 0;
     uint64_t seed = 0;
     bool dispersive = false;
     size_t primitives = 0;
@@ -79,10 +94,31 @@ struct Report {
     int64_t pilot_rays_per_incidence = 0;
     double pilot_seconds = 0, refine_seconds = 0;
     double dropped_energy = 0;
+    /// A share's run (SimOptions::shard): its blocks, to be merged; `table` is then empty.
+    std::optional<ShardCapture> shard;
 
     Json to_json() const;
 };
 
 Report simulate(const ModelSpec& model, const SimOptions& options = {});
+
+/// What a side's table is told when it is finished (TableBuilder::finish).
+struct TableRecipe {
+    std::string name;
+    uint64_t seed = 0;
+    Polarization polarization = Polarization::Unpolarized;
+    bool isotropic = true, isotropy_assumed = false, transmission = false;
+};
+
+/// The model's table recipe (with the run's seed) and dome settings.
+TableRecipe table_recipe(const ModelSpec& model, uint64_t seed);
+CaptureSettings capture_settings(const ModelSpec& model);
+
+/// R, T, A and lost energy per wavelength and the facet-error statistics of r's finished tally.
+void fill_estimates(IncidenceResult& r);
+/// Every incidence's estimates (fill_estimates) and tallies handed to `builder`, whose domes the
+/// tallies are on, and the side's table; the energy it drops is added to `dropped`.
+TableData finish_side(TableBuilder& builder, std::vector<IncidenceResult>& results, const TableRecipe& recipe,
+                      double& dropped);
 
 }  // namespace folio

@@ -1,5 +1,6 @@
 #pragma once
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), the .gbrdf checksum.
+// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320): the checksum of .gbrdf tables and of
+// the saved state files (state_file.h).
 #include <cstddef>
 #include <cstdint>
 
