@@ -32,7 +32,7 @@ ModelSpec layered_sheet(int layers) {
 ModelSpec paper_scene(bool coated) {
     Json j = Json::parse(R"({
       "name": "bench-web", "light": {"wavelengths_nm": [670], "polarization": "s"},
-      "incidence": {"theta_deg": [45]}, "rays_per_incidence": 4000, "seed": 1,
+      "incidence": {"theta_deg": [45]}, "rays_per_incidence": 32768, "seed": 1,
       "capture": {"assume_isotropic": true},
       "materials": {"cellulose": {"ior": 1.56, "absorption_per_um": 0.002}, "calcite": {"ior": 1.6},
                     "binder": {"ior": 1.1}},
@@ -115,12 +115,15 @@ void BM_BarePaperScene(benchmark::State& state) {
     state.counters["primitives"] = static_cast<double>(scene->primitive_count());
 }
 
-// The simulator on the same scenes, one thread.
+double g_paper_one_thread_seconds[2] = {0, 0};  // web, coating
+
+// The simulator on the same scenes, on 1 and 2 threads (range 1): segments per second against
+// bare Embree per thread, and the speed-up of 2 threads over 1.
 void BM_TransportPaperScene(benchmark::State& state) {
     const bool coated = state.range(0) == 1;
     const ModelSpec m = paper_scene(coated);
     SimOptions o;
-    o.threads = 1;
+    o.threads = static_cast<int>(state.range(1));
     int64_t segments = 0;
     double seconds = 0;
     for (auto _ : state) {
@@ -130,7 +133,14 @@ void BM_TransportPaperScene(benchmark::State& state) {
     }
     const double rate = static_cast<double>(segments) / seconds;
     state.counters["segments_per_s"] = rate;
-    if (g_bare_rate[coated ? 2 : 1] > 0) state.counters["ratio_to_bare"] = rate / g_bare_rate[coated ? 2 : 1];
+    if (g_bare_rate[coated ? 2 : 1] > 0)
+        state.counters["ratio_to_bare_1thread"] =
+            rate / static_cast<double>(o.threads) / g_bare_rate[coated ? 2 : 1];
+    const double per_run = seconds / static_cast<double>(state.iterations());
+    if (o.threads == 1)
+        g_paper_one_thread_seconds[coated ? 1 : 0] = per_run;
+    else if (g_paper_one_thread_seconds[coated ? 1 : 0] > 0)
+        state.counters["speedup_vs_1_thread"] = g_paper_one_thread_seconds[coated ? 1 : 0] / per_run;
 }
 
 // The whole simulator: Fresnel branching, walls, roulette, tallies (per thread count).
@@ -166,8 +176,10 @@ BENCHMARK(BM_BareClosestHit)->Arg(10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TransportLayeredSheet)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BarePaperScene)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TransportPaperScene)
-    ->Arg(0)
-    ->Arg(1)
+    ->Args({0, 1})
+    ->Args({0, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
