@@ -119,7 +119,7 @@ int run_command(const std::string& model_path, const std::string& table_path, co
             throw folio::Error("--shard splits a capture without MPI: under mpirun leave it out");
         if (table_path.empty()) throw folio::Error("--shard captures a share of a table: give -o SHARD");
     }
-    const bool sharded = options.shard.count > 1;
+    const bool sharded = options.shard.count > 0;
     if (sharded || !ck.path.empty() || !ck.resume.empty())
         options.checkpoint_key = capture_key(model_path, model, seed, rays, options.capture_table);
     folio::Checkpoint resumed;

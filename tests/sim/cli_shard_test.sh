@@ -53,6 +53,7 @@ expect() {  # expect FRAGMENT TOOL ARGS...: exit 1 naming the fragment
 }
 expect "--shard: expected I/N with 1 <= I <= N" "$sim" run "$tmp/two.json" -o "$tmp/x.fshard" --shard 0/3 --quiet
 expect "--shard captures a share of a table: give -o" "$sim" run "$tmp/two.json" --shard 1/3 --quiet
+expect "--checkpoint is for a capture in one process" "$sim" run "$tmp/two.json" -o "$tmp/x.fshard" --shard 1/2 --checkpoint "$tmp/ck.bin" --quiet
 expect "share 2 of 3 is missing" "$table" merge "$tmp/s1-of-3.fshard" "$tmp/s3-of-3.fshard" -o "$tmp/x.gbrdf"
 expect "is given twice" "$table" merge "$tmp/s1-of-3.fshard" "$tmp/s1-of-3.fshard" "$tmp/s2-of-3.fshard" -o "$tmp/x.gbrdf"
 expect "not a share of the capture of" "$table" merge "$tmp/s1-of-3.fshard" "$tmp/s2-of-2.fshard" "$tmp/s3-of-3.fshard" -o "$tmp/x.gbrdf"

@@ -1,6 +1,6 @@
-// One capture shared out: --shard I/N files merged, and ranks (threads standing in for mpirun's
-// processes, thread_rank_group.h) -- each must give the table and the estimates of one process
-// with the same seed, byte for byte, for any number of shares, both sides of a sheet, and a
+// One capture shared out: --shard I/N files merged (N = 1, a job array of one, included), and ranks (threads
+// standing in for mpirun's processes, thread_rank_group.h) -- each must give the table and the estimates of
+// one process with the same seed, byte for byte, for any number of shares, both sides of a sheet, and a
 // capture that stops at its target. The errors that keep shares of different captures apart.
 #include <algorithm>
 #include <filesystem>
@@ -100,7 +100,7 @@ TEST_F(SharedCapture, MergedShardsAreTheTableOfOneProcessForAnyCount) {
     const ModelSpec m = two_sided();
     const Report one = simulate(m, options(2));
     ASSERT_TRUE(one.table && one.table->back);
-    for (int count : {2, 3, 5}) {
+    for (int count : {1, 2, 3, 5}) {
         SCOPED_TRACE(count);
         std::vector<std::string> paths = write_shards(m, count, key_of(m));
         std::reverse(paths.begin(), paths.end());  // the order given does not matter

@@ -136,7 +136,7 @@ class Simulation {
         const Checkpoint* resume = m_options.resume;
         if (!m_options.checkpoint_path.empty() && m_model.capture.stop_when != StopWhen::Rays)
             throw Error(m_model.name + ": --checkpoint needs capture.stop_when \"rays\" (a fixed ray count)");
-        if (shares() > 1 && !m_options.checkpoint_path.empty())
+        if ((sharded() || shares() > 1) && !m_options.checkpoint_path.empty())
             throw Error(m_model.name + ": --checkpoint is for a capture in one process; a share of one "
                                        "(--shard, mpirun) that fails is run again");
         if (sharded() && m_model.capture.stop_when != StopWhen::Rays)
@@ -180,9 +180,11 @@ class Simulation {
     int wavelength_count() const { return static_cast<int>(m_model.wavelengths_nm.size()); }
 
     /// The shares the capture is split into and this process's (shard_state.h).
-    int shares() const { return m_options.ranks ? m_options.ranks->size() : m_options.shard.count; }
+    int shares() const {
+        return m_options.ranks ? m_options.ranks->size() : std::max(1, m_options.shard.count);
+    }
     int share() const { return m_options.ranks ? m_options.ranks->rank() : m_options.shard.index; }
-    bool sharded() const { return !m_options.ranks && m_options.shard.count > 1; }
+    bool sharded() const { return !m_options.ranks && m_options.shard.count > 0; }
     /// This process finishes the results: the only one, or rank 0.
     bool finishes() const { return !sharded() && share() == 0; }
     bool owns_block(size_t inc, int64_t block) const {
@@ -553,7 +555,7 @@ class Simulation {
     void close_block(size_t inc, int64_t block) {
         m_traced_rays += m_open[inc].rays();
         m_traced_segments += m_open[inc].segments();
-        if (shares() == 1) {
+        if (!sharded() && shares() == 1) {
             results()[inc].tally.merge(m_open[inc]);
             return;
         }

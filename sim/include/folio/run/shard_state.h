@@ -13,9 +13,9 @@
 
 namespace folio {
 
-/// Share `index` (0-based) of `count`.
+/// Share `index` (0-based) of `count`; count 0: not a share (the whole capture).
 struct ShardSpec {
-    int index = 0, count = 1;
+    int index = 0, count = 0;
 };
 /// "I/N" with 1 <= I <= N (the CLI counts shares from 1, as job arrays usually do); throws
 /// folio::Error naming `where` otherwise.

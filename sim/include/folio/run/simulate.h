@@ -42,7 +42,7 @@ struct SimOptions {
     CheckpointKey checkpoint_key;
     const Checkpoint* resume = nullptr;
     const std::atomic<bool>* stop_requested = nullptr;
-    /// A share of the capture (shard_state.h): with shard.count > 1 the run traces the whole
+    /// A share of the capture (shard_state.h): with shard.count > 0 the run traces the whole
     /// pilot and only its share's blocks, and returns them (Report::shard) instead of a table;
     /// merge_shards() (shard.h) makes the table of all shares.
     ShardSpec shard;
