@@ -15,6 +15,7 @@
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
 #include "folio/output_file.h"
+#include "folio/quantiles.h"
 #include "folio/rgl/rgl_export.h"
 #include "folio/run/shard.h"
 #include "folio/table_check.h"
@@ -57,9 +58,7 @@ void require_part(const folio::BrdfTable& table, const std::string& path, const 
 
 /// The relative standard error of an incidence's reflection facets (stderr / value over every
 /// facet and wavelength it reached): its median and 90th percentile.
-struct FacetErrors {
-    double median = 0, p90 = 0;
-};
+using FacetErrors = folio::MedianP90;
 std::vector<FacetErrors> facet_errors(const folio::TableData& d) {
     const size_t w = d.wavelengths_nm.size();
     std::vector<std::vector<double>> rel(d.incidences.size());
@@ -70,11 +69,8 @@ std::vector<FacetErrors> facet_errors(const folio::TableData& d) {
             if (v > 0) rel[dome.tag[e]].push_back(dome.stderr_[e * w + l] / v);
         }
     std::vector<FacetErrors> out(rel.size());
-    for (size_t k = 0; k < rel.size(); ++k) {
-        if (rel[k].empty()) continue;
-        std::sort(rel[k].begin(), rel[k].end());
-        out[k] = {rel[k][rel[k].size() / 2], rel[k][std::min(rel[k].size() - 1, rel[k].size() * 9 / 10)]};
-    }
+    for (size_t k = 0; k < rel.size(); ++k)
+        out[k] = folio::median_and_p90(std::move(rel[k]));
     return out;
 }
 

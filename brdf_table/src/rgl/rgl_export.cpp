@@ -6,6 +6,7 @@
 #include "folio/cie.h"
 #include "folio/conventions.h"
 #include "folio/error.h"
+#include "folio/quantiles.h"
 #include "folio/rng.h"
 
 namespace folio {
@@ -315,12 +316,11 @@ RglFidelity compare_rgl(const RglBsdf& file, const BrdfTable& table, int pairs, 
     double sum2 = 0;
     for (double r : rel)
         sum2 += r * r;
-    std::vector<double> a = rel;
-    std::sort(a.begin(), a.end());
-    if (!a.empty()) {
+    if (!rel.empty()) {
         out.rms_rel = std::sqrt(sum2 / static_cast<double>(rel.size()));
-        out.median_abs_rel = a[a.size() / 2];
-        out.p90_abs_rel = a[std::min(a.size() - 1, a.size() * 9 / 10)];
+        const MedianP90 q = median_and_p90(rel);
+        out.median_abs_rel = q.median;
+        out.p90_abs_rel = q.p90;
     }
     out.retro_rms_rel = retro_n ? std::sqrt(retro2 / static_cast<double>(retro_n)) : 0;
     out.mirror_rms_rel = mirror_n ? std::sqrt(mirror2 / static_cast<double>(mirror_n)) : 0;

@@ -9,6 +9,7 @@
 #include "folio/error.h"
 #include "folio/geometry/scene_builder.h"
 #include "folio/parallel.h"
+#include "folio/quantiles.h"
 #include "folio/rng_streams.h"
 #include "folio/run/run_support.h"
 #include "folio/table_builder.h"
@@ -83,10 +84,9 @@ FacetErrorStats facet_errors(const IncidenceTally& t) {
     }
     FacetErrorStats out;
     out.facets = rel.size();
-    if (rel.empty()) return out;
-    std::sort(rel.begin(), rel.end());
-    out.median = rel[rel.size() / 2];
-    out.p90 = rel[std::min(rel.size() - 1, rel.size() * 9 / 10)];
+    const MedianP90 q = median_and_p90(std::move(rel));
+    out.median = q.median;
+    out.p90 = q.p90;
     return out;
 }
 
