@@ -1,8 +1,10 @@
 #pragma once
 // Runs a model: builds its sample once, traces rays_per_incidence rays per incidence over all
 // threads, and reports reflectance, transmittance and absorptance with standard errors.
-// The same seed gives the same estimates whatever the thread count: rays come in fixed chunks,
-// each with its own random stream, and chunks are summed in order.
+// The same seed gives the same estimates whatever the thread count, and however the capture is
+// shared out (shards, mpirun ranks): rays come in fixed chunks, each with its own random stream,
+// chunks are summed in order into fixed blocks and blocks in order into the incidence
+// (shard_state.h).
 #include <atomic>
 #include <cstdint>
 #include <functional>
