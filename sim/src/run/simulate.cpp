@@ -331,6 +331,12 @@ class Simulation {
                         m_progress_all += m_budget.chunk_rays(c);
     }
 
+    /// The exits of pilot chunk `chunk` (chunks_per_incidence to an incidence) to the table.
+    void add_pilot_exits(size_t chunk, size_t chunks_per_incidence, const std::vector<PilotExit>& exits) {
+        for (const PilotExit& e : exits)
+            m_table->add_pilot(chunk / chunks_per_incidence, e.transmitted, e.direction, e.weight);
+    }
+
     /// Every rank's pilot exits on every rank. Each sends its chunks as u64 chunk, u64 exits and
     /// per exit the direction (3 f64), the weight (f64) and u8 transmitted.
     void share_pilot_exits(const std::vector<int64_t>& mine, std::vector<std::vector<PilotExit>>& exits) {
@@ -383,7 +389,9 @@ class Simulation {
         std::vector<int64_t> mine;
         for (int64_t c = 0; c < chunks * m_budget.incidences; ++c)
             if (!split || c % shares() == share()) mine.push_back(c);
-        std::vector<std::vector<PilotExit>> exits(static_cast<size_t>(chunks * m_budget.incidences));
+        // One process adds each chunk's exits as it is merged; ranks keep them until all are in.
+        std::vector<std::vector<PilotExit>> exits(split ? static_cast<size_t>(chunks * m_budget.incidences)
+                                                        : 0);
         run_ordered<std::vector<PilotExit>>(
             m_report.threads, static_cast<int64_t>(mine.size()),
             [&](int64_t item) {
@@ -406,17 +414,21 @@ class Simulation {
                 return out;
             },
             [&](int64_t item, std::vector<PilotExit>& out) {
-                exits[static_cast<size_t>(mine[static_cast<size_t>(item)])] = std::move(out);
+                const size_t chunk = static_cast<size_t>(mine[static_cast<size_t>(item)]);
+                if (split) {
+                    exits[chunk] = std::move(out);  // until every rank's are here
+                    return;
+                }
+                add_pilot_exits(chunk, static_cast<size_t>(chunks), out);
             },
             [&](int64_t merged) { report_progress(std::min(merged * kChunkRays, m_progress_pilot)); });
         if (split) {
             const Clock::time_point tx = Clock::now();
             share_pilot_exits(mine, exits);
             m_report.exchange_seconds += seconds_since(tx);
+            for (size_t chunk = 0; chunk < exits.size(); ++chunk)
+                add_pilot_exits(chunk, static_cast<size_t>(chunks), exits[chunk]);
         }
-        for (size_t chunk = 0; chunk < exits.size(); ++chunk)
-            for (const PilotExit& e : exits[chunk])
-                m_table->add_pilot(chunk / static_cast<size_t>(chunks), e.transmitted, e.direction, e.weight);
         m_report.pilot_rays_per_incidence = pilot_rays;
         m_report.pilot_seconds += seconds_since(tp);
         const Clock::time_point tr = Clock::now();
