@@ -20,6 +20,7 @@ add_library(folio_sim STATIC
   src/model/model_spec.cpp
   src/model/spectrum_reader.cpp
   src/geometry/sample_scene.cpp
+  src/geometry/plane_stack.cpp
   src/geometry/scene_builder.cpp
   src/geometry/component_registry.cpp
   src/geometry/layers.cpp

@@ -40,6 +40,7 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/spectral_curve_test.cpp
   sim/model_spec_test.cpp
   sim/transport_unit_test.cpp
+  sim/plane_stack_test.cpp
   sim/spheres_test.cpp
   sim/fibres_test.cpp
   sim/ink_test.cpp

@@ -1,6 +1,7 @@
 // Simulator speed measured against Embree's bare closest-hit rate on the same scene, in one run
 // (absolute times on shared machines are noise; the ratios are the figures).
 //   ./build/release/bin/folio_bench --benchmark_counters_tabular=true
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -63,10 +64,48 @@ double g_bare_queries_per_second = 0;
 double g_bare_rate[3] = {0, 0, 0};  // layers, web, coating
 double g_one_thread_seconds = 0;
 
+// The scene's full planes as Embree triangles (two per plane, a little larger than the tile), the
+// way the simulator met them before they were met in closed form: the bare reference for a
+// sheet made of planes only, whose own BVH is empty.
+struct PlanesAsTriangles {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    explicit PlanesAsTriangles(const SampleScene& s) {
+        device = rtcNewDevice("verbose=0");
+        scene = rtcNewScene(device);
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        const size_t n = s.planes().size();
+        float* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float), 4 * n));
+        uint32_t* ix = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), 2 * n));
+        const float mx = static_cast<float>(0.05 * s.tile_x_um()),
+                    my = static_cast<float>(0.05 * s.tile_y_um());
+        const float x1 = static_cast<float>(s.tile_x_um()) + mx, y1 = static_cast<float>(s.tile_y_um()) + my;
+        for (size_t k = 0; k < n; ++k) {
+            const float z = static_cast<float>(s.planes().planes()[k].z_um);
+            const float corners[4][3] = {{-mx, -my, z}, {x1, -my, z}, {x1, y1, z}, {-mx, y1, z}};
+            for (int c = 0; c < 4; ++c)
+                for (int a = 0; a < 3; ++a)
+                    v[12 * k + 3 * static_cast<size_t>(c) + static_cast<size_t>(a)] = corners[c][a];
+            const uint32_t b = static_cast<uint32_t>(4 * k);
+            const uint32_t tris[6] = {b, b + 1, b + 2, b, b + 2, b + 3};
+            std::copy(tris, tris + 6, ix + 6 * k);
+        }
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(scene, geom);
+        rtcReleaseGeometry(geom);
+        rtcCommitScene(scene);
+    }
+    ~PlanesAsTriangles() {
+        rtcReleaseScene(scene);
+        rtcReleaseDevice(device);
+    }
+};
+
 // Embree alone: closest hits of `count` rays with origins spread through the sample's volume and
 // isotropic directions, the same kind of work the transport asks of it. Returns queries / s.
-double bare_closest_hits(const SampleScene& scene, Rng& rng, int64_t count) {
-    RTCScene rtc = static_cast<RTCScene>(scene.embree_scene());
+double bare_closest_hits(RTCScene rtc, const SampleScene& scene, Rng& rng, int64_t count) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int64_t k = 0; k < count; ++k) {
         RTCIntersectContext ctx;
@@ -90,12 +129,12 @@ double bare_closest_hits(const SampleScene& scene, Rng& rng, int64_t count) {
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The bare rate of a scene over the benchmark's iterations.
-double bare_rate(benchmark::State& state, const SampleScene& scene, uint64_t seed) {
+// The bare rate of an Embree scene over the benchmark's iterations (rays spread through `scene`).
+double bare_rate(benchmark::State& state, RTCScene rtc, const SampleScene& scene, uint64_t seed) {
     Rng rng(seed);
     double queries = 0, seconds = 0;
     for (auto _ : state) {
-        seconds += 1024 / bare_closest_hits(scene, rng, 1024);
+        seconds += 1024 / bare_closest_hits(rtc, scene, rng, 1024);
         queries += 1024;
     }
     state.counters["queries_per_s"] = queries / seconds;
@@ -104,14 +143,16 @@ double bare_rate(benchmark::State& state, const SampleScene& scene, uint64_t see
 
 void BM_BareClosestHit(benchmark::State& state) {
     const auto scene = build(layered_sheet(static_cast<int>(state.range(0))));
-    g_bare_queries_per_second = bare_rate(state, *scene, 1);
+    const PlanesAsTriangles planes(*scene);
+    g_bare_queries_per_second = bare_rate(state, planes.scene, *scene, 1);
 }
 
-// Bare closest hits in the fibre web (0) and the coating (1).
+// Bare closest hits in the fibre web (0) and the coating (1): their BVHs (the coating's one full
+// plane, the binder's bottom, is met in closed form and left out of both).
 void BM_BarePaperScene(benchmark::State& state) {
     const bool coated = state.range(0) == 1;
     const auto scene = build(paper_scene(coated));
-    g_bare_rate[coated ? 2 : 1] = bare_rate(state, *scene, 2);
+    g_bare_rate[coated ? 2 : 1] = bare_rate(state, static_cast<RTCScene>(scene->embree_scene()), *scene, 2);
     state.counters["primitives"] = static_cast<double>(scene->primitive_count());
 }
 

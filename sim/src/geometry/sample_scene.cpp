@@ -13,7 +13,9 @@ SampleScene::~SampleScene() {
 }
 
 bool SampleScene::intersect(const Vec3& o, const Vec3& d, double t_max, SurfaceHit& hit) const {
-    if (!m_scene) return false;
+    const bool on_plane = m_planes.next_hit(o, d, t_max, hit);
+    if (!m_scene || !m_bvh_geometry) return on_plane;
+    if (on_plane) t_max = hit.t;  // another surface must come before the plane
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
@@ -34,9 +36,10 @@ bool SampleScene::intersect(const Vec3& o, const Vec3& d, double t_max, SurfaceH
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(static_cast<RTCScene>(m_scene), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    hit = m_sets[rh.hit.geomID]->resolve(rh.hit.primID, o, d, rh.ray.tfar);
-    if (!(hit.t <= t_max)) return false;  // the wall or floor comes first
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return on_plane;
+    const SurfaceHit other = m_sets[rh.hit.geomID]->resolve(rh.hit.primID, o, d, rh.ray.tfar);
+    if (!(other.t <= t_max)) return on_plane;  // the plane, the wall or the floor comes first
+    hit = other;
     if (hit.t < 0) hit.t = 0;
     return true;
 }

@@ -19,7 +19,6 @@ class PlanarTriangles final : public SurfaceSet {
         Vec3 normal;
         double offset;  // plane: dot(normal, x) == offset
         int32_t front, back;
-        int32_t film = -1;
     };
     std::vector<Prim> prims;
 
@@ -33,7 +32,6 @@ class PlanarTriangles final : public SurfaceSet {
         h.normal = p.normal;
         h.front = p.front;
         h.back = p.back;
-        h.film = p.film;
         return h;
     }
 };
@@ -146,9 +144,9 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
     const double extent = std::max({m_tile_x, m_tile_y, z_top_um, 1.0});
     scene->m_offset = 8.0 * std::ldexp(extent, -23);  // eight float ulps of the extent
 
-    // Full planes become quads a little larger than the tile, so a ray that wrapped onto the
-    // tile's edge still finds them; hits are limited to the tile by the wall distance anyway.
-    const double mx = 0.05 * m_tile_x, my = 0.05 * m_tile_y;
+    // A ray may lie a few double ulps past a plane it has just reached; every event moves it a
+    // whole offset off (PlaneStack).
+    scene->m_planes = PlaneStack(scene->m_offset / 64);
     scene->m_wavelengths_nm = m_wavelengths;
     std::map<double, int32_t> film_of_plane;
     for (const auto& [z, f] : m_films) {
@@ -160,12 +158,16 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
         if (z == 0) continue;  // the floor is analytic
         const bool film = film_of_plane.count(z) > 0;
         if (media.first == media.second && !film) continue;  // index- and material-matched: no interface
-        const std::array<Vec3, 4> up = {Vec3{-mx, -my, z}, Vec3{m_tile_x + mx, -my, z},
-                                        Vec3{m_tile_x + mx, m_tile_y + my, z}, Vec3{-mx, m_tile_y + my, z}};
-        m_faces.push_back({up, media.second, media.first, false, film ? film_of_plane[z] : -1});
+        scene->m_planes.add({z, media.first, media.second, film ? film_of_plane[z] : -1});
     }
+    if (!scene->m_planes.empty()) scene->m_orientations.horizontal = true;
 
     scene->m_media = m_media;
+    const size_t media = m_media.size();
+    scene->m_index_matched.resize(media * media);
+    for (size_t a = 0; a < media; ++a)
+        for (size_t b = 0; b < media; ++b)
+            scene->m_index_matched[a * media + b] = Medium::index_matched(m_media[a], m_media[b]) ? 1 : 0;
     auto triangles = std::make_unique<PlanarTriangles>();
     std::vector<float> vertices;
     std::vector<uint32_t> indices;
@@ -181,7 +183,7 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
         for (int k = 0; k < (f.triangle ? 1 : 2); ++k) {
             const auto& t = tris[k];
             indices.insert(indices.end(), {t[0], t[1], t[2]});
-            triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back, f.film});
+            triangles->prims.push_back({n, dot(n, f.corners[0]), f.front, f.back});
         }
         if (std::fabs(n.z) > 1 - 1e-9)
             scene->m_orientations.horizontal = true;
@@ -190,7 +192,8 @@ std::unique_ptr<SampleScene> SceneBuilder::commit(double z_top_um) {
         else
             scene->m_orientations.oblique = true;
     }
-    scene->m_primitives = triangles->prims.size();
+    scene->m_primitives = triangles->prims.size() + scene->m_planes.size();
+    scene->m_bvh_geometry = !indices.empty() || !m_sources.empty();
 
     RTCDevice device = rtcNewDevice("verbose=0");
     if (!device) throw Error(m_where + ": cannot create the Embree device");

@@ -224,11 +224,25 @@ template <bool kStokes> class Tracer {
     /// until a flight would reach the boundary (the caller then finds the surface there, with
     /// what is left of the flight's depth), the roulette ends the path, or the path cap is hit.
     /// The lateral position is wrapped into the tile once at the end: the slab is uniform.
+    ///
+    /// The absorption of the flights is applied when it matters, not after each: Bouguer-Beer over
+    /// the summed path, exp(-mu_a sum s) = prod exp(-mu_a s), once when the loop ends -- and
+    /// before a roulette that could end the path. The roulette looks only at a weight below its
+    /// threshold; the pending factor is exp(-mu_a L) >= 1 - mu_a L (mu_a the largest of the
+    /// carried wavelengths'), so while mu_a L <= 1 - threshold / m, m the largest weight before
+    /// it, no weight can have fallen below the threshold and the roulette would pass without a
+    /// draw (safe_path_um). The same decisions as attenuating after every flight, one exponential
+    /// per visit instead of one per flight.
     SlabFlight fly_in_slab(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t medium, const Medium& slab,
                            PathOutcome& out) {
         const double mu_s = slab.scattering_per_um[static_cast<size_t>(c.first)];
         if (!(mu_s > 0)) return SlabFlight::ToBoundary;
         const double mean_free_path = 1 / mu_s;
+        double mu_a = 0;
+        if (slab.absorbing)
+            for (int i = 0; i < c.count; ++i)
+                mu_a = std::max(mu_a, slab.absorption_per_um[static_cast<size_t>(c.first + i)]);
+        double pending_um = 0, safe_um = safe_path_um(c, mu_a);
         SlabFlight result = SlabFlight::ToBoundary;
         for (;;) {
             if (m_depth_left < 0) m_depth_left = exponential_depth();
@@ -238,13 +252,28 @@ template <bool kStokes> class Tracer {
                 result = SlabFlight::Capped;
                 break;
             }
-            attenuate(c, medium, free_path);
+            pending_um += free_path;
             p = p + d * free_path;
             scatter(c, d, slab);
-            if (!roulette(c)) return SlabFlight::Absorbed;
+            if (pending_um > safe_um) {
+                attenuate(c, medium, pending_um);
+                pending_um = 0;
+                if (!roulette(c)) return SlabFlight::Absorbed;
+                safe_um = safe_path_um(c, mu_a);
+            }
         }
+        attenuate(c, medium, pending_um);
         wrap_into_tile(p, m_scene.tile_x_um(), m_scene.tile_y_um());
         return result;
+    }
+
+    /// How much more path (um) in a medium absorbing at most mu_a (1/um) the carrier can take
+    /// before the roulette could have to draw: (1 - threshold / m) / mu_a, m its largest weight
+    /// (negative, so at once, when m is below the threshold already).
+    double safe_path_um(const Carrier<kStokes>& c, double mu_a) const {
+        const double m = c.max_intensity(), threshold = m_setup.limits.roulette_threshold;
+        if (!(m >= threshold)) return -1;
+        return mu_a > 0 ? (1 - threshold / m) / mu_a : kInf;
     }
 
     /// An optical depth drawn from Exp(1): -ln(1 - u), 1 - u exact for Rng's u = k 2^-53 and
@@ -463,7 +492,7 @@ template <bool kStokes> class Tracer {
                  int32_t m2, double offset, int32_t film = -1) {
         const Medium& a = m_scene.medium(m1);
         const Medium& b = m_scene.medium(m2);
-        if (film < 0 && Medium::index_matched(a, b)) {  // no interface for the light
+        if (film < 0 && m_scene.index_matched(m1, m2)) {  // no interface for the light
             medium = m2;
             p = p - nf * offset;
             return true;

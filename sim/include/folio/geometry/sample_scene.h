@@ -1,29 +1,23 @@
 #pragma once
-// The sample tile as an Embree scene: periodic in x and y over [0, tile_x] x [0, tile_y] (um),
+// The sample tile as a scene: periodic in x and y over [0, tile_x] x [0, tile_y] (um),
 // stacked from the floor z = 0 up to z_top. Every surface knows the medium on each side, so a
 // ray always knows which medium it is in. The floor is analytic (not in the BVH): backing
 // "black" absorbs, "white" is an ideal Lambertian reflector in optical contact with what lies
 // on it, and otherwise the floor is the interface to `floor_medium` (air, or a halfspace's
-// substrate) below.
+// substrate) below. Full horizontal planes are a PlaneStack, met in closed form; every other
+// surface is in an Embree BVH.
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "folio/geometry/plane_stack.h"
+#include "folio/geometry/surface_hit.h"
 #include "folio/material/material.h"
 #include "folio/vec3.h"
 
 namespace folio {
 
 enum class Backing { None, Black, White };
-
-/// A ray-surface hit resolved in double precision.
-struct SurfaceHit {
-    double t = 0;       ///< distance along the unit direction (um)
-    Vec3 normal;        ///< unit geometric normal, pointing into the `front` medium
-    int32_t front = 0;  ///< medium on the side the normal points to
-    int32_t back = 0;   ///< medium on the other side
-    int32_t film = -1;  ///< index of the thin-film stack on this surface (SampleScene::films), -1: none
-};
 
 /// Thin films on a horizontal interface, listed from the bottom up (film_stack.h).
 struct FilmStackSpec {
@@ -57,7 +51,9 @@ class SampleScene {
     SampleScene& operator=(const SampleScene&) = delete;
     ~SampleScene();
 
-    /// Closest hit on the ray o + t d with t in (0, t_max]; false when nothing is hit.
+    /// Closest hit on the ray o + t d with t in [0, t_max]; false when nothing is hit. The full
+    /// planes are met in closed form (PlaneStack); Embree is asked only for the other surfaces,
+    /// and only up to the plane found.
     bool intersect(const Vec3& o, const Vec3& d, double t_max, SurfaceHit& hit) const;
 
     double tile_x_um() const { return m_tile_x; }
@@ -67,6 +63,10 @@ class SampleScene {
     int32_t floor_medium() const { return m_floor_medium; }
     const std::vector<Medium>& media() const { return m_media; }
     const Medium& medium(int32_t index) const { return m_media[index]; }
+    /// Medium::index_matched(medium(a), medium(b)), looked up (the tracer asks at every surface).
+    bool index_matched(int32_t a, int32_t b) const {
+        return m_index_matched[static_cast<size_t>(a) * m_media.size() + static_cast<size_t>(b)] != 0;
+    }
     /// Scale-aware self-intersection offset (um): a few float ulps of the scene's extent.
     double offset_um() const { return m_offset; }
     const SurfaceOrientations& orientations() const { return m_orientations; }
@@ -75,8 +75,11 @@ class SampleScene {
     /// The film stack on the floor (z = 0), or -1.
     int32_t floor_film() const { return m_floor_film; }
     const std::vector<double>& wavelengths_nm() const { return m_wavelengths_nm; }
-    /// The Embree scene (RTCScene) itself, for measurements against bare traversal.
+    /// The Embree scene (RTCScene) itself, for measurements against bare traversal: every
+    /// surface but the full planes.
     void* embree_scene() const { return m_scene; }
+    /// The full horizontal planes, bottom up (the floor is not one).
+    const PlaneStack& planes() const { return m_planes; }
 
   private:
     friend class SceneBuilder;
@@ -85,7 +88,10 @@ class SampleScene {
     void* m_device = nullptr;                         // RTCDevice
     void* m_scene = nullptr;                          // RTCScene
     std::vector<std::unique_ptr<SurfaceSet>> m_sets;  // indexed by Embree geometry id
+    bool m_bvh_geometry = false;                      // anything but full planes
+    PlaneStack m_planes;
     std::vector<Medium> m_media;
+    std::vector<uint8_t> m_index_matched;  // media x media
     double m_tile_x = 0, m_tile_y = 0, m_z_top = 0, m_offset = 0;
     Backing m_backing = Backing::None;
     int32_t m_floor_medium = 0;

@@ -75,7 +75,6 @@ class SceneBuilder {
         std::array<Vec3, 4> corners;
         int32_t front, back;
         bool triangle = false;
-        int32_t film = -1;
     };
     const std::map<std::string, Material>& m_materials;
     std::vector<double> m_wavelengths;
