@@ -54,10 +54,6 @@ std::string mismatch(const ShardFile& a, const ShardFile& b) {
     return "";
 }
 
-template <class T> T json_or(const Json& j, const char* key, T fallback) {
-    return j.contains(key) ? j.at(key).get<T>() : fallback;
-}
-
 }  // namespace
 
 ShardSpec parse_shard_spec(const std::string& text, const std::string& where) {
@@ -227,23 +223,22 @@ Report merge_shards(const std::vector<std::string>& paths) {
     report.wavelengths_nm = first.wavelengths_nm;
     report.seed = first.key.seed;
     report.ranks = count;
-    report.stop_when = json_or<std::string>(sj, "stop_when", "rays");
-    report.threads = json_or<int>(sj, "threads", 1);
-    report.primitives = json_or<size_t>(sj, "primitives", 0);
-    report.z_top_um = json_or<double>(sj, "sample_height_um", 0.0);
-    report.build_seconds = json_or<double>(sj, "build_seconds", 0.0);
+    report.stop_when = sj.value("stop_when", std::string("rays"));
+    report.threads = sj.value("threads", 1);
+    report.primitives = sj.value("primitives", size_t{0});
+    report.z_top_um = sj.value("sample_height_um", 0.0);
+    report.build_seconds = sj.value("build_seconds", 0.0);
     report.components = sj.value("components", Json::array());
     report.sheet = sj.value("sheet", Json::object());
-    if (sj.contains("transport")) report.dispersive = json_or<bool>(sj.at("transport"), "dispersive", false);
+    if (sj.contains("transport")) report.dispersive = sj.at("transport").value("dispersive", false);
     if (sj.contains("table")) {
         const Json& t = sj.at("table");
-        report.pilot_rays_per_incidence = json_or<int64_t>(t, "pilot_rays_per_incidence", 0);
-        report.pilot_seconds = json_or<double>(t, "pilot_seconds", 0.0);
-        report.refine_seconds = json_or<double>(t, "refine_seconds", 0.0);
+        report.pilot_rays_per_incidence = t.value("pilot_rays_per_incidence", int64_t{0});
+        report.pilot_seconds = t.value("pilot_seconds", 0.0);
+        report.refine_seconds = t.value("refine_seconds", 0.0);
     }
     for (const ShardFile& s : shards)
-        report.seconds =
-            std::max(report.seconds, json_or<double>(Json::parse(s.report_json), "seconds", 0.0));
+        report.seconds = std::max(report.seconds, Json::parse(s.report_json).value("seconds", 0.0));
 
     const int W = static_cast<int>(first.wavelengths_nm.size());
     const int64_t B = first.capture.blocks_per_incidence;
