@@ -39,7 +39,7 @@ double contact_height_over(const EllipticCylinder& F, const EllipticCylinder& G)
     if (dx * dx + dy * dy > reach * reach) return -1;
     const auto sum = [&](double s, double l) {  // s along F, l across F
         const double x = F.centre.x + s * uF.x + l * vF.x, y = F.centre.y + s * uF.y + l * vF.y;
-        const double a = F.half_thickness_at(x, y), b = G.half_thickness_at(x, y);
+        const double a = F.half_thickness_at(x, y, uF), b = G.half_thickness_at(x, y, uG);
         return (a < 0 || b < 0) ? -1.0 : a + b;
     };
     double best = -1, best_s = 0, best_l = 0;

@@ -14,16 +14,22 @@ struct Local {
     Vec3 o, d;  // x along the axis, y across, z up
 };
 
-Local to_local(const EllipticCylinder& c, const Vec3& o, const Vec3& d) {
-    const double cu = std::cos(c.angle_rad), su = std::sin(c.angle_rad);
+/// cos and sin of a cylinder's azimuth: computed once per fibre for the scene's queries (the
+/// trigonometry had been a sixth of a fibre web's transport time), or per call otherwise.
+struct AxisTrig {
+    double cu = 1, su = 0;
+    explicit AxisTrig(const EllipticCylinder& c) : cu(std::cos(c.angle_rad)), su(std::sin(c.angle_rad)) {}
+};
+
+Local to_local(const EllipticCylinder& c, const AxisTrig& a, const Vec3& o, const Vec3& d) {
+    const double cu = a.cu, su = a.su;
     const Vec3 p = o - c.centre;
     return {{cu * p.x + su * p.y, -su * p.x + cu * p.y, p.z},
             {cu * d.x + su * d.y, -su * d.x + cu * d.y, d.z}};
 }
 
-Vec3 to_world(const EllipticCylinder& c, const Vec3& n) {
-    const double cu = std::cos(c.angle_rad), su = std::sin(c.angle_rad);
-    return {cu * n.x - su * n.y, su * n.x + cu * n.y, n.z};
+Vec3 to_world(const AxisTrig& a, const Vec3& n) {
+    return {a.cu * n.x - a.su * n.y, a.su * n.x + a.cu * n.y, n.z};
 }
 
 // Every crossing of the surface, unsorted: the lateral surface (y/a)^2 + (z/b)^2 = 1 with
@@ -76,9 +82,9 @@ namespace {
 
 // Of all crossings of the ray, the one with the smallest finite score.
 template <class Score>
-bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Score score, double& t_out,
-                   Vec3& normal) {
-    const Local r = to_local(c, o, d);
+bool pick_crossing(const EllipticCylinder& c, const AxisTrig& a, const Vec3& o, const Vec3& d, Score score,
+                   double& t_out, Vec3& normal) {
+    const Local r = to_local(c, a, o, d);
     double t[4];
     Vec3 n[4];
     const int k = crossings(c, r, t, n);
@@ -93,43 +99,50 @@ bool pick_crossing(const EllipticCylinder& c, const Vec3& o, const Vec3& d, Scor
     }
     if (best < 0) return false;
     t_out = t[best];
-    normal = to_world(c, n[best]);
+    normal = to_world(a, n[best]);
     return true;
+}
+
+bool intersect_cylinder(const EllipticCylinder& c, const AxisTrig& a, const Vec3& o, const Vec3& d,
+                        double t_min, double t_max, double& t_out, Vec3& normal) {
+    const double inf = std::numeric_limits<double>::infinity();
+    return pick_crossing(
+        c, a, o, d, [&](double t) { return t > t_min && t < t_max ? t : inf; }, t_out, normal);
+}
+
+bool nearest_cylinder_hit(const EllipticCylinder& c, const AxisTrig& a, const Vec3& o, const Vec3& d,
+                          double t_guess, double& t_out, Vec3& normal) {
+    return pick_crossing(
+        c, a, o, d, [&](double t) { return std::fabs(t - t_guess); }, t_out, normal);
 }
 
 }  // namespace
 
 bool EllipticCylinder::intersect(const Vec3& o, const Vec3& d, double t_min, double t_max, double& t_out,
                                  Vec3& normal) const {
-    const double inf = std::numeric_limits<double>::infinity();
-    return pick_crossing(
-        *this, o, d, [&](double t) { return t > t_min && t < t_max ? t : inf; }, t_out, normal);
+    return intersect_cylinder(*this, AxisTrig(*this), o, d, t_min, t_max, t_out, normal);
 }
 
 bool EllipticCylinder::nearest_hit(const Vec3& o, const Vec3& d, double t_guess, double& t_out,
                                    Vec3& normal) const {
-    return pick_crossing(
-        *this, o, d, [&](double t) { return std::fabs(t - t_guess); }, t_out, normal);
+    return nearest_cylinder_hit(*this, AxisTrig(*this), o, d, t_guess, t_out, normal);
 }
 
 bool EllipticCylinder::contains(const Vec3& p) const {
-    const Local r = to_local(*this, p, {1, 0, 0});
+    const Local r = to_local(*this, AxisTrig(*this), p, {1, 0, 0});
     const double y = r.o.y / a, z = r.o.z / b;
     return std::fabs(r.o.x) <= half_length && y * y + z * z <= 1;
 }
 
 double EllipticCylinder::half_thickness_at(double x, double y) const {
-    const double cu = std::cos(angle_rad), su = std::sin(angle_rad);
-    const double px = x - centre.x, py = y - centre.y;
-    const double along = cu * px + su * py, across = (-su * px + cu * py) / a;
-    if (std::fabs(along) > half_length || std::fabs(across) > 1) return -1;
-    return b * std::sqrt(1 - across * across);
+    return half_thickness_at(x, y, axis());
 }
 
 namespace {
 
 struct FibreData {
     std::vector<EllipticCylinder> cylinders;  // primitive i
+    std::vector<AxisTrig> trig;               // its azimuth's cos and sin
     std::vector<bool> is_lumen;
     int32_t wall, lumen, outside;
 };
@@ -161,7 +174,9 @@ void fibre_intersect(const RTCIntersectFunctionNArguments* args) {
                      RTCRayN_dir_z(ray, args->N, i)};
         double t;
         Vec3 n;
-        if (!c.intersect(o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n)) continue;
+        if (!intersect_cylinder(c, data->trig[args->primID], o, d, RTCRayN_tnear(ray, args->N, i),
+                                RTCRayN_tfar(ray, args->N, i), t, n))
+            continue;
         RTCRayN_tfar(ray, args->N, i) = static_cast<float>(t);
         RTCHitN_Ng_x(hit, args->N, i) = static_cast<float>(n.x);
         RTCHitN_Ng_y(hit, args->N, i) = static_cast<float>(n.y);
@@ -180,7 +195,7 @@ class FibreSurfaces final : public SurfaceSet {
     SurfaceHit resolve(uint32_t prim_id, const Vec3& o, const Vec3& d, double t_float) const override {
         const EllipticCylinder& c = m_data->cylinders[prim_id];
         SurfaceHit h;
-        if (!c.nearest_hit(o, d, t_float, h.t, h.normal)) {
+        if (!nearest_cylinder_hit(c, m_data->trig[prim_id], o, d, t_float, h.t, h.normal)) {
             h.t = t_float;
             h.normal = {0, 0, 1};
         }
@@ -209,6 +224,8 @@ GeometrySource fibre_geometry(std::vector<Fibre> fibres, int32_t wall, int32_t l
             data->is_lumen.push_back(true);
         }
     }
+    for (const EllipticCylinder& c : data->cylinders)
+        data->trig.emplace_back(c);
     GeometrySource src;
     src.primitives = data->cylinders.size();
     src.orientations.oblique = true;

@@ -3,6 +3,7 @@
 // Orientation"): concentric capped elliptic cylinders -- the outer wall and the lumen -- lying
 // horizontally at any azimuth, flattened vertically (semi-axes a across, b = a * flatten up).
 // Exact primitives: Embree user geometry, intersected in double precision.
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -32,7 +33,17 @@ struct EllipticCylinder {
     /// Vertical half-thickness of the solid above the horizontal point (x, y), or -1 outside
     /// its footprint: b sqrt(1 - (lateral / a)^2).
     double half_thickness_at(double x, double y) const;
+    /// The same with the axis() given (no trigonometry: a web's placement asks it millions of times).
+    double half_thickness_at(double x, double y, const Vec3& axis) const;
 };
+
+inline double EllipticCylinder::half_thickness_at(double x, double y, const Vec3& u) const {
+    const double cu = u.x, su = u.y;
+    const double px = x - centre.x, py = y - centre.y;
+    const double along = cu * px + su * py, across = (-su * px + cu * py) / a;
+    if (std::fabs(along) > half_length || std::fabs(across) > 1) return -1;
+    return b * std::sqrt(1 - across * across);
+}
 
 struct Fibre {
     EllipticCylinder wall;
