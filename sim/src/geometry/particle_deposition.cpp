@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "folio/conventions.h"
 #include "folio/error.h"
@@ -98,10 +99,11 @@ class Deposit {
             if (zj + m_half_height_max + m.half_height <= h) return false;  // all lower in this column
             const Body& n = m_bodies[j];
             if (zj + n.half_height + m.half_height <= h) return true;
-            const Body image = nearest_image(n, x, y);
-            const Vec3 e = image.centre() - Vec3{x, y, 0};
-            const double r = m.bound + n.bound;
-            if (e.x * e.x + e.y * e.y >= r * r) return true;
+            const Vec3 c = nearest_image_centre(n, x, y);
+            const double ex = c.x - x, ey = c.y - y, r = m.bound + n.bound;
+            if (ex * ex + ey * ey >= r * r) return true;
+            Body image = n;
+            image.move_to(c);
             const auto [lo, hi] = shifts(m, image);
             if (lo < hi) h = std::max(h, hi);
             return true;
@@ -131,11 +133,24 @@ class Deposit {
   private:
     Body nearest_image(const Body& n, double x, double y) const {
         Body image = n;
-        Vec3 c = n.centre();
-        c.x = x + (c.x - x) - m_tx * std::round((c.x - x) / m_tx);
-        c.y = y + (c.y - y) - m_ty * std::round((c.y - y) / m_ty);
-        image.move_to(c);
+        image.move_to(nearest_image_centre(n, x, y));
         return image;
+    }
+    /// The centre of n's periodic image nearest to (x, y).
+    Vec3 nearest_image_centre(const Body& n, double x, double y) const {
+        Vec3 c = n.centre();
+        c.x = x + (c.x - x) - m_tx * round_half_away((c.x - x) / m_tx);
+        c.y = y + (c.y - y) - m_ty * round_half_away((c.y - y) / m_ty);
+        return c;
+    }
+    /// std::round (halves away from zero, the sign of a zero kept) without the library call
+    /// (the deposition asks it twice for every neighbour it looks at): below 2^52 the cast
+    /// truncates exactly and v - trunc(v) is exact.
+    static double round_half_away(double v) {
+        if (!(std::fabs(v) < 0x1p52)) return std::round(v);
+        double t = static_cast<double>(static_cast<int64_t>(v));
+        if (std::fabs(v - t) >= 0.5) t += std::copysign(1.0, v);
+        return t == 0 ? std::copysign(0.0, v) : t;
     }
 
     double m_tx, m_ty, m_z0, m_bound_max, m_half_height_max;
