@@ -220,6 +220,8 @@ BrdfTable::WarpFrom BrdfTable::warp_from(const Vec3& normal, const Vec3& v) cons
     w.v = v;
     const double sxy = std::sqrt(v.x * v.x + v.y * v.y);
     w.rho = std::atan2(sxy, v.z);
+    const double length = std::sqrt(sxy * sxy + v.z * v.z);
+    w.sin_rho = length > 0 ? sxy / length : 0.0;  // sin(atan2(sxy, z)), without the sine
     w.ca = sxy > 0 ? v.x / sxy : 1.0;
     w.sa = sxy > 0 ? v.y / sxy : 0.0;
     // The horizon along alpha: tan D = -n_z / (n_x ca + n_y sa), the normal of the frame at
@@ -246,7 +248,7 @@ Vec3 BrdfTable::warp(const Query& q, const WarpFrom& w, size_t theta_index, doub
     const double rho_k = cone + (w.rho - cone) * stretch, sin_k = std::sin(rho_k);
     // d omega_k / d omega = stretch sin(rho_k) / sin(rho) (the shear of rho(alpha) adds no
     // determinant).
-    if (jacobian) *jacobian = stretch * sin_k / std::sin(w.rho);
+    if (jacobian) *jacobian = stretch * sin_k / w.sin_rho;
     return {sin_k * w.ca, sin_k * w.sa, std::cos(rho_k)};
 }
 

@@ -651,9 +651,17 @@ Vec3 DomeReconstruction::sample_in_leaf(uint16_t k, int32_t leaf, double u1, dou
         // the Beta(2, 4) law, F(x) = 1 - 5 (1 - x)^4 + 4 (1 - x)^5, and beta_1 / (1 - beta_0) the
         // Beta(2, 2) law, F(x) = 3 x^2 - 2 x^3.
         const double ub = (u - linear_share) / (1 - linear_share);
-        const double b0 =
-            invert_increasing([](double x) { return 1 - 5 * std::pow(1 - x, 4) + 4 * std::pow(1 - x, 5); },
-                              [](double x) { return 20 * x * std::pow(1 - x, 3); }, ub, 0.3);
+        // (1 - x)^n by products: std::pow cost more than the rest of this function together.
+        const double b0 = invert_increasing(
+            [](double x) {
+                const double y = 1 - x, y2 = y * y, y4 = y2 * y2;
+                return 1 - 5 * y4 + 4 * y4 * y;
+            },
+            [](double x) {
+                const double y = 1 - x;
+                return 20 * x * y * y * y;
+            },
+            ub, 0.3);
         const double t = invert_increasing([](double x) { return x * x * (3 - 2 * x); },
                                            [](double x) { return 6 * x * (1 - x); }, u2, 0.5);
         beta[0] = b0;

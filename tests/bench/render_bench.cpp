@@ -133,10 +133,11 @@ void BM_PageFits(benchmark::State& state) {
 }
 
 // Transmission's cost: the page bound to the two-sided, transmitting tables of the window scene
-// against the same tables with their transmission and back side taken out (reflection only),
-// one pass each in the same run.
+// against the same tables with their transmission and back side taken out (reflection only).
+// The two scenes' passes alternate within one benchmark, so the drift of a shared machine falls
+// on both alike; besides the ratio of their total times, the ratio of their fastest passes (the
+// least disturbed of each) is reported.
 const std::string kWindow = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/window/";
-double g_opaque_samples_per_second = 0, g_opaque_rays_per_sample = 0;
 
 std::unique_ptr<RenderScene> translucent_page(bool transmit) {
     std::string paper = kWindow + "paper.gbrdf", inked = kWindow + "inked.gbrdf";
@@ -156,25 +157,31 @@ std::unique_ptr<RenderScene> translucent_page(bool transmit) {
     return std::make_unique<RenderScene>(load_gltf(kScene), o);
 }
 
-void BM_PageReflectionOnly(benchmark::State& state) {
-    const Passes p = passes(state, *translucent_page(false));
-    g_opaque_samples_per_second = p.samples_per_second();
-    g_opaque_rays_per_sample = p.rays_per_sample();
-    state.counters["samples_per_s"] = g_opaque_samples_per_second;
-    state.counters["rays_per_sample"] = g_opaque_rays_per_sample;
-}
-
-void BM_PageTransmitting(benchmark::State& state) {
-    const Passes p = passes(state, *translucent_page(true));
-    state.counters["samples_per_s"] = p.samples_per_second();
-    state.counters["rays_per_sample"] = p.rays_per_sample();
-    if (g_opaque_samples_per_second > 0) {
-        // Per sample, and per ray: the paths the light now takes through the sheet are longer.
-        const double per_sample = g_opaque_samples_per_second / p.samples_per_second();
-        state.counters["time_over_reflection_only"] = per_sample;
-        state.counters["ray_time_over_reflection_only"] =
-            per_sample / (p.rays_per_sample() / g_opaque_rays_per_sample);
+void BM_PageTransmissionCost(benchmark::State& state) {
+    const std::unique_ptr<RenderScene> opaque = translucent_page(false),
+                                       transmitting = translucent_page(true);
+    Passes sum[2];
+    double fastest[2] = {1e300, 1e300};
+    for (auto _ : state) {
+        int i = 0;
+        for (const RenderScene* scene : {opaque.get(), transmitting.get()}) {
+            const RenderResult r = one_pass(*scene);
+            sum[i].seconds += r.seconds;
+            sum[i].samples += kWidth * kHeight;
+            sum[i].rays += static_cast<double>(r.rays);
+            fastest[i] = std::min(fastest[i], r.seconds);
+            ++i;
+        }
     }
+    const double per_sample = sum[1].seconds / sum[0].seconds;  // equal samples in each
+    const double ray_ratio = sum[1].rays_per_sample() / sum[0].rays_per_sample();
+    state.counters["reflection_only_samples_per_s"] = sum[0].samples_per_second();
+    state.counters["transmitting_samples_per_s"] = sum[1].samples_per_second();
+    state.counters["rays_per_sample_ratio"] = ray_ratio;
+    // Per sample, and per ray: the paths the light now takes through the sheet are longer.
+    state.counters["time_over_reflection_only"] = per_sample;
+    state.counters["fastest_pass_over_reflection_only"] = fastest[1] / fastest[0];
+    state.counters["ray_time_over_reflection_only"] = per_sample / ray_ratio;
 }
 
 // One evaluation of the default paper's table against its fitted lobes (8 wavelengths), both
@@ -224,8 +231,7 @@ void BM_FitSample(benchmark::State& s) {
 }
 
 BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PageReflectionOnly)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PageTransmitting)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PageTransmissionCost)->Unit(benchmark::kMillisecond)->MinTime(10);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTables)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageFits)->Unit(benchmark::kMillisecond);

@@ -173,7 +173,7 @@ class BrdfTable {
     /// and the distance d_q from the pole to the query's horizon along it.
     struct WarpFrom {
         Vec3 v;
-        double rho = 0, ca = 1, sa = 0, c = 0, d_q = 0;
+        double rho = 0, sin_rho = 0, ca = 1, sa = 0, c = 0, d_q = 0;
     };
     WarpFrom warp_from(const Vec3& normal, const Vec3& v) const;
     /// The dome direction of the query as looked up at the sampled theta m_thetas[theta_index]
