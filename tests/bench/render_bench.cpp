@@ -231,7 +231,7 @@ void BM_FitSample(benchmark::State& s) {
 }
 
 BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PageTransmissionCost)->Unit(benchmark::kMillisecond)->MinTime(10);
+BENCHMARK(BM_PageTransmissionCost)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTables)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageFits)->Unit(benchmark::kMillisecond);
