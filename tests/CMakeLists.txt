@@ -51,6 +51,7 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/platelets_test.cpp
   sim/material_library_test.cpp
   sim/radiative_transfer_test.cpp
+  sim/exponential_ziggurat_test.cpp
   sim/sheet_summary_test.cpp
   sim/adaptive_stop_test.cpp
   sim/shared_capture_test.cpp)

@@ -38,6 +38,11 @@ class Rng {
         return static_cast<double>(((hi << 21) ^ lo) & ((1ull << 53) - 1)) * 0x1p-53;
     }
 
+    /// Uniform double in [0, 1) with 32 random bits, from one step: for a value that only sets an
+    /// angle or a cosine (resolution 2^-32, far below any tally's), never for a tail such as an
+    /// exponential's -log(1 - u), which 32 bits would cut at 22 mean free paths.
+    double uniform32() { return static_cast<double>(next_u32()) * 0x1p-32; }
+
     /// Standard normal deviate (Box-Muller).
     double normal() {
         const double u1 = 1.0 - uniform();  // (0, 1]

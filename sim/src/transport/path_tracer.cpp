@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "folio/conventions.h"
+#include "folio/exponential_ziggurat.h"
 #include "folio/optics/fresnel.h"
 #include "folio/sampling.h"
 
@@ -80,7 +81,7 @@ Vec3 perpendicular_axis(const Vec3& d, const Vec3& hint) {
 template <bool kStokes> class Tracer {
   public:
     Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng)
-        : m_scene(scene), m_setup(setup), m_rng(rng) {}
+        : m_scene(scene), m_setup(setup), m_rng(rng), m_exponential(exponential_ziggurat()) {}
 
     void run(int64_t ray_index, PathOutcome& out) {
         Carrier<kStokes> c;
@@ -150,10 +151,11 @@ template <bool kStokes> class Tracer {
             // already known to exceed the cut).
             const Medium& here = m_scene.medium(medium);
             double mu_s = 0, free_path = kInf;
+            double pending_um = 0;  // path in the slab whose absorption the leg below applies
             if (here.scattering) {
                 mu_s = here.scattering_per_um[static_cast<size_t>(c.first)];
                 if (here.is_slab()) {
-                    const SlabFlight f = fly_in_slab(c, p, d, medium, here, out);
+                    const SlabFlight f = fly_in_slab(c, p, d, medium, here, out, pending_um);
                     if (f == SlabFlight::Absorbed) {
                         out.kind = ExitKind::Absorbed;
                         return;
@@ -176,7 +178,7 @@ template <bool kStokes> class Tracer {
             const bool got = m_scene.intersect(p, d, t_limit, hit);
             const double t = got ? hit.t : t_limit;
             if (free_path < t) {  // scattered before the surface, the wall or the floor
-                attenuate(c, medium, free_path);
+                attenuate(c, medium, pending_um + free_path);
                 p = p + d * free_path;
                 scatter(c, d, here);
                 if (!roulette(c)) {
@@ -186,12 +188,13 @@ template <bool kStokes> class Tracer {
                 continue;
             }
             if (!std::isfinite(t)) {  // horizontal ray with no wall ahead: cannot leave
+                attenuate(c, medium, pending_um);
                 out.kind = ExitKind::Lost;
                 c.copy_to(out);
                 return;
             }
             if (mu_s > 0) m_depth_left = std::max(0.0, m_depth_left - mu_s * t);
-            attenuate(c, medium, t);
+            attenuate(c, medium, pending_um + t);
             p = p + d * t;
             if (got) {
                 interface(c, p, d, medium, hit, offset);
@@ -232,9 +235,11 @@ template <bool kStokes> class Tracer {
     /// carried wavelengths'), so while mu_a L <= 1 - threshold / m, m the largest weight before
     /// it, no weight can have fallen below the threshold and the roulette would pass without a
     /// draw (safe_path_um). The same decisions as attenuating after every flight, one exponential
-    /// per visit instead of one per flight.
+    /// per visit instead of one per flight. A flight that reaches the boundary hands what is
+    /// pending to the caller (pending_um), whose leg to the boundary applies it with its own
+    /// before anything looks at the weight: one exponential for the whole visit.
     SlabFlight fly_in_slab(Carrier<kStokes>& c, Vec3& p, Vec3& d, int32_t medium, const Medium& slab,
-                           PathOutcome& out) {
+                           PathOutcome& out, double& pending_out_um) {
         const double mu_s = slab.scattering_per_um[static_cast<size_t>(c.first)];
         if (!(mu_s > 0)) return SlabFlight::ToBoundary;
         const double mean_free_path = 1 / mu_s;
@@ -262,7 +267,10 @@ template <bool kStokes> class Tracer {
                 safe_um = safe_path_um(c, mu_a);
             }
         }
-        attenuate(c, medium, pending_um);
+        if (result == SlabFlight::Capped)
+            attenuate(c, medium, pending_um);  // the cap test ends the path with this weight
+        else
+            pending_out_um = pending_um;
         wrap_into_tile(p, m_scene.tile_x_um(), m_scene.tile_y_um());
         return result;
     }
@@ -276,9 +284,9 @@ template <bool kStokes> class Tracer {
         return mu_a > 0 ? (1 - threshold / m) / mu_a : kInf;
     }
 
-    /// An optical depth drawn from Exp(1): -ln(1 - u), 1 - u exact for Rng's u = k 2^-53 and
-    /// in (0, 1], so the logarithm is finite.
-    double exponential_depth() { return -std::log(1 - m_rng.uniform()); }
+    /// An optical depth drawn from Exp(1), exactly, by the ziggurat (exponential_ziggurat.h): a
+    /// logarithm per flight was 7.5 % of the instructions on a turbid slab.
+    double exponential_depth() { return m_exponential(m_rng); }
 
     /// Distance along d from p (inside) to the turbid slab's top or bottom plane.
     static double distance_to_slab_boundary(const Medium& slab, const Vec3& p, const Vec3& d) {
@@ -305,15 +313,16 @@ template <bool kStokes> class Tracer {
     void scatter(Carrier<kStokes>& c, Vec3& d, const Medium& m) {
         m_depth_left = -1;  // the next flight draws its own depth
         const double g = m.hg_g[static_cast<size_t>(c.first)];
-        const double mu = sample_henyey_greenstein_cos(g, m_rng.uniform());
+        // The angles need 32 random bits each (uniform32), not 53: half the generator's steps.
+        const double mu = sample_henyey_greenstein_cos(g, m_rng.uniform32());
         const double sin_theta = std::sqrt(std::max(0.0, 1 - mu * mu));
         // A uniform azimuth without trigonometry (von Neumann 1951): a uniform point (a, b) of
         // the unit disk has a uniform angle psi, and (cos 2 psi, sin 2 psi) =
         // ((a^2 - b^2) / r^2, 2 a b / r^2); 4/pi tries on average.
         double a, b, r2;
         do {
-            a = 2 * m_rng.uniform() - 1;
-            b = 2 * m_rng.uniform() - 1;
+            a = 2 * m_rng.uniform32() - 1;
+            b = 2 * m_rng.uniform32() - 1;
             r2 = a * a + b * b;
         } while (r2 > 1 || r2 < 1e-300);
         const double cos_phi = (a * a - b * b) / r2, sin_phi = 2 * a * b / r2;
@@ -623,6 +632,7 @@ template <bool kStokes> class Tracer {
     const SampleScene& m_scene;
     const PathSetup& m_setup;
     Rng& m_rng;
+    const ExponentialZiggurat& m_exponential;
     PolarizationMode m_channel = PolarizationMode::Stokes;
     int m_sheet = 0;  // which sheet of the pad the path is in (0: the top one)
     // Turbid media: the optical depth (in mu_s) the ray still flies before it scatters; < 0
