@@ -2,15 +2,22 @@
 // transport: van de Hulst's tabulated slab, single scattering, Chandrasekhar's semi-infinite
 // medium and the similarity relation (sim/theory/radiative_transfer.h). Each within 4 sigma of
 // the report's standard error plus a small floor.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "folio/conventions.h"
+#include "folio/rng.h"
+#include "folio/run/run_support.h"
+#include "folio/running_stats.h"
 #include "folio/theory/adding_doubling.h"
 #include "folio/theory/radiative_transfer.h"
 #include "folio/theory/stack_of_plates.h"
+#include "folio/transport/path_tracer.h"
 #include "support/models.h"
 
 namespace folio {
@@ -60,6 +67,64 @@ TEST(ValidationTurbid, VanDeHulstSlab) {
                 r.R.stderr_, r.T.mean, r.T.stderr_, r.seconds);
     EXPECT_TRUE(test::within(r.R.mean, 0.09739, r.R.stderr_, 2e-4));
     EXPECT_TRUE(test::within(r.T.mean, 0.66096, r.T.stderr_, 2e-4));
+}
+
+// The same slab's angular distributions, which van de Hulst tabulates from his doubling: the
+// diffuse light leaving the top and the floor in nine 10-degree bands of polar angle, against
+// adding-doubling's radiance (128 streams, each stream's flux spread over its quadrature cell;
+// sim/theory/adding_doubling.h), each band within 4 sigma + 2e-4. The bands move by at most
+// 1.1e-4 from 64 to 128 streams, so the oracle's own error is below that floor; its bands add
+// up to its totals and the unscattered beam is exp(-2).
+TEST(ValidationTurbid, VanDeHulstSlabAngularDistributions) {
+    const Slab slab;
+    theory::SlabSpec spec;
+    spec.tau = 2;
+    spec.albedo = 0.9;
+    spec.g = 0.75;
+    spec.streams = 128;
+    const theory::SlabAngular oracle = theory::adding_doubling_angular(spec);
+    const theory::SlabRT totals = theory::adding_doubling_slab(spec);
+    EXPECT_NEAR(oracle.unscattered, std::exp(-2.0), 1e-9);
+
+    Json realised;
+    const ModelSpec model = test::model_from(slab_json(slab));
+    const std::unique_ptr<SampleScene> scene = build_sample_scene(model, 5, realised);
+    PathSetup setup;
+    setup.wi = {0, 0, 1};
+    setup.s_axis = {0, 1, 0};
+    constexpr int kBands = 9;
+    std::vector<RunningStats> up(kBands), down(kBands);
+    const int64_t rays = 1'000'000;
+    Rng rng(7, 11);
+    PathOutcome o;
+    const auto band = [](double mu) {
+        const double theta = std::acos(std::clamp(mu, 0.0, 1.0));
+        return std::min(kBands - 1, static_cast<int>(theta / radians(90.0 / kBands)));
+    };
+    for (int64_t r = 0; r < rays; ++r) {
+        trace_path(*scene, setup, r, rng, o);
+        if (o.kind == ExitKind::Top) up[static_cast<size_t>(band(o.direction.z))].add(o.weight[0]);
+        const bool unscattered = o.direction.x == 0 && o.direction.y == 0 && o.direction.z == -1;
+        if (o.kind == ExitKind::Bottom && !unscattered)
+            down[static_cast<size_t>(band(-o.direction.z))].add(o.weight[0]);
+    }
+    double oracle_up = 0, oracle_down = 0;
+    for (int b = 0; b < kBands; ++b) {
+        const double mu_hi = std::cos(radians(10.0 * b)),
+                     mu_lo = b + 1 == kBands ? 0.0 : std::cos(radians(10.0 * (b + 1)));
+        const double r_expected = oracle.band_flux(oracle.reflected, mu_lo, mu_hi);
+        const double t_expected = oracle.band_flux(oracle.transmitted, mu_lo, mu_hi);
+        oracle_up += r_expected;
+        oracle_down += t_expected;
+        const Estimate r = estimate(up[static_cast<size_t>(b)], rays, rays);
+        const Estimate t = estimate(down[static_cast<size_t>(b)], rays, rays);
+        std::printf("%2d-%2d deg: R %.5f +- %.5f (%.5f)  diffuse T %.5f +- %.5f (%.5f)\n", 10 * b,
+                    10 * b + 10, r.mean, r.stderr_, r_expected, t.mean, t.stderr_, t_expected);
+        EXPECT_TRUE(test::within(r.mean, r_expected, r.stderr_, 2e-4)) << "reflected, band " << b;
+        EXPECT_TRUE(test::within(t.mean, t_expected, t.stderr_, 2e-4)) << "transmitted, band " << b;
+    }
+    EXPECT_NEAR(oracle_up, totals.reflectance, 1e-10);
+    EXPECT_NEAR(oracle_down + oracle.unscattered, totals.transmittance, 1e-10);
 }
 
 // Isotropic, conservative (albedo 1), tau = 1: R 0.34133, T 0.65867 (van de Hulst's tables).

@@ -166,7 +166,15 @@ Streams make_streams(const SlabSpec& slab) {
     return st;
 }
 
-SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
+/// What leaves the slab in each stream k (both polarisations summed; k = N the collimated one):
+/// upwards through the top and downwards through the floor, per unit incident flux, and the top
+/// face's own (specular) reflection of the beam.
+struct SlabExits {
+    std::vector<double> up, down;
+    double specular = 0;
+};
+
+SlabExits solve_exits(const SlabSpec& slab, const Streams& st) {
     const std::vector<double>& mu = st.mu;
     const int N = st.N, S = N + 1;
     const int M = 2 * S;  // (stream, polarisation): index 2 k + pol, pol 0 = s
@@ -233,16 +241,29 @@ SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
         }
     }
     const std::vector<double> x = solve(A, rhs);
-    SlabRT out;
-    out.reflectance = entry.R_unpolarized();
+    SlabExits out;
+    out.specular = entry.R_unpolarized();
+    out.up.assign(static_cast<size_t>(S), 0.0);
+    out.down.assign(static_cast<size_t>(S), 0.0);
     for (int i = 0; i < M; ++i) {
         double up_top = 0, down_floor = 0;
         for (int j = 0; j < M; ++j) {
             up_top += R(i, j) * x[j] + T(i, j) * x[M + j];
             down_floor += T(i, j) * x[j] + R(i, j) * x[M + j];
         }
-        out.reflectance += (1 - B(i, i)) * up_top;
-        out.transmittance += (1 - B(i, i)) * down_floor;
+        out.up[static_cast<size_t>(i / 2)] += (1 - B(i, i)) * up_top;
+        out.down[static_cast<size_t>(i / 2)] += (1 - B(i, i)) * down_floor;
+    }
+    return out;
+}
+
+SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
+    const SlabExits e = solve_exits(slab, st);
+    SlabRT out;
+    out.reflectance = e.specular;
+    for (size_t k = 0; k < e.up.size(); ++k) {
+        out.reflectance += e.up[k];
+        out.transmittance += e.down[k];
     }
     return out;
 }
@@ -251,6 +272,40 @@ SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
 
 SlabRT adding_doubling_slab(const SlabSpec& slab) {
     return solve_slab(slab, make_streams(slab));
+}
+
+SlabAngular adding_doubling_angular(const SlabSpec& slab) {
+    if (slab.n_slab != slab.n_outside)
+        throw std::invalid_argument("adding_doubling_angular: the slab must be index-matched");
+    const Streams st = make_streams(slab);
+    const SlabExits e = solve_exits(slab, st);
+    // A stream's flux F_k = 2 pi w_k mu_k I(mu_k): the quadrature of the flux integral.
+    SlabAngular out;
+    for (int k = 0; k < st.N; ++k) {
+        const size_t i = static_cast<size_t>(k);
+        const double per_radiance = 2 * kPi * st.w[i] * st.mu[i];
+        out.mu.push_back(st.mu[i]);
+        out.weight.push_back(st.w[i]);
+        out.reflected.push_back(e.up[i] / per_radiance);
+        out.transmitted.push_back(e.down[i] / per_radiance);
+    }
+    out.unscattered = e.down[static_cast<size_t>(st.N)];
+    return out;
+}
+
+double SlabAngular::band_flux(const std::vector<double>& radiance, double mu_lo, double mu_hi) const {
+    // Stream k's flux 2 pi w_k mu_k I_k belongs to its cell of the partition of [0, 1] by the
+    // cumulative weights, which holds its cosine (the separation theorem of Chebyshev, Markov
+    // and Stieltjes for Gauss quadrature); a cell cut by the band counts by the share of its
+    // width inside. The bands of a partition thus add up to the streams' total exactly.
+    double flux = 0, cell_lo = 0;
+    for (size_t k = 0; k < mu.size(); ++k) {
+        const double cell_hi = cell_lo + weight[k];
+        const double inside = std::min(cell_hi, mu_hi) - std::max(cell_lo, mu_lo);
+        if (inside > 0) flux += 2 * kPi * weight[k] * mu[k] * radiance[k] * inside / weight[k];
+        cell_lo = cell_hi;
+    }
+    return flux;
 }
 
 SlabFit inverse_adding_doubling(double reflectance, double transmittance, const SlabSpec& shape) {

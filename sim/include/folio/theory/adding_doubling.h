@@ -16,6 +16,8 @@
 // slab:  T2 = T (1 - R R)^-1 T,  R2 = R + T (1 - R R)^-1 R T.  The faces reflect each stream by
 // its Fresnel R_s or R_p (total internal reflection included) and the fluxes between them solve
 // one linear system.
+#include <vector>
+
 namespace folio::theory {
 
 struct SlabSpec {
@@ -33,6 +35,19 @@ struct SlabRT {
 
 /// Collimated, unpolarised light at normal incidence on the slab.
 SlabRT adding_doubling_slab(const SlabSpec& slab);
+
+/// The diffuse light leaving an index-matched slab (n_slab == n_outside; std::invalid_argument
+/// otherwise) lit at normal incidence: its radiance per unit incident flux at each stream's
+/// cosine mu (ascending), reflected and transmitted, and the unscattered beam's flux. These are
+/// the angular distributions van de Hulst (1980) tabulates from the same doubling.
+struct SlabAngular {
+    std::vector<double> mu, weight, reflected, transmitted;  ///< per stream: cosine, quadrature weight
+    double unscattered = 0;
+    /// 2 pi int I(mu) mu dmu over [mu_lo, mu_hi] of `reflected` or `transmitted`: each stream's
+    /// flux spread evenly over its quadrature cell.
+    double band_flux(const std::vector<double>& radiance, double mu_lo, double mu_hi) const;
+};
+SlabAngular adding_doubling_angular(const SlabSpec& slab);
 
 /// Inverse adding-doubling (after Prahl's IAD): the optical depth and albedo of the slab (its g,
 /// indices and streams as given) that reflect R and transmit T at normal incidence. For each
