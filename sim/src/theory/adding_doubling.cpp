@@ -296,13 +296,14 @@ SlabAngular adding_doubling_angular(const SlabSpec& slab) {
 double SlabAngular::band_flux(const std::vector<double>& radiance, double mu_lo, double mu_hi) const {
     // Stream k's flux 2 pi w_k mu_k I_k belongs to its cell of the partition of [0, 1] by the
     // cumulative weights, which holds its cosine (the separation theorem of Chebyshev, Markov
-    // and Stieltjes for Gauss quadrature); a cell cut by the band counts by the share of its
-    // width inside. The bands of a partition thus add up to the streams' total exactly.
+    // and Stieltjes for Gauss quadrature); spread evenly over the cell's width w_k it has the
+    // density 2 pi mu_k I_k per unit of mu, and a band takes the part of the cell inside it. The
+    // bands of a partition thus add up to the streams' total exactly.
     double flux = 0, cell_lo = 0;
     for (size_t k = 0; k < mu.size(); ++k) {
         const double cell_hi = cell_lo + weight[k];
         const double inside = std::min(cell_hi, mu_hi) - std::max(cell_lo, mu_lo);
-        if (inside > 0) flux += 2 * kPi * weight[k] * mu[k] * radiance[k] * inside / weight[k];
+        if (inside > 0) flux += 2 * kPi * mu[k] * radiance[k] * inside;
         cell_lo = cell_hi;
     }
     return flux;
