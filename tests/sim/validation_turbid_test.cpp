@@ -83,7 +83,7 @@ TEST(ValidationTurbid, VanDeHulstSlabAngularDistributions) {
     spec.g = 0.75;
     spec.streams = 128;
     const theory::SlabAngular oracle = theory::adding_doubling_angular(spec);
-    const theory::SlabRT totals = theory::adding_doubling_slab(spec);
+    const theory::SlabRT& totals = oracle.totals;
     EXPECT_NEAR(oracle.unscattered, std::exp(-2.0), 1e-9);
 
     Json realised;

@@ -257,8 +257,8 @@ SlabExits solve_exits(const SlabSpec& slab, const Streams& st) {
     return out;
 }
 
-SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
-    const SlabExits e = solve_exits(slab, st);
+/// The totals of the exits: all the reflected and all the transmitted light.
+SlabRT totals_of(const SlabExits& e) {
     SlabRT out;
     out.reflectance = e.specular;
     for (size_t k = 0; k < e.up.size(); ++k) {
@@ -266,6 +266,10 @@ SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
         out.transmittance += e.down[k];
     }
     return out;
+}
+
+SlabRT solve_slab(const SlabSpec& slab, const Streams& st) {
+    return totals_of(solve_exits(slab, st));
 }
 
 }  // namespace
@@ -290,6 +294,7 @@ SlabAngular adding_doubling_angular(const SlabSpec& slab) {
         out.transmitted.push_back(e.down[i] / per_radiance);
     }
     out.unscattered = e.down[static_cast<size_t>(st.N)];
+    out.totals = totals_of(e);
     return out;
 }
 

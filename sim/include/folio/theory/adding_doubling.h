@@ -38,11 +38,12 @@ SlabRT adding_doubling_slab(const SlabSpec& slab);
 
 /// The diffuse light leaving an index-matched slab (n_slab == n_outside; std::invalid_argument
 /// otherwise) lit at normal incidence: its radiance per unit incident flux at each stream's
-/// cosine mu (ascending), reflected and transmitted, and the unscattered beam's flux. These are
+/// cosine mu (ascending), reflected and transmitted, the unscattered beam's flux and the totals. These are
 /// the angular distributions van de Hulst (1980) tabulates from the same doubling.
 struct SlabAngular {
     std::vector<double> mu, weight, reflected, transmitted;  ///< per stream: cosine, quadrature weight
     double unscattered = 0;
+    SlabRT totals;  ///< what adding_doubling_slab gives, from the same solution
     /// 2 pi int I(mu) mu dmu over [mu_lo, mu_hi] of `reflected` or `transmitted`: each stream's
     /// flux spread evenly over its quadrature cell.
     double band_flux(const std::vector<double>& radiance, double mu_lo, double mu_hi) const;
