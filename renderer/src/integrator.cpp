@@ -88,20 +88,21 @@ Channels trace_path(const RenderScene& scene, const IntegratorOptions& options, 
             return local_z > 0 ? g > 0 : (transmits && local_z < 0 && g < 0);
         };
 
-        // Next-event estimation, lights behind a transmitting surface included.
+        // Next-event estimation, lights behind a transmitting surface included. The shadow ray
+        // goes first: a table lookup costs several shadow rays, and a light behind a sheet is
+        // often hidden (a page on a desk sees the lamp through itself only from below the desk).
         if (options.strategy != Strategy::BsdfOnly && !lights.empty()) {
             LightSample ls;
             const double ul = rng.uniform(), u1 = rng.uniform(), u2 = rng.uniform();
             if (lights.sample(hit.p, ul, u1, u2, ls)) {
                 const Vec3 wi = frame.to_local(ls.wi);
-                if (usable(ls.wi, wi.z)) {
-                    const BsdfEval e = bsdf.eval(wi, wo);
-                    const Channels f = material.to_channels(e.f);
-                    if (!f.is_black()) {
-                        const double tmax =
-                            std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - offset : 1e30;
-                        ++stats.rays;
-                        if (tmax > 0 && !scene.accel().occluded(origin_towards(ls.wi), ls.wi, tmax)) {
+                const double tmax = std::isfinite(ls.distance) ? ls.distance * (1 - 1e-5) - offset : 1e30;
+                if (usable(ls.wi, wi.z) && tmax > 0) {
+                    ++stats.rays;
+                    if (!scene.accel().occluded(origin_towards(ls.wi), ls.wi, tmax)) {
+                        const BsdfEval e = bsdf.eval(wi, wo);
+                        const Channels f = material.to_channels(e.f);
+                        if (!f.is_black()) {
                             const double w = (ls.delta || options.strategy == Strategy::LightOnly)
                                                  ? 1.0
                                                  : power_heuristic(ls.pdf, e.pdf);
