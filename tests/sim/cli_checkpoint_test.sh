@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # folio-sim run --checkpoint / --resume: a two-sided capture killed (SIGKILL) at a random moment
 # of its main pass, or stopped by SIGTERM, and resumed gives the uninterrupted run's table byte
-# for byte and its report's numbers; checkpoints of another seed, ray count, model or a damaged
-# one are refused by name.
+# for byte and its report's numbers, with a fixed ray count and with capture.stop_when "median";
+# checkpoints of another seed, ray count, model or a damaged one are refused by name.
 set -u
 sim=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -76,7 +76,33 @@ expect "the checkpoint is of another capture (with a table" run "$tmp/two.json" 
 cp "$tmp/ck.bin" "$tmp/bad.bin"; printf '\x55' | dd of="$tmp/bad.bin" bs=1 seek=40 conv=notrunc 2>/dev/null
 expect "checkpoint checksum mismatch" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/bad.bin"
 expect "not a folio-sim checkpoint" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/two.json"
-sed 's/"max_depth": 4}/"max_depth": 4, "stop_when": "median"}/' "$tmp/two.json" > "$tmp/adaptive.json"
-expect "--checkpoint needs capture.stop_when \"rays\"" run "$tmp/adaptive.json" -o "$tmp/x.gbrdf" --quiet --checkpoint "$tmp/c2.bin"
+
+# capture.stop_when "median": the main pass runs a block at a time and each incidence stops at its
+# target (here the front's two after 69 632 and 49 152 rays, the back's 50 deg after 65 536, the
+# back's 0 deg never), so a checkpoint names its round; killed anywhere and resumed, the capture
+# is the uninterrupted one, the same incidences stopping after the same rays.
+sed 's/"max_depth": 4}/"max_depth": 4, "stop_when": "median", "target_rel_error": 0.1}/' "$tmp/two.json" > "$tmp/adaptive.json"
+"$sim" run "$tmp/adaptive.json" -o "$tmp/afull.gbrdf" --report "$tmp/afull.json" --threads 2 --quiet || fail "uninterrupted adaptive run"
+/usr/bin/python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+reached = [i['reached_target_rel_error'] for s in ('incidences', 'back_incidences') for i in r[s]]
+assert any(reached) and not all(reached), reached  # some stop early, one runs to the end
+" "$tmp/afull.json" || fail "the adaptive capture should stop some incidences early and not others"
+for attempt in 1 2 3; do
+  rm -f "$tmp/ack.bin"
+  "$sim" run "$tmp/adaptive.json" -o "$tmp/apart.gbrdf" --threads 2 --quiet --checkpoint "$tmp/ack.bin" --checkpoint-every 0.05 &
+  pid=$!
+  for _ in $(seq 600); do [[ -f $tmp/ack.bin ]] && break; sleep 0.05; done
+  sleep "$((2 * attempt - 2 + RANDOM % 3)).$((RANDOM % 10))"  # later each time: the front's rounds, then the back's
+  kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+  [[ -f $tmp/ack.bin ]] || { fail "adaptive attempt $attempt: no checkpoint written"; continue; }
+  rm -f "$tmp/aresumed.json"
+  "$sim" run "$tmp/adaptive.json" -o "$tmp/aresumed.gbrdf" --report "$tmp/aresumed.json" --threads 1 --quiet \
+    --resume "$tmp/ack.bin" 2>"$tmp/resume.err" || { fail "adaptive attempt $attempt: resume: $(cat "$tmp/resume.err")"; continue; }
+  cmp -s "$tmp/afull.gbrdf" "$tmp/aresumed.gbrdf" || fail "adaptive attempt $attempt: the resumed table differs"
+  same_report "$tmp/afull.json" "$tmp/aresumed.json" || fail "adaptive attempt $attempt: the resumed report differs"
+  /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['resumed']; print('adaptive: killed and resumed at', r)" "$tmp/aresumed.json"
+done
 echo "$fails failed"
 [[ $fails == 0 ]]

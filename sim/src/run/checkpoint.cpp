@@ -6,7 +6,7 @@
 namespace folio {
 namespace {
 
-const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 2, "checkpoint", "folio-sim"};
+const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 3, "checkpoint", "folio-sim"};
 
 void put_tallies(StateWriter& w, const std::vector<SavedTally>& t) {
     w.put<uint32_t>(static_cast<uint32_t>(t.size()));
@@ -61,6 +61,10 @@ void write_checkpoint(const Checkpoint& c, const std::string& path) {
     StateWriter w(kCheckpoint);
     put_capture_key(w, c.key);
     w.put<uint8_t>(static_cast<uint8_t>(c.side));
+    w.put<int64_t>(c.round_block);
+    w.put<uint32_t>(static_cast<uint32_t>(c.active.size()));
+    for (uint32_t i : c.active)
+        w.put<uint32_t>(i);
     w.put<int64_t>(c.merged);
     put_tallies(w, c.tallies);
     put_tallies(w, c.open_blocks);
@@ -70,6 +74,8 @@ void write_checkpoint(const Checkpoint& c, const std::string& path) {
         w.put<uint32_t>(static_cast<uint32_t>(c.front_modes.size()));
         for (int m : c.front_modes)
             w.put<int32_t>(m);
+        for (size_t i = 0; i < c.front_modes.size(); ++i)
+            w.put<uint8_t>(i < c.front_reached.size() ? c.front_reached[i] : 0);
         w.put<double>(c.front_dropped_energy);
     }
     w.write(path);
@@ -82,6 +88,10 @@ Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expecte
     check_capture_key(c.key, expected, path, "checkpoint", "this run",
                       "resume with the same model file, --seed, --rays and -o as the run that wrote it");
     c.side = r.get<uint8_t>();
+    c.round_block = r.get<int64_t>();
+    c.active.resize(r.get<uint32_t>());
+    for (uint32_t& i : c.active)
+        i = r.get<uint32_t>();
     c.merged = r.get<int64_t>();
     c.tallies = get_tallies(r);
     c.open_blocks = get_tallies(r);
@@ -91,6 +101,9 @@ Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expecte
         c.front_modes.resize(r.get<uint32_t>());
         for (int& m : c.front_modes)
             m = r.get<int32_t>();
+        c.front_reached.resize(c.front_modes.size());
+        for (uint8_t& reached : c.front_reached)
+            reached = r.get<uint8_t>();
         c.front_dropped_energy = r.get<double>();
     } else if (c.side != 0) {
         throw Error(path + ": checkpoint side " + std::to_string(c.side) + ", expected 0 or 1");

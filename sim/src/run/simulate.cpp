@@ -134,8 +134,6 @@ class Simulation {
         const Clock::time_point t0 = Clock::now();
         m_last_checkpoint = t0;
         const Checkpoint* resume = m_options.resume;
-        if (!m_options.checkpoint_path.empty() && m_model.capture.stop_when != StopWhen::Rays)
-            throw Error(m_model.name + ": --checkpoint needs capture.stop_when \"rays\" (a fixed ray count)");
         if ((sharded() || shares() > 1) && !m_options.checkpoint_path.empty())
             throw Error(m_model.name + ": --checkpoint is for a capture in one process; a share of one "
                                        "(--shard, mpirun) that fails is run again");
@@ -152,6 +150,7 @@ class Simulation {
         m_report.ranks = m_options.ranks ? m_options.ranks->size() : 1;
         if (resume) {
             m_report.resumed_side = resume->side;
+            m_report.resumed_round_block = resume->round_block;
             m_report.resumed_items = resume->merged;
         }
         build_sample();
@@ -210,6 +209,7 @@ class Simulation {
             IncidenceResult r;
             r.incidence = m_incidences[i];
             r.mode = static_cast<PolarizationMode>(c.front_modes[i]);
+            r.reached_target = i < c.front_reached.size() && c.front_reached[i] != 0;
             DomeCapture top{&m_front->reflection.dome, {}}, bottom;
             if (m_front->has_transmission) bottom = {&m_front->transmission.dome, {}};
             r.tally = IncidenceTally(wavelength_count(), top, bottom);
@@ -231,6 +231,11 @@ class Simulation {
         c.key = m_options.checkpoint_key;
         c.side = m_back ? 1 : 0;
         c.merged = front_done ? 0 : merged;
+        // Between the sides the back's first round is next: every incidence, from block 0.
+        c.round_block = front_done ? 0 : m_round_block;
+        for (size_t i = 0; i < m_incidences.size(); ++i)
+            if (front_done || std::find(m_active.begin(), m_active.end(), i) != m_active.end())
+                c.active.push_back(static_cast<uint32_t>(i));
         if (!front_done)
             for (size_t i = 0; i < results().size(); ++i) {
                 c.tallies.emplace_back();
@@ -244,6 +249,7 @@ class Simulation {
                 c.front_tallies.emplace_back();
                 r.tally.save(c.front_tallies.back().bytes);
                 c.front_modes.push_back(static_cast<int>(r.mode));
+                c.front_reached.push_back(r.reached_target ? 1 : 0);
             }
             c.front_dropped_energy = m_report.dropped_energy;  // the back's is added when it ends
         }
@@ -472,20 +478,38 @@ class Simulation {
                 throw Error(m_model.name + ": the checkpoint's tallies do not fit this capture");
             results().push_back(std::move(r));
         }
-        const int64_t skip = resume ? resume->merged : 0;  // items the checkpoint holds
         const bool adaptive = m_model.capture.stop_when != StopWhen::Rays && m_table;
         const int64_t step = adaptive ? 1 : m_budget.blocks;  // blocks per round
         std::vector<size_t> active(m_incidences.size());
         for (size_t i = 0; i < active.size(); ++i)
             active[i] = i;
+        // A resumed run takes up the checkpoint's round after its last merged item; the
+        // incidences that round does not trace had reached their targets before it.
+        int64_t first_round = 0, skip = 0;
+        if (resume) {
+            first_round = resume->round_block;
+            skip = resume->merged;
+            if (first_round < 0 || first_round >= std::max<int64_t>(1, m_budget.blocks) ||
+                first_round % step != 0 || resume->active.empty() ||
+                resume->active.back() >= m_incidences.size() ||
+                !std::is_sorted(resume->active.begin(), resume->active.end()))
+                throw Error(m_model.name + ": the checkpoint's round (block " + std::to_string(first_round) +
+                            ") does not fit this capture");
+            active.assign(resume->active.begin(), resume->active.end());
+            for (size_t i = 0; i < m_incidences.size(); ++i)
+                if (!std::binary_search(active.begin(), active.end(), i)) results()[i].reached_target = true;
+        }
         int64_t traced = m_progress_pilot;  // rays of this process so far, for progress
         struct Item {
             size_t inc;
             int64_t chunk, block;
             bool last;  // the block's last chunk
         };
-        for (int64_t b0 = 0; b0 < m_budget.blocks && !active.empty(); b0 += step) {
-            std::vector<Item> items;  // incidence-major, chunk order
+        for (int64_t b0 = first_round; b0 < m_budget.blocks && !active.empty(); b0 += step) {
+            m_round_block = b0;
+            m_active = active;
+            if (b0 != first_round) skip = 0;  // only the resumed round holds merged items
+            std::vector<Item> items;          // incidence-major, chunk order
             for (size_t inc : active)
                 for (int64_t b = b0; b < std::min(m_budget.blocks, b0 + step); ++b)
                     if (owns_block(inc, b))
@@ -665,6 +689,8 @@ class Simulation {
     std::optional<TableBuilder> m_table;
     bool m_back = false;  // capturing the back (capture.sides "both", after the front)
     Clock::time_point m_last_checkpoint;
+    int64_t m_round_block = 0;  // the main pass's round: its first block and its incidences
+    std::vector<size_t> m_active;
     std::atomic<bool> m_interrupted{false};            // a stop was saved: the pass runs out
     std::unique_ptr<TableData> m_front;                // a resumed back's front, whose domes its tallies use
     std::vector<IncidenceTally> m_open;                // per incidence, the block being merged
@@ -836,7 +862,9 @@ Json Report::to_json() const {
     j["build_seconds"] = build_seconds;
     j["stop_when"] = stop_when;
     if (resumed_side >= 0)
-        j["resumed"] = {{"side", resumed_side == 1 ? "back" : "front"}, {"items", resumed_items}};
+        j["resumed"] = {{"side", resumed_side == 1 ? "back" : "front"},
+                        {"round_block", resumed_round_block},
+                        {"items", resumed_items}};
     if (checkpoints_written > 0) j["checkpoints_written"] = checkpoints_written;
     j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
     j["threads"] = threads;

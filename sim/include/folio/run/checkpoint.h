@@ -13,11 +13,19 @@
 // there is none beyond the item index.
 //
 // Layout (a state file, state_file.h: little-endian, checksummed, written atomically):
-// "FOLIOCKP", u32 version 2, the key (folio version string, u64 model hash, u64 seed, i64 rays
-// per incidence, u8 table), u8 side (0 front, 1 back), i64 items merged on that side, u32
+// "FOLIOCKP", u32 version 3, the key (folio version string, u64 model hash, u64 seed, i64 rays
+// per incidence, u8 table), u8 side (0 front, 1 back), i64 the round's first block, u32 the
+// round's incidences and their indices (u32 each), i64 items of that round merged, u32
 // incidences and their tallies (IncidenceTally::save), the same for their open blocks; on the
-// back side also the finished front: its table (.gbrdf bytes), its tallies and polarisation
-// modes, and the front's dropped energy; then the CRC-32.
+// back side also the finished front: its table (.gbrdf bytes), its tallies, polarisation modes
+// and whether each reached its target, and the front's dropped energy; then the CRC-32.
+//
+// Rounds: with capture.stop_when "median" or "p90" the main pass runs a block at a time and
+// after each block the incidences at their target stop, so the items of a round depend on the
+// rounds before it. Which incidences stopped is a function of the tallies after each round, as
+// deterministic as the tallies; the checkpoint names the round it was taken in and the
+// incidences that round traces, and the resumed run takes up that round at the item after the
+// last one merged. A fixed-count capture is one round of every block and every incidence.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,14 +52,17 @@ struct SavedTally {
 
 struct Checkpoint {
     CheckpointKey key;
-    int side = 0;        ///< 0: the front (or the only side); 1: the back of a two-sided capture
-    int64_t merged = 0;  ///< main-pass items of this side merged into `tallies`
+    int side = 0;                  ///< 0: the front (or the only side); 1: the back of a two-sided capture
+    int64_t round_block = 0;       ///< the first block of the round the checkpoint was taken in
+    std::vector<uint32_t> active;  ///< the incidences that round traces, ascending
+    int64_t merged = 0;            ///< items of that round merged into `tallies` and `open_blocks`
     std::vector<SavedTally> tallies;
     std::vector<SavedTally> open_blocks;  ///< per incidence, the chunks merged since its last block
     // side 1 only: the finished front
     std::vector<uint8_t> front_table;
     std::vector<SavedTally> front_tallies;
-    std::vector<int> front_modes;  ///< PolarizationMode per front incidence
+    std::vector<int> front_modes;        ///< PolarizationMode per front incidence
+    std::vector<uint8_t> front_reached;  ///< per front incidence: it stopped at its target
     double front_dropped_energy = 0;
 };
 

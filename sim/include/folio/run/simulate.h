@@ -71,10 +71,10 @@ struct Report {
     int64_t rays = 0, segments = 0;
     double seconds = 0, build_seconds = 0;
     std::string stop_when = "rays";  ///< capture.stop_when of the run
-    /// A resumed run: the checkpoint's side and main-pass items it continued from (side -1: not
-    /// resumed); checkpoints this run wrote.
+    /// A resumed run: the checkpoint's side, round (its first block) and the items of that round
+    /// it continued from (side -1: not resumed); checkpoints this run wrote.
     int resumed_side = -1;
-    int64_t resumed_items = 0;
+    int64_t resumed_round_block = 0, resumed_items = 0;
     int checkpoints_written = 0;
     int threads = 1;
     int ranks = 1;  ///< processes that shared the capture (mpirun), or shards merged
