@@ -23,6 +23,14 @@ void StateWriter::put_string(const std::string& s) {
     m_out.insert(m_out.end(), s.begin(), s.end());
 }
 
+void StateWriter::put_bits(const std::vector<bool>& bits) {
+    std::vector<uint8_t> packed((bits.size() + 7) / 8, 0);
+    for (size_t k = 0; k < bits.size(); ++k)
+        if (bits[k]) packed[k / 8] = static_cast<uint8_t>(packed[k / 8] | (1u << (k % 8)));
+    put<uint64_t>(bits.size());
+    put_bytes(packed);
+}
+
 void StateWriter::write(const std::string& path) {
     put<uint32_t>(crc32(m_out.data(), m_out.size()));
     write_output_bytes(path, m_out.data(), m_out.size());
@@ -58,6 +66,18 @@ std::vector<uint8_t> StateReader::bytes() {
 std::string StateReader::string() {
     const std::vector<uint8_t> b = bytes();
     return std::string(b.begin(), b.end());
+}
+
+std::vector<bool> StateReader::bits() {
+    const uint64_t n = get<uint64_t>();
+    const std::vector<uint8_t> packed = bytes();
+    if (packed.size() != (n + 7) / 8)
+        throw Error(m_path + ": the " + m_name + "'s bits do not match their count (" + std::to_string(n) +
+                    " bits in " + std::to_string(packed.size()) + " bytes)");
+    std::vector<bool> out(static_cast<size_t>(n));
+    for (size_t k = 0; k < out.size(); ++k)
+        out[k] = (packed[k / 8] >> (k % 8)) & 1u;
+    return out;
 }
 
 void StateReader::truncated() const {

@@ -35,6 +35,12 @@ for attempt in 1 2 3; do
   cmp -s "$tmp/full.gbrdf" "$tmp/resumed.gbrdf" || fail "attempt $attempt: the resumed table differs from the uninterrupted one"
   same_report "$tmp/full.json" "$tmp/resumed.json" || fail "attempt $attempt: the resumed report differs"
   /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1]))['resumed']; print('killed and resumed at', r)" "$tmp/resumed.json"
+  # Resumed in a main pass, the pilot's refined domes come from the checkpoint, not a new pilot.
+  /usr/bin/python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))['resumed']
+assert r['pilot'] == ('from the checkpoint' if r['items'] > 0 or r['side'] == 'front' else 'traced again'), r
+" "$tmp/resumed.json" || fail "attempt $attempt: the resumed run traced its pilot again"
 done
 
 # Killed between the sides: the only checkpoint is the one written when the front finished.

@@ -29,6 +29,8 @@ class StateWriter {
     /// u64 length, then the bytes.
     void put_bytes(const std::vector<uint8_t>& b);
     void put_string(const std::string& s);
+    /// u64 bit count, then the bits packed eight to a byte (bit k in byte k / 8, 1 << k % 8).
+    void put_bits(const std::vector<bool>& bits);
     void reserve(size_t bytes) { m_out.reserve(bytes); }
     /// Appends the checksum and writes the file atomically.
     void write(const std::string& path);
@@ -49,6 +51,7 @@ class StateReader {
     }
     std::vector<uint8_t> bytes();
     std::string string();
+    std::vector<bool> bits();
     size_t remaining() const { return m_r.remaining(); }
     const std::string& path() const { return m_path; }
 

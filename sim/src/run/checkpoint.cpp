@@ -6,7 +6,7 @@
 namespace folio {
 namespace {
 
-const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 3, "checkpoint", "folio-sim"};
+const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 4, "checkpoint", "folio-sim"};
 
 void put_tallies(StateWriter& w, const std::vector<SavedTally>& t) {
     w.put<uint32_t>(static_cast<uint32_t>(t.size()));
@@ -61,6 +61,8 @@ void write_checkpoint(const Checkpoint& c, const std::string& path) {
     StateWriter w(kCheckpoint);
     put_capture_key(w, c.key);
     w.put<uint8_t>(static_cast<uint8_t>(c.side));
+    w.put_bits(c.reflection_splits);
+    w.put_bits(c.transmission_splits);
     w.put<int64_t>(c.round_block);
     w.put<uint32_t>(static_cast<uint32_t>(c.active.size()));
     for (uint32_t i : c.active)
@@ -88,6 +90,8 @@ Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expecte
     check_capture_key(c.key, expected, path, "checkpoint", "this run",
                       "resume with the same model file, --seed, --rays and -o as the run that wrote it");
     c.side = r.get<uint8_t>();
+    c.reflection_splits = r.bits();
+    c.transmission_splits = r.bits();
     c.round_block = r.get<int64_t>();
     c.active.resize(r.get<uint32_t>());
     for (uint32_t& i : c.active)

@@ -11,24 +11,6 @@ namespace {
 
 const StateKind kShard{{'F', 'O', 'L', 'I', 'O', 'S', 'H', 'D'}, 1, "shard", "folio-table"};
 
-void put_bits(StateWriter& w, const std::vector<bool>& bits) {
-    std::vector<uint8_t> packed((bits.size() + 7) / 8, 0);
-    for (size_t k = 0; k < bits.size(); ++k)
-        if (bits[k]) packed[k / 8] = static_cast<uint8_t>(packed[k / 8] | (1u << (k % 8)));
-    w.put<uint64_t>(bits.size());
-    w.put_bytes(packed);
-}
-
-std::vector<bool> get_bits(StateReader& r) {
-    const uint64_t n = r.get<uint64_t>();
-    const std::vector<uint8_t> packed = r.bytes();
-    if (packed.size() != (n + 7) / 8) throw Error(r.path() + ": shard's dome bits do not match their count");
-    std::vector<bool> bits(static_cast<size_t>(n));
-    for (size_t k = 0; k < bits.size(); ++k)
-        bits[k] = (packed[k / 8] >> (k % 8)) & 1u;
-    return bits;
-}
-
 /// What every shard of one capture must agree on, named for the message when one does not.
 std::string mismatch(const ShardFile& a, const ShardFile& b) {
     if (a.capture.spec.count != b.capture.spec.count)
@@ -112,8 +94,8 @@ void write_shard(const ShardFile& s, const std::string& path) {
     }
     w.put<uint32_t>(static_cast<uint32_t>(s.capture.sides.size()));
     for (const ShardSide& side : s.capture.sides) {
-        put_bits(w, side.reflection_splits);
-        put_bits(w, side.transmission_splits);
+        w.put_bits(side.reflection_splits);
+        w.put_bits(side.transmission_splits);
         w.put<uint32_t>(static_cast<uint32_t>(side.modes.size()));
         for (int32_t m : side.modes)
             w.put<int32_t>(m);
@@ -165,8 +147,8 @@ ShardFile read_shard(const std::string& path) {
         throw Error(path + ": a shard holds one or two sides, this one " +
                     std::to_string(s.capture.sides.size()));
     for (ShardSide& side : s.capture.sides) {
-        side.reflection_splits = get_bits(r);
-        side.transmission_splits = get_bits(r);
+        side.reflection_splits = r.bits();
+        side.transmission_splits = r.bits();
         side.modes.resize(r.get<uint32_t>());
         if (side.modes.size() != s.incidences_deg.size())
             throw Error(path + ": the shard's polarisation modes do not match its incidences");

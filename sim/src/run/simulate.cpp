@@ -194,7 +194,12 @@ class Simulation {
     void run_side(const Checkpoint* resume) {
         set_up_paths();
         count_progress();
-        if (m_options.capture_table) pilot_and_refine();
+        if (m_options.capture_table) {
+            if (resume && !resume->reflection_splits.empty())
+                restore_refinement(*resume);
+            else
+                pilot_and_refine();
+        }
         capture(resume);
         collect_results();
     }
@@ -233,6 +238,10 @@ class Simulation {
         c.merged = front_done ? 0 : merged;
         // Between the sides the back's first round is next: every incidence, from block 0.
         c.round_block = front_done ? 0 : m_round_block;
+        if (m_table && !front_done) {  // the back's pilot has not run at the front's end
+            c.reflection_splits = m_table->dome(false).split_bits();
+            c.transmission_splits = m_table->dome(true).split_bits();
+        }
         for (size_t i = 0; i < m_incidences.size(); ++i)
             if (front_done || std::find(m_active.begin(), m_active.end(), i) != m_active.end())
                 c.active.push_back(static_cast<uint32_t>(i));
@@ -382,12 +391,17 @@ class Simulation {
     }
 
     /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
-    void pilot_and_refine() {
-        const Clock::time_point tp = Clock::now();
+    /// The side's table builder, its domes not yet refined.
+    void start_table() {
         std::vector<std::pair<double, double>> incs;
         for (const Incidence& inc : m_incidences)
             incs.emplace_back(inc.theta_deg, inc.phi_deg);
         m_table.emplace(m_model.wavelengths_nm, incs, capture_settings(m_model));
+    }
+
+    void pilot_and_refine() {
+        const Clock::time_point tp = Clock::now();
+        start_table();
         const int64_t chunks = m_budget.pilot_chunks, pilot_rays = m_budget.pilot_rays;
         // Under mpirun each rank traces the chunks c with c mod ranks == rank and every rank gets
         // every chunk's exits; shards trace the whole pilot. All then add them in chunk order.
@@ -441,6 +455,21 @@ class Simulation {
         m_table->set_ray_counts(static_cast<uint64_t>(pilot_rays), static_cast<uint64_t>(m_budget.rays));
         m_table->refine();
         m_report.refine_seconds += seconds_since(tr);
+    }
+
+    /// A run resumed in its main pass: the domes its pilot refined, from the checkpoint, in place
+    /// of tracing the pilot again (the same domes: refine() is deterministic, and set_domes numbers
+    /// their leaves as it does).
+    void restore_refinement(const Checkpoint& c) {
+        start_table();
+        m_table->set_ray_counts(static_cast<uint64_t>(m_budget.pilot_rays),
+                                static_cast<uint64_t>(m_budget.rays));
+        const int depth = capture_settings(m_model).max_depth;
+        m_table->set_domes(
+            GeodesicDome::from_split_bits(c.reflection_splits, depth, m_options.checkpoint_path),
+            GeodesicDome::from_split_bits(c.transmission_splits, depth, m_options.checkpoint_path));
+        m_report.pilot_rays_per_incidence = m_budget.pilot_rays;
+        m_report.pilot_from_checkpoint = true;
     }
 
     /// An empty tally of incidence inc, with the table's domes when a table is captured.
@@ -864,7 +893,8 @@ Json Report::to_json() const {
     if (resumed_side >= 0)
         j["resumed"] = {{"side", resumed_side == 1 ? "back" : "front"},
                         {"round_block", resumed_round_block},
-                        {"items", resumed_items}};
+                        {"items", resumed_items},
+                        {"pilot", pilot_from_checkpoint ? "from the checkpoint" : "traced again"}};
     if (checkpoints_written > 0) j["checkpoints_written"] = checkpoints_written;
     j["rays_per_second"] = seconds > 0 ? static_cast<double>(rays) / seconds : 0.0;
     j["threads"] = threads;

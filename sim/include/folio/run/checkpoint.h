@@ -8,13 +8,17 @@
 // item order into the open block of its incidence, a block merged into the incidence's tally
 // when its last chunk is in (simulate.cpp). The state after M items -- the tallies and the open
 // blocks -- is therefore a function of M alone, and a run that loads it and merges items M, M+1, ... repeats
-// the uninterrupted run's arithmetic exactly. The sample, the paths and the pilot with its refinement are
-// deterministic too: a resumed run rebuilds them instead of storing them. No random-number state is stored --
+// the uninterrupted run's arithmetic exactly. The sample and the paths are deterministic too: a
+// resumed run rebuilds them instead of storing them. The pilot is deterministic as well, but it
+// is a tenth of the rays: the checkpoint keeps what it decided, the refined domes, and a run
+// resumed in the main pass does not trace it again. No random-number state is stored --
 // there is none beyond the item index.
 //
 // Layout (a state file, state_file.h: little-endian, checksummed, written atomically):
-// "FOLIOCKP", u32 version 3, the key (folio version string, u64 model hash, u64 seed, i64 rays
-// per incidence, u8 table), u8 side (0 front, 1 back), i64 the round's first block, u32 the
+// "FOLIOCKP", u32 version 4, the key (folio version string, u64 model hash, u64 seed, i64 rays
+// per incidence, u8 table), u8 side (0 front, 1 back), the side's refined reflection and
+// transmission domes (split bits, StateWriter::put_bits; none before its pilot has run), i64
+// the round's first block, u32 the
 // round's incidences and their indices (u32 each), i64 items of that round merged, u32
 // incidences and their tallies (IncidenceTally::save), the same for their open blocks; on the
 // back side also the finished front: its table (.gbrdf bytes), its tallies, polarisation modes
@@ -52,7 +56,9 @@ struct SavedTally {
 
 struct Checkpoint {
     CheckpointKey key;
-    int side = 0;                  ///< 0: the front (or the only side); 1: the back of a two-sided capture
+    int side = 0;  ///< 0: the front (or the only side); 1: the back of a two-sided capture
+    /// The side's refined domes (GeodesicDome::split_bits); empty before its pilot has run.
+    std::vector<bool> reflection_splits, transmission_splits;
     int64_t round_block = 0;       ///< the first block of the round the checkpoint was taken in
     std::vector<uint32_t> active;  ///< the incidences that round traces, ascending
     int64_t merged = 0;            ///< items of that round merged into `tallies` and `open_blocks`

@@ -75,6 +75,7 @@ struct Report {
     /// it continued from (side -1: not resumed); checkpoints this run wrote.
     int resumed_side = -1;
     int64_t resumed_round_block = 0, resumed_items = 0;
+    bool pilot_from_checkpoint = false;  ///< the refined domes were the checkpoint's (no pilot traced)
     int checkpoints_written = 0;
     int threads = 1;
     int ranks = 1;  ///< processes that shared the capture (mpirun), or shards merged
