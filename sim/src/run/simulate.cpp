@@ -242,8 +242,11 @@ class Simulation {
             c.reflection_splits = m_table->dome(false).split_bits();
             c.transmission_splits = m_table->dome(true).split_bits();
         }
-        for (size_t i = 0; i < m_incidences.size(); ++i)
-            if (front_done || std::find(m_active.begin(), m_active.end(), i) != m_active.end())
+        if (front_done)
+            for (size_t i = 0; i < m_incidences.size(); ++i)
+                c.active.push_back(static_cast<uint32_t>(i));
+        else
+            for (size_t i : m_active)
                 c.active.push_back(static_cast<uint32_t>(i));
         if (!front_done)
             for (size_t i = 0; i < results().size(); ++i) {
@@ -390,7 +393,6 @@ class Simulation {
         }
     }
 
-    /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
     /// The side's table builder, its domes not yet refined.
     void start_table() {
         std::vector<std::pair<double, double>> incs;
@@ -399,6 +401,7 @@ class Simulation {
         m_table.emplace(m_model.wavelengths_nm, incs, capture_settings(m_model));
     }
 
+    /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
     void pilot_and_refine() {
         const Clock::time_point tp = Clock::now();
         start_table();
@@ -462,8 +465,6 @@ class Simulation {
     /// their leaves as it does).
     void restore_refinement(const Checkpoint& c) {
         start_table();
-        m_table->set_ray_counts(static_cast<uint64_t>(m_budget.pilot_rays),
-                                static_cast<uint64_t>(m_budget.rays));
         const int depth = capture_settings(m_model).max_depth;
         m_table->set_domes(
             GeodesicDome::from_split_bits(c.reflection_splits, depth, m_options.checkpoint_path),
