@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <numeric>
 
 #include "folio/byte_io.h"
 #include "folio/conventions.h"
@@ -168,7 +169,12 @@ class Simulation {
             m_setups.clear();
             m_table.reset();
             const bool resuming_back = resume && resume->side == 1;
-            if (!resuming_back && !m_options.checkpoint_path.empty()) write_checkpoint_now(0, true);
+            if (!resuming_back && !m_options.checkpoint_path.empty()) {
+                // The back's first round is next: every incidence, from block 0.
+                std::vector<size_t> every(m_incidences.size());
+                std::iota(every.begin(), every.end(), size_t{0});
+                write_checkpoint_now(0, every, 0, true);
+            }
             run_side(resuming_back ? resume : nullptr);
         }
         m_report.seconds = seconds_since(t0);
@@ -229,25 +235,22 @@ class Simulation {
         m_report.table = *m_front;
     }
 
-    /// The state after `merged` main-pass items of the side being captured (front_done: the
-    /// front finished, the back not begun), written atomically.
-    void write_checkpoint_now(int64_t merged, bool front_done = false) {
+    /// The state after `merged` items of the main pass's round that starts at block
+    /// `round_block` and traces the incidences `active`, on the side being captured (front_done:
+    /// the front finished, the back not begun), written atomically.
+    void write_checkpoint_now(int64_t round_block, const std::vector<size_t>& active, int64_t merged,
+                              bool front_done = false) {
         Checkpoint c;
         c.key = m_options.checkpoint_key;
         c.side = m_back ? 1 : 0;
-        c.merged = front_done ? 0 : merged;
-        // Between the sides the back's first round is next: every incidence, from block 0.
-        c.round_block = front_done ? 0 : m_round_block;
+        c.merged = merged;
+        c.round_block = round_block;
         if (m_table && !front_done) {  // the back's pilot has not run at the front's end
             c.reflection_splits = m_table->dome(false).split_bits();
             c.transmission_splits = m_table->dome(true).split_bits();
         }
-        if (front_done)
-            for (size_t i = 0; i < m_incidences.size(); ++i)
-                c.active.push_back(static_cast<uint32_t>(i));
-        else
-            for (size_t i : m_active)
-                c.active.push_back(static_cast<uint32_t>(i));
+        for (size_t i : active)
+            c.active.push_back(static_cast<uint32_t>(i));
         if (!front_done)
             for (size_t i = 0; i < results().size(); ++i) {
                 c.tallies.emplace_back();
@@ -536,8 +539,6 @@ class Simulation {
             bool last;  // the block's last chunk
         };
         for (int64_t b0 = first_round; b0 < m_budget.blocks && !active.empty(); b0 += step) {
-            m_round_block = b0;
-            m_active = active;
             if (b0 != first_round) skip = 0;  // only the resumed round holds merged items
             std::vector<Item> items;          // incidence-major, chunk order
             for (size_t inc : active)
@@ -581,7 +582,7 @@ class Simulation {
                     if (m_options.checkpoint_path.empty() || m_interrupted) return;
                     const bool stop = m_options.stop_requested && m_options.stop_requested->load();
                     if (stop || seconds_since(m_last_checkpoint) >= m_options.checkpoint_every_s)
-                        write_checkpoint_now(item + 1);
+                        write_checkpoint_now(b0, active, item + 1);
                     if (stop) m_interrupted = true;
                 },
                 [&](int64_t merged) {
@@ -719,8 +720,6 @@ class Simulation {
     std::optional<TableBuilder> m_table;
     bool m_back = false;  // capturing the back (capture.sides "both", after the front)
     Clock::time_point m_last_checkpoint;
-    int64_t m_round_block = 0;  // the main pass's round: its first block and its incidences
-    std::vector<size_t> m_active;
     std::atomic<bool> m_interrupted{false};            // a stop was saved: the pass runs out
     std::unique_ptr<TableData> m_front;                // a resumed back's front, whose domes its tallies use
     std::vector<IncidenceTally> m_open;                // per incidence, the block being merged

@@ -18,10 +18,9 @@
 // "FOLIOCKP", u32 version 4, the key (folio version string, u64 model hash, u64 seed, i64 rays
 // per incidence, u8 table), u8 side (0 front, 1 back), the side's refined reflection and
 // transmission domes (split bits, StateWriter::put_bits; none before its pilot has run), i64
-// the round's first block, u32 the
-// round's incidences and their indices (u32 each), i64 items of that round merged, u32
-// incidences and their tallies (IncidenceTally::save), the same for their open blocks; on the
-// back side also the finished front: its table (.gbrdf bytes), its tallies, polarisation modes
+// the round's first block, u32 the round's incidences and their indices (u32 each), i64 items
+// of that round merged, u32 incidences and their tallies (IncidenceTally::save), the same for their open
+// blocks; on the back side also the finished front: its table (.gbrdf bytes), its tallies, polarisation modes
 // and whether each reached its target, and the front's dropped energy; then the CRC-32.
 //
 // Rounds: with capture.stop_when "median" or "p90" the main pass runs a block at a time and
