@@ -54,7 +54,9 @@ folio_gtest(folio_unit_tests unit LIBRARIES folio_sim SOURCES
   sim/exponential_ziggurat_test.cpp
   sim/sheet_summary_test.cpp
   sim/adaptive_stop_test.cpp
-  sim/shared_capture_test.cpp)
+  sim/shared_capture_test.cpp
+  sim/sobol_test.cpp
+  sim/tally_test.cpp)
 
 folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_layers_test.cpp
@@ -68,7 +70,8 @@ folio_gtest(folio_validation_tests validation LIBRARIES folio_sim SOURCES
   sim/validation_clay_gloss_test.cpp
   sim/validation_inks_test.cpp
   sim/validation_grades_test.cpp
-  sim/validation_turbid_test.cpp)
+  sim/validation_turbid_test.cpp
+  sim/validation_sampling_test.cpp)
 
 if(FOLIO_WITH_FIT)
   folio_gtest(folio_fit_tests unit LIBRARIES folio_fit Ceres::ceres SOURCES

@@ -195,9 +195,14 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
             for (size_t w = 0; w < W; ++w) {
                 // BRDF averaged over the facet: f = E / (N Op), E the energy through it; its
                 // standard error from the variance of the rays' contributions (zeros included).
-                const RunningStats all = t.stats[static_cast<size_t>(l) * W + w].with_zeros(trials(w));
+                // Batched rays: the error from the spread between batches instead.
+                const size_t i = static_cast<size_t>(l) * W + w;
+                const RunningStats all = t.stats[i].with_zeros(trials(w));
                 d.value.push_back(all.mean / omega_p);
-                d.stderr_.push_back(std::sqrt(all.variance() / static_cast<double>(all.n)) / omega_p);
+                const double se = t.batched() ? batch_stderr(t.stats[i].sum(), trials(w), t.batch_sums[i],
+                                                             t.batch_counts[w])
+                                              : std::sqrt(all.variance() / static_cast<double>(all.n));
+                d.stderr_.push_back(se / omega_p);
             }
         }
         d.leaf_begin[static_cast<size_t>(l) + 1] = static_cast<uint32_t>(d.tag.size());

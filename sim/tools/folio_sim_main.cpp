@@ -84,29 +84,36 @@ struct ShareArgs {
     folio::RankGroup* ranks = nullptr;
 };
 
+/// --seed (the sample's and the rays') and --ray-seed (the rays' alone); -1: not given.
+struct SeedArgs {
+    int64_t seed = -1, ray_seed = -1;
+};
+
 /// The key a checkpoint or shard must match: this Folio, this model (its JSON, canonically),
-/// seed, rays and whether a table is captured.
-folio::CheckpointKey capture_key(const std::string& model_path, const folio::ModelSpec& model, int64_t seed,
-                                 int64_t rays, bool table) {
+/// seeds, rays and whether a table is captured.
+folio::CheckpointKey capture_key(const std::string& model_path, const folio::ModelSpec& model,
+                                 const SeedArgs& seeds, int64_t rays, bool table) {
     folio::CheckpointKey key;
     key.version = FOLIO_VERSION;
     key.model_hash = folio::fnv1a_64(folio::parse_json_file(model_path).dump());
-    key.seed = seed >= 0 ? static_cast<uint64_t>(seed) : model.seed;
+    key.seed = seeds.seed >= 0 ? static_cast<uint64_t>(seeds.seed) : model.seed;
+    key.ray_seed = seeds.ray_seed >= 0 ? static_cast<uint64_t>(seeds.ray_seed) : key.seed;
     key.rays = rays > 0 ? rays : model.rays_per_incidence;
     key.table = table;
     return key;
 }
 
 int run_command(const std::string& model_path, const std::string& table_path, const std::string& report_path,
-                int64_t rays, int64_t seed, int threads, bool quiet, bool print_json, int pad_sheets = 1,
-                const CheckpointArgs& ck = {}, const ShareArgs& share = {}) {
+                int64_t rays, const SeedArgs& seeds, int threads, bool quiet, bool print_json,
+                int pad_sheets = 1, const CheckpointArgs& ck = {}, const ShareArgs& share = {}) {
     const folio::ModelSpec model = folio::load_model(model_path);
     if (rays > folio::kMaxRaysPerIncidence)
         throw folio::Error(model_path + ": --rays " + std::to_string(rays) + " is above the limit of " +
                            std::to_string(folio::kMaxRaysPerIncidence) + " rays per incidence");
     folio::SimOptions options;
     options.rays = rays;
-    options.seed = seed;
+    options.seed = seeds.seed;
+    options.ray_seed = seeds.ray_seed;
     options.threads = threads;
     options.capture_table = !table_path.empty();
     options.pad_sheets = pad_sheets;
@@ -121,7 +128,7 @@ int run_command(const std::string& model_path, const std::string& table_path, co
     }
     const bool sharded = options.shard.count > 0;
     if (sharded || !ck.path.empty() || !ck.resume.empty())
-        options.checkpoint_key = capture_key(model_path, model, seed, rays, options.capture_table);
+        options.checkpoint_key = capture_key(model_path, model, seeds, rays, options.capture_table);
     folio::Checkpoint resumed;
     if (!ck.path.empty() || !ck.resume.empty()) {
         options.checkpoint_path = ck.path.empty() ? ck.resume : ck.path;
@@ -296,7 +303,7 @@ int experiment(const std::string& name, const std::string& out_dir, int64_t rays
     std::filesystem::create_directories(dir, ec);
     if (ec) throw folio::Error(dir + ": cannot create the directory (" + ec.message() + ")");
     const std::string table_path = dir + "/" + stem + ".gbrdf";
-    run_command(path, table_path, dir + "/report.json", rays, -1, threads, quiet, false);
+    run_command(path, table_path, dir + "/report.json", rays, SeedArgs{}, threads, quiet, false);
     const folio::BrdfTable table = folio::BrdfTable::load(table_path);
     const std::vector<folio::InPlaneCurve> curves = folio::in_plane_curves(table, 1.0);
     const std::string csv = dir + "/" + stem + ".inplane.csv";
@@ -352,7 +359,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     std::string model_path, report_path, table_path;
-    int64_t rays = 0, seed = -1;
+    int64_t rays = 0;
+    SeedArgs seeds;
     int threads = 0;
     bool quiet = false, print_json = false;
     CLI::App* run =
@@ -362,7 +370,11 @@ int main(int argc, char** argv) {
     run->add_option("--report", report_path, "write the JSON report here");
     run->add_option("--rays", rays, "rays per incidence (overrides rays_per_incidence)")
         ->check(CLI::PositiveNumber);
-    run->add_option("--seed", seed, "random seed (overrides the model's)")->check(CLI::NonNegativeNumber);
+    run->add_option("--seed", seeds.seed, "random seed (overrides the model's)")
+        ->check(CLI::NonNegativeNumber);
+    run->add_option("--ray-seed", seeds.ray_seed,
+                    "seed of the rays alone: the same sample traced with other rays (default: the seed)")
+        ->check(CLI::NonNegativeNumber);
     run->add_option("--threads", threads, "worker threads (default: all cores)")->check(CLI::PositiveNumber);
     run->add_flag("--quiet", quiet, "no progress bar or summary");
     CheckpointArgs ck;
@@ -484,7 +496,7 @@ int main(int argc, char** argv) {
 #endif
         }
         if (run->parsed())
-            return run_command(model_path, table_path, report_path, rays, seed, threads, quiet, print_json,
+            return run_command(model_path, table_path, report_path, rays, seeds, threads, quiet, print_json,
                                run_pad, ck, share);
         if (meas->parsed()) return folio::cli::measure_command(ma);
         if (sweep->parsed()) return folio::cli::sweep_command(sa);

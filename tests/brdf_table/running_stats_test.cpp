@@ -1,10 +1,12 @@
 // Running statistics: stable where sum_sq / n - mean^2 loses every digit, merges equal to one
-// pass, the zero completion of sparse tallies, and honest error bars where nothing varied.
+// pass, the zero completion of sparse tallies, honest error bars where nothing varied, and the
+// standard errors of batch means.
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "folio/batch_means.h"
 #include "folio/rng.h"
 #include "folio/running_stats.h"
 
@@ -90,6 +92,59 @@ TEST(RunningStats, NoVariationGivesTheUnseenOutcomeBound) {
     const Estimate c = estimate(coin, 100, 100);
     EXPECT_FALSE(c.bounded);
     EXPECT_NEAR(c.stderr_, std::sqrt(0.25 * 100 / 99 / 100), 1e-12);
+}
+
+// Three batches of one sample each, 1, 2 and 3: the batch means' sample variance is 1, so the
+// standard error of their mean 2 is sqrt(1 / 3).
+TEST(BatchMeans, EqualBatchesGiveTheSampleVarianceOfTheirMeans) {
+    BatchSums s;
+    BatchCount c;
+    for (double x : {1.0, 2.0, 3.0}) {
+        s.s2 += x * x;
+        s.sn += x;
+        c.batches += 1;
+        c.n2 += 1;
+    }
+    EXPECT_NEAR(batch_stderr(6.0, 3, s, c), std::sqrt(1.0 / 3.0), 1e-12);
+    // Unequal batches, the ratio form by hand: sums {4, 1} of {3, 1} samples.
+    BatchSums u{4.0 * 4 + 1.0 * 1, 4.0 * 3 + 1.0 * 1};
+    BatchCount uc{2, 3.0 * 3 + 1.0 * 1};
+    const double mu = 5.0 / 4.0;
+    const double spread = (4 - mu * 3) * (4 - mu * 3) + (1 - mu * 1) * (1 - mu * 1);
+    EXPECT_NEAR(batch_stderr(5.0, 4, u, uc), std::sqrt(2.0 * spread) / 4.0, 1e-12);
+}
+
+TEST(BatchMeans, BelowTwoBatchesTheErrorIsTheUnseenOutcomeBound) {
+    RunningStats st;
+    for (int i = 0; i < 10; ++i)
+        st.add(0.5);
+    const Estimate e = batch_estimate(st, 20, 20, BatchSums{25, 50}, BatchCount{1, 400});
+    EXPECT_DOUBLE_EQ(e.mean, 0.25);
+    EXPECT_TRUE(e.bounded);
+    EXPECT_DOUBLE_EQ(e.stderr_, unseen_outcome_bound(20));
+}
+
+// Batches of independent samples: the batch error agrees with the error of single samples
+// (both estimate the same variance; 4000 batches of 8 known to about 1 %).
+TEST(BatchMeans, IndependentSamplesAgreeWithTheErrorOfSingleSamples) {
+    Rng rng(5);
+    RunningStats all;
+    BatchSums s;
+    BatchCount c;
+    for (int b = 0; b < 4000; ++b) {
+        double sum = 0;
+        for (int k = 0; k < 8; ++k) {
+            const double x = rng.uniform() < 0.3 ? rng.uniform() : 0.0;
+            all.add(x);
+            sum += x;
+        }
+        s.s2 += sum * sum;
+        s.sn += sum * 8;
+        c.batches += 1;
+        c.n2 += 64;
+    }
+    const double single = std::sqrt(all.variance() / static_cast<double>(all.n));
+    EXPECT_NEAR(batch_stderr(all.sum(), all.n, s, c) / single, 1.0, 0.05);
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 # folio-sim run --checkpoint / --resume: a two-sided capture killed (SIGKILL) at a random moment
 # of its main pass, or stopped by SIGTERM, and resumed gives the uninterrupted run's table byte
 # for byte and its report's numbers, with a fixed ray count and with capture.stop_when "median";
-# checkpoints of another seed, ray count, model or a damaged one are refused by name.
+# checkpoints of another seed, ray seed, ray count, model or a damaged one are refused by name.
 set -u
 sim=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -75,6 +75,7 @@ expect() {  # expect FRAGMENT ARGS...: exit 1 naming the fragment
   if [[ $rc != 1 ]] || ! grep -qF -- "$fragment" "$tmp/err"; then fail "folio-sim $* -> exit $rc: $(cat "$tmp/err")"; fi
 }
 expect "the checkpoint is of another seed (1, this run 5)" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin" --seed 5
+expect "the checkpoint is of another ray seed (1, this run 3)" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin" --ray-seed 3
 expect "the checkpoint is of another ray count (80000, this run 4096)" run "$tmp/two.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin" --rays 4096
 sed 's/"thickness_um": 5/"thickness_um": 6/' "$tmp/two.json" > "$tmp/other.json"
 expect "the checkpoint is of another model" run "$tmp/other.json" -o "$tmp/x.gbrdf" --quiet --resume "$tmp/ck.bin"

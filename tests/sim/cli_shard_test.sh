@@ -2,7 +2,7 @@
 # One capture shared out from the command line: folio-sim run --shard I/N for every share and
 # folio-table merge of the shards, and mpirun -np 2 and -np 3 folio-sim run (when folio-sim was
 # built with MPI), each give the table of one process byte for byte and its report's numbers;
-# shares given wrongly are refused by name.
+# shares given wrongly are refused by name; with capture.sampling "sobol" too.
 #   cli_shard_test.sh FOLIO_SIM FOLIO_TABLE SOURCE_DIR [MPIRUN]
 set -u
 sim=$1; table=$2; src=$3; mpirun=${4:-}
@@ -27,6 +27,19 @@ for n in 2 3; do
     || fail "$n shards merged: the table differs from one process's"
   same_report "$tmp/one.json" "$tmp/merged$n.json" || fail "$n shards merged: the report differs"
 done
+
+# Quasi-random rays: the shards carry the batch sums the standard errors come from.
+sed 's/"max_depth": 4}/"max_depth": 4, "sampling": "sobol"}/' "$tmp/two.json" > "$tmp/sobol.json"
+"$sim" run "$tmp/sobol.json" -o "$tmp/sobol-one.gbrdf" --report "$tmp/sobol-one.json" --threads 2 --quiet || fail "sobol, one process"
+for i in 1 2; do
+  "$sim" run "$tmp/sobol.json" -o "$tmp/sobol$i.fshard" --shard "$i/2" --threads 1 --quiet || fail "sobol shard $i/2"
+done
+"$table" merge "$tmp/sobol1.fshard" "$tmp/sobol2.fshard" -o "$tmp/sobol-merged.gbrdf" --report "$tmp/sobol-merged.json" \
+  >/dev/null || fail "sobol merge"
+cmp -s "$tmp/sobol-one.gbrdf" "$tmp/sobol-merged.gbrdf" && echo "sobol, 2 shards merged: the table of one process" \
+  || fail "sobol, 2 shards merged: the table differs from one process's"
+same_report "$tmp/sobol-one.json" "$tmp/sobol-merged.json" || fail "sobol, 2 shards merged: the report differs"
+cmp -s "$tmp/one.gbrdf" "$tmp/sobol-one.gbrdf" && fail "sobol sampling gave the random table"
 
 if [[ -n $mpirun ]]; then
   # CI runs as root, which Open MPI refuses unless told.

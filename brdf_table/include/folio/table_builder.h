@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "folio/batch_means.h"
 #include "folio/frame.h"
 #include "folio/gbrdf_format.h"
 #include "folio/running_stats.h"
@@ -30,9 +31,14 @@ struct CaptureSettings {
 };
 
 /// Tallies of one incidence on one dome: the running statistics of the non-zero exit weights
-/// per leaf and wavelength (the rays that missed a leaf contribute zeros to it).
+/// per leaf and wavelength (the rays that missed a leaf contribute zeros to it), and -- when
+/// the rays came in batches of quasi-random points -- the batch sums the standard errors then
+/// come from (batch_means.h).
 struct DomeTally {
-    std::vector<RunningStats> stats;  ///< leaf * W + wavelength
+    std::vector<RunningStats> stats;       ///< leaf * W + wavelength
+    std::vector<BatchSums> batch_sums;     ///< as stats, or empty: errors from single rays
+    std::vector<BatchCount> batch_counts;  ///< per wavelength, with batch_sums
+    bool batched() const { return !batch_sums.empty(); }
 };
 
 class TableBuilder {

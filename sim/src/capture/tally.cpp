@@ -19,22 +19,66 @@ IncidenceTally::IncidenceTally(int wavelengths, DomeCapture top, DomeCapture bot
     }
 }
 
+template <class Tally> auto IncidenceTally::all_stats(Tally& t) {
+    return std::array{std::pair{&t.m_r, &t.m_rb},
+                      std::pair{&t.m_t, &t.m_tb},
+                      std::pair{&t.m_l, &t.m_lb},
+                      std::pair{&t.m_a, &t.m_ab},
+                      std::pair{&t.m_dome_top.stats, &t.m_dome_top.batch_sums},
+                      std::pair{&t.m_dome_bottom.stats, &t.m_dome_bottom.batch_sums}};
+}
+
+void IncidenceTally::start_batches() {
+    size_t k = 0;
+    for (auto [stats, sums] : all_stats(*this)) {
+        sums->assign(stats->size(), BatchSums{});
+        m_batch[k++].resize(stats->size());
+    }
+    m_counts.assign(m_carried.size(), BatchCount{});
+    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
+    m_carried_before_batch = m_carried;
+}
+
+void IncidenceTally::close_batch() {
+    std::vector<int64_t>& carried = m_carried_in_batch;
+    carried.resize(m_carried.size());
+    for (size_t l = 0; l < carried.size(); ++l) {
+        carried[l] = m_carried[l] - m_carried_before_batch[l];
+        if (carried[l] == 0) continue;
+        ++m_counts[l].batches;
+        m_counts[l].n2 += static_cast<double>(carried[l]) * static_cast<double>(carried[l]);
+    }
+    size_t k = 0;
+    for (auto [stats, sums] : all_stats(*this))
+        m_batch[k++].close(*sums, carried);
+    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
+    m_carried_before_batch = m_carried;
+}
+
 void IncidenceTally::add(const PathOutcome& o) {
     ++m_rays;
     m_segments += o.segments;
-    std::vector<RunningStats>* left_to = o.kind == ExitKind::Top      ? &m_r
-                                         : o.kind == ExitKind::Bottom ? &m_t
-                                         : o.kind == ExitKind::Lost   ? &m_l
-                                                                      : nullptr;
+    const int to = o.kind == ExitKind::Top      ? 0
+                   : o.kind == ExitKind::Bottom ? 1
+                   : o.kind == ExitKind::Lost   ? 2
+                                                : -1;
+    std::vector<RunningStats>* left_to = to == 0 ? &m_r : to == 1 ? &m_t : to == 2 ? &m_l : nullptr;
+    const bool batched = !m_batch[0].empty();
     // A ray brings energy 1 to each wavelength it carries (all of them, or one of a dispersive
     // model's); each wavelength's estimates are means over the rays that carried it.
     for (int i = 0; i < o.wavelength_count; ++i) {
         const size_t l = static_cast<size_t>(o.first_wavelength + i);
         ++m_carried[l];
         const double left = left_to ? o.weight[static_cast<size_t>(i)] : 0.0;
-        if (left_to && left != 0) (*left_to)[l].add(left);
+        if (left_to && left != 0) {
+            (*left_to)[l].add(left);
+            if (batched) m_batch[static_cast<size_t>(to)].add(l, left);
+        }
         const double absorbed = 1.0 - left;
-        if (absorbed != 0) m_a[l].add(absorbed);
+        if (absorbed != 0) {
+            m_a[l].add(absorbed);
+            if (batched) m_batch[3].add(l, absorbed);
+        }
     }
     const DomeCapture* capture = o.kind == ExitKind::Top      ? &m_top
                                  : o.kind == ExitKind::Bottom ? &m_bottom
@@ -45,9 +89,10 @@ void IncidenceTally::add(const PathOutcome& o) {
         for (int i = 0; i < o.wavelength_count; ++i) {
             const double w = o.weight[static_cast<size_t>(i)];
             if (w == 0) continue;
-            t.stats[static_cast<size_t>(leaf) * static_cast<size_t>(m_wavelengths) +
-                    static_cast<size_t>(o.first_wavelength + i)]
-                .add(w);
+            const size_t e = static_cast<size_t>(leaf) * static_cast<size_t>(m_wavelengths) +
+                             static_cast<size_t>(o.first_wavelength + i);
+            t.stats[e].add(w);
+            if (batched) m_batch[o.kind == ExitKind::Top ? 4 : 5].add(e, w);
         }
     }
 }
@@ -57,16 +102,25 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     m_segments += other.m_segments;
     for (size_t l = 0; l < m_carried.size() && l < other.m_carried.size(); ++l)
         m_carried[l] += other.m_carried[l];
-    const auto add = [](std::vector<RunningStats>& a, const std::vector<RunningStats>& b) {
+    const auto mine = all_stats(*this);
+    const auto theirs = all_stats(other);
+    for (size_t v = 0; v < mine.size(); ++v) {
+        std::vector<RunningStats>& a = *mine[v].first;
+        const std::vector<RunningStats>& b = *theirs[v].first;
         for (size_t i = 0; i < a.size() && i < b.size(); ++i)
             a[i].merge(b[i]);
-    };
-    add(m_r, other.m_r);
-    add(m_t, other.m_t);
-    add(m_l, other.m_l);
-    add(m_a, other.m_a);
-    add(m_dome_top.stats, other.m_dome_top.stats);
-    add(m_dome_bottom.stats, other.m_dome_bottom.stats);
+        // Closed batches add up; a tally merged into holds no open batch of its own.
+        std::vector<BatchSums>& sa = *mine[v].second;
+        const std::vector<BatchSums>& sb = *theirs[v].second;
+        if (sa.size() < sb.size()) sa.resize(sb.size());
+        for (size_t i = 0; i < sb.size(); ++i)
+            sa[i].merge(sb[i]);
+    }
+    if (!other.batched()) return;
+    if (m_counts.size() < other.m_counts.size()) m_counts.resize(other.m_counts.size());
+    for (size_t l = 0; l < other.m_counts.size(); ++l)
+        m_counts[l].merge(other.m_counts[l]);
+    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
 }
 
 namespace {
@@ -88,6 +142,23 @@ bool get_stats(ByteReader& r, std::vector<RunningStats>& v) {
     return true;
 }
 
+void put_sums(std::vector<uint8_t>& out, const std::vector<BatchSums>& v) {
+    put_value<uint64_t>(out, v.size());
+    for (const BatchSums& s : v) {
+        put_value<double>(out, s.s2);
+        put_value<double>(out, s.sn);
+    }
+}
+
+bool get_sums(ByteReader& r, std::vector<BatchSums>& v, size_t expected) {
+    uint64_t n = 0;
+    if (!r.get(n) || n != expected) return false;
+    v.resize(expected);
+    for (BatchSums& s : v)
+        if (!r.get(s.s2) || !r.get(s.sn)) return false;
+    return true;
+}
+
 }  // namespace
 
 void IncidenceTally::save(std::vector<uint8_t>& out) const {
@@ -100,6 +171,15 @@ void IncidenceTally::save(std::vector<uint8_t>& out) const {
         put_value<int64_t>(out, c);
     for (const auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
         put_stats(out, *v);
+    // Closed batches only: a tally is saved between chunks, never inside a batch.
+    put_value<uint8_t>(out, batched() ? 1 : 0);
+    if (!batched()) return;
+    for (const auto* v : {&m_rb, &m_tb, &m_lb, &m_ab, &m_dome_top.batch_sums, &m_dome_bottom.batch_sums})
+        put_sums(out, *v);
+    for (const BatchCount& c : m_counts) {
+        put_value<int64_t>(out, c.batches);
+        put_value<double>(out, c.n2);
+    }
 }
 
 bool IncidenceTally::load(const uint8_t* data, size_t size) {
@@ -113,23 +193,36 @@ bool IncidenceTally::load(const uint8_t* data, size_t size) {
         if (!r.get(c)) return false;
     for (auto* v : {&m_r, &m_t, &m_l, &m_a, &m_dome_top.stats, &m_dome_bottom.stats})
         if (!get_stats(r, *v)) return false;
+    uint8_t batched = 0;
+    if (!r.get(batched) || batched > 1) return false;
+    if (batched) {
+        for (auto [stats, sums] : all_stats(*this))
+            if (!get_sums(r, *sums, stats->size())) return false;
+        m_counts.assign(m_carried.size(), BatchCount{});
+        for (BatchCount& c : m_counts)
+            if (!r.get(c.batches) || !r.get(c.n2)) return false;
+        m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
+    }
     return r.remaining() == 0;
 }
 
-Estimate IncidenceTally::of(const std::vector<RunningStats>& v, int l) const {
-    return estimate(v[static_cast<size_t>(l)], rays_carrying(l), rays_carrying(l));
+Estimate IncidenceTally::of(const std::vector<RunningStats>& v, const std::vector<BatchSums>& b,
+                            int l) const {
+    const size_t i = static_cast<size_t>(l);
+    if (batched()) return batch_estimate(v[i], rays_carrying(l), rays_carrying(l), b[i], m_counts[i]);
+    return estimate(v[i], rays_carrying(l), rays_carrying(l));
 }
 Estimate IncidenceTally::reflectance(int l) const {
-    return of(m_r, l);
+    return of(m_r, m_rb, l);
 }
 Estimate IncidenceTally::transmittance(int l) const {
-    return of(m_t, l);
+    return of(m_t, m_tb, l);
 }
 Estimate IncidenceTally::absorptance(int l) const {
-    return of(m_a, l);
+    return of(m_a, m_ab, l);
 }
 Estimate IncidenceTally::lost(int l) const {
-    return of(m_l, l);
+    return of(m_l, m_lb, l);
 }
 
 }  // namespace folio

@@ -196,6 +196,13 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
             else if (stop != "rays")
                 capture.fail("stop_when", "expected \"rays\", \"median\" or \"p90\", got \"" + stop + "\"");
         }
+        if (capture.has("sampling")) {
+            const std::string sampling = capture.string("sampling");
+            if (sampling == "sobol")
+                m.capture.sampling = Sampling::Sobol;
+            else if (sampling != "random")
+                capture.fail("sampling", "expected \"random\" or \"sobol\", got \"" + sampling + "\"");
+        }
         if (capture.has("film_mode")) {  // parsed into its enum once, here
             const std::string mode = capture.string("film_mode");
             if (mode == "branch")

@@ -6,7 +6,7 @@
 namespace folio {
 namespace {
 
-const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 4, "checkpoint", "folio-sim"};
+const StateKind kCheckpoint{{'F', 'O', 'L', 'I', 'O', 'C', 'K', 'P'}, 5, "checkpoint", "folio-sim"};
 
 void put_tallies(StateWriter& w, const std::vector<SavedTally>& t) {
     w.put<uint32_t>(static_cast<uint32_t>(t.size()));
@@ -26,6 +26,7 @@ void put_capture_key(StateWriter& w, const CheckpointKey& key) {
     w.put_string(key.version);
     w.put<uint64_t>(key.model_hash);
     w.put<uint64_t>(key.seed);
+    w.put<uint64_t>(key.ray_seed);
     w.put<int64_t>(key.rays);
     w.put<uint8_t>(key.table ? 1 : 0);
 }
@@ -35,6 +36,7 @@ CheckpointKey get_capture_key(StateReader& r) {
     k.version = r.string();
     k.model_hash = r.get<uint64_t>();
     k.seed = r.get<uint64_t>();
+    k.ray_seed = r.get<uint64_t>();
     k.rays = r.get<int64_t>();
     k.table = r.get<uint8_t>() != 0;
     return k;
@@ -50,6 +52,8 @@ void check_capture_key(const CheckpointKey& saved, const CheckpointKey& expected
     if (saved.model_hash != expected.model_hash) refuse("model", "a different model file", "this one");
     if (saved.seed != expected.seed)
         refuse("seed", std::to_string(saved.seed), std::to_string(expected.seed));
+    if (saved.ray_seed != expected.ray_seed)
+        refuse("ray seed", std::to_string(saved.ray_seed), std::to_string(expected.ray_seed));
     if (saved.rays != expected.rays)
         refuse("ray count", std::to_string(saved.rays), std::to_string(expected.rays));
     if (saved.table != expected.table)
@@ -87,8 +91,9 @@ Checkpoint read_checkpoint(const std::string& path, const CheckpointKey& expecte
     StateReader r(path, kCheckpoint);
     Checkpoint c;
     c.key = get_capture_key(r);
-    check_capture_key(c.key, expected, path, "checkpoint", "this run",
-                      "resume with the same model file, --seed, --rays and -o as the run that wrote it");
+    check_capture_key(
+        c.key, expected, path, "checkpoint", "this run",
+        "resume with the same model file, --seed, --ray-seed, --rays and -o as the run that wrote it");
     c.side = r.get<uint8_t>();
     c.reflection_splits = r.bits();
     c.transmission_splits = r.bits();

@@ -9,7 +9,7 @@
 namespace folio {
 namespace {
 
-const StateKind kShard{{'F', 'O', 'L', 'I', 'O', 'S', 'H', 'D'}, 1, "shard", "folio-table"};
+const StateKind kShard{{'F', 'O', 'L', 'I', 'O', 'S', 'H', 'D'}, 2, "shard", "folio-table"};
 
 /// What every shard of one capture must agree on, named for the message when one does not.
 std::string mismatch(const ShardFile& a, const ShardFile& b) {

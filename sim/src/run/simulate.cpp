@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "folio/byte_io.h"
+#include "folio/capture/ray_points.h"
 #include "folio/conventions.h"
 #include "folio/error.h"
 #include "folio/geometry/scene_builder.h"
@@ -72,16 +73,19 @@ struct FacetErrorStats {
 FacetErrorStats facet_errors(const IncidenceTally& t) {
     const int w = t.wavelengths();
     std::vector<double> rel;
-    const std::vector<RunningStats>& stats = t.dome_top().stats;
-    for (size_t e = 0; e < stats.size(); ++e) {
-        const RunningStats& s = stats[e];
+    const DomeTally& dome = t.dome_top();
+    for (size_t e = 0; e < dome.stats.size(); ++e) {
+        const RunningStats& s = dome.stats[e];
         if (s.n == 0) continue;
-        const int64_t total = t.rays_carrying(static_cast<int>(e % static_cast<size_t>(w)));
+        const size_t l = e % static_cast<size_t>(w);
+        const int64_t total = t.rays_carrying(static_cast<int>(l));
         if (total <= 0) continue;
         const double mean = s.sum() / static_cast<double>(total);
         if (!(mean > 0)) continue;
-        const double var = s.with_zeros(total).variance();
-        rel.push_back(std::sqrt(var / static_cast<double>(total)) / mean);
+        const double se = dome.batched()
+                              ? batch_stderr(s.sum(), total, dome.batch_sums[e], dome.batch_counts[l])
+                              : std::sqrt(s.with_zeros(total).variance() / static_cast<double>(total));
+        rel.push_back(se / mean);
     }
     FacetErrorStats out;
     out.facets = rel.size();
@@ -125,7 +129,9 @@ class Simulation {
         m_report.model_name = model.name;
         m_report.wavelengths_nm = model.wavelengths_nm;
         m_report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
+        m_report.ray_seed = options.ray_seed >= 0 ? static_cast<uint64_t>(options.ray_seed) : m_report.seed;
         m_report.threads = options.threads > 0 ? options.threads : hardware_threads();
+        m_report.sampling = model.capture.sampling == Sampling::Sobol ? "sobol" : "random";
         m_report.stop_when = model.capture.stop_when == StopWhen::Median ? "median"
                              : model.capture.stop_when == StopWhen::P90  ? "p90"
                                                                          : "rays";
@@ -283,11 +289,37 @@ class Simulation {
         return static_cast<uint64_t>(inc) + (m_back ? kGbrdfMaxIncidences : 0u);
     }
 
+    /// The quasi-random first draws of incidence inc's rays in the pilot or the main pass
+    /// (capture.sampling "sobol"); none under plain Monte Carlo.
+    std::optional<RayPoints> ray_points(size_t inc, bool pilot) const {
+        if (m_model.capture.sampling != Sampling::Sobol) return std::nullopt;
+        return RayPoints(ray_classes(inc), m_report.ray_seed,
+                         (pilot ? 1ull << 62 : 0ull) ^ stream_incidence(inc));
+    }
+
+    /// The interleaved estimators of incidence inc's rays: ray r is of class r mod ray_classes,
+    /// one per wavelength of a dispersive model, times s and p for unpolarised light traced as
+    /// both (path_tracer.cpp).
+    int64_t ray_classes(size_t inc) const {
+        const PathSetup& s = m_setups[inc];
+        return (s.dispersive ? s.wavelengths : 1) * (s.mode == PolarizationMode::ScalarSP ? 2 : 1);
+    }
+
+    /// The rays of one batch of incidence inc's tallies (IncidenceTally::start_batches), 0 for
+    /// none (standard errors from single rays). Quasi-random rays: one net's. Unpolarised light
+    /// traced as s and p: one ray of every class, so s and p come in equal shares -- a
+    /// stratified sample, whose error the spread of single rays overstates by the difference
+    /// of the s and p results (about 15 % on a stack of plates at 45 degrees).
+    int64_t batch_rays(size_t inc) const {
+        if (m_model.capture.sampling == Sampling::Sobol) return RayPoints::kBatchRays;
+        return m_setups[inc].mode == PolarizationMode::ScalarSP ? ray_classes(inc) : 0;
+    }
+
     /// Traces one ray of incidence inc. On the back, the light comes from below and the exit is
     /// told in the frame of the sheet turned over (flip_side): what leaves downwards is the
     /// back's reflection, so the tally and the table see a front capture of the turned sheet.
-    void trace(size_t inc, int64_t ray, Rng& rng, PathOutcome& o) const {
-        trace_path(*m_scene, m_setups[inc], ray, rng, o);
+    void trace(size_t inc, int64_t ray, Rng& rng, PathOutcome& o, const PathDraws* draws = nullptr) const {
+        trace_path(*m_scene, m_setups[inc], ray, rng, o, draws);
         if (!m_back || (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom)) return;
         o.direction = flip_side(o.direction);
         o.kind = o.kind == ExitKind::Top ? ExitKind::Bottom : ExitKind::Top;
@@ -425,12 +457,15 @@ class Simulation {
                 const size_t inc = static_cast<size_t>(chunk / chunks);
                 const int64_t first = (chunk % chunks) * kChunkRays;
                 const int64_t count = std::min(kChunkRays, pilot_rays - first);
-                Rng rng(m_report.seed,
+                Rng rng(m_report.ray_seed,
                         streams::pilot_chunk(stream_incidence(inc), static_cast<uint64_t>(chunk % chunks)));
+                const std::optional<RayPoints> points = ray_points(inc, true);
+                PathDraws draws;
                 std::vector<PilotExit> out;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
-                    trace(inc, first + k, rng, o);
+                    if (points) points->draws(first + k, draws);
+                    trace(inc, first + k, rng, o, points ? &draws : nullptr);
                     if (o.kind != ExitKind::Top && o.kind != ExitKind::Bottom) continue;
                     double w = 0;
                     for (int i = 0; i < o.wavelength_count; ++i)
@@ -559,13 +594,20 @@ class Simulation {
                     const int64_t first = it.chunk * kChunkRays;
                     const int64_t count = m_budget.chunk_rays(it.chunk);
                     IncidenceTally tally = make_tally(it.inc);
-                    Rng rng(m_report.seed, streams::capture_chunk(stream_incidence(it.inc),
-                                                                  static_cast<uint64_t>(it.chunk)));
+                    const int64_t batch = batch_rays(it.inc);
+                    if (batch > 0) tally.start_batches();
+                    Rng rng(m_report.ray_seed, streams::capture_chunk(stream_incidence(it.inc),
+                                                                      static_cast<uint64_t>(it.chunk)));
+                    const std::optional<RayPoints> points = ray_points(it.inc, false);
+                    PathDraws draws;
                     PathOutcome outcome;
                     for (int64_t k = 0; k < count; ++k) {
-                        trace(it.inc, first + k, rng, outcome);
+                        if (points) points->draws(first + k, draws);
+                        trace(it.inc, first + k, rng, outcome, points ? &draws : nullptr);
                         tally.add(outcome);
+                        if (batch > 0 && (first + k + 1) % batch == 0) tally.close_batch();
                     }
+                    if (batch > 0) tally.close_batch();
                     return tally;
                 },
                 [&](int64_t item_, IncidenceTally& tally) {
@@ -890,6 +932,7 @@ Json Report::to_json() const {
     j["seconds"] = seconds;
     j["build_seconds"] = build_seconds;
     j["stop_when"] = stop_when;
+    j["sampling"] = sampling;
     if (resumed_side >= 0)
         j["resumed"] = {{"side", resumed_side == 1 ? "back" : "front"},
                         {"round_block", resumed_round_block},
@@ -910,6 +953,7 @@ Json Report::to_json() const {
                       {"blocks_per_incidence", shard->blocks_per_incidence}};
     }
     j["seed"] = seed;
+    j["ray_seed"] = ray_seed;
     j["primitives"] = primitives;
     j["sample_height_um"] = z_top_um;
     j["components"] = components;

@@ -80,8 +80,8 @@ Vec3 perpendicular_axis(const Vec3& d, const Vec3& hint) {
 
 template <bool kStokes> class Tracer {
   public:
-    Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng)
-        : m_scene(scene), m_setup(setup), m_rng(rng), m_exponential(exponential_ziggurat()) {}
+    Tracer(const SampleScene& scene, const PathSetup& setup, Rng& rng, const PathDraws* draws)
+        : m_scene(scene), m_setup(setup), m_rng(rng), m_exponential(exponential_ziggurat()), m_draws(draws) {}
 
     void run(int64_t ray_index, PathOutcome& out) {
         Carrier<kStokes> c;
@@ -111,7 +111,8 @@ template <bool kStokes> class Tracer {
         c.e_ref = perpendicular_axis(d, m_setup.s_axis);
         const double W = m_scene.tile_x_um(), H = m_scene.tile_y_um();
         const double offset = m_scene.offset_um();
-        Vec3 p{m_rng.uniform() * W, m_rng.uniform() * H, m_scene.z_top_um() + 4 * offset};
+        const double ux = first_draw(), uy = first_draw();
+        Vec3 p{ux * W, uy * H, m_scene.z_top_um() + 4 * offset};
         int32_t medium = kAirMedium;
         int64_t wraps = 0;
         // Reset in place (no 64-wavelength temporary): the carried wavelengths' weights are
@@ -287,6 +288,12 @@ template <bool kStokes> class Tracer {
     /// An optical depth drawn from Exp(1), exactly, by the ziggurat (exponential_ziggurat.h): a
     /// logarithm per flight was 7.5 % of the instructions on a turbid slab.
     double exponential_depth() { return m_exponential(m_rng); }
+
+    /// The path's next draw of those a quasi-random point sets (PathDraws), while it has some.
+    double first_draw() {
+        if (m_draws && m_next_draw < m_draws->count) return m_draws->u[static_cast<size_t>(m_next_draw++)];
+        return m_rng.uniform();
+    }
 
     /// Distance along d from p (inside) to the turbid slab's top or bottom plane.
     static double distance_to_slab_boundary(const Medium& slab, const Vec3& p, const Vec3& d) {
@@ -518,7 +525,7 @@ template <bool kStokes> class Tracer {
         double p_reflect = energy > 0 ? sp.reflected / energy : 1.0;
         if (x.cos_t < 0 && b.eta[c.first].imag() == 0) p_reflect = 1.0;  // total internal reflection
         p_reflect = std::clamp(p_reflect, 0.0, 1.0);
-        const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && m_rng.uniform() < p_reflect);
+        const bool reflect = p_reflect >= 1.0 || (p_reflect > 0.0 && first_draw() < p_reflect);
         weigh(c, sp, reflect, reflect ? p_reflect : 1.0 - p_reflect);
         return redirect(c, p, d, medium, m2, x, sp.e_s, reflect, offset);
     }
@@ -633,6 +640,8 @@ template <bool kStokes> class Tracer {
     const PathSetup& m_setup;
     Rng& m_rng;
     const ExponentialZiggurat& m_exponential;
+    const PathDraws* m_draws = nullptr;
+    int m_next_draw = 0;
     PolarizationMode m_channel = PolarizationMode::Stokes;
     int m_sheet = 0;  // which sheet of the pad the path is in (0: the top one)
     // Turbid media: the optical depth (in mu_s) the ray still flies before it scatters; < 0
@@ -643,12 +652,12 @@ template <bool kStokes> class Tracer {
 }  // namespace
 
 void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng,
-                PathOutcome& out) {
+                PathOutcome& out, const PathDraws* draws) {
     if (setup.mode == PolarizationMode::Stokes) {
-        Tracer<true> tracer(scene, setup, rng);
+        Tracer<true> tracer(scene, setup, rng, draws);
         tracer.run(ray_index, out);
     } else {
-        Tracer<false> tracer(scene, setup, rng);
+        Tracer<false> tracer(scene, setup, rng, draws);
         tracer.run(ray_index, out);
     }
 }

@@ -3,10 +3,13 @@
 // running statistics (running_stats.h), so every estimate has its Monte Carlo standard error,
 // and -- when a table is captured -- the exits tallied on the shared dome in the incidence's
 // specular-aligned frame.
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
+#include "folio/batch_means.h"
 #include "folio/frame.h"
 #include "folio/geodesic_dome.h"
 #include "folio/running_stats.h"
@@ -31,6 +34,12 @@ class IncidenceTally {
     void add(const PathOutcome& outcome);
     /// Adds another tally of the same incidence (rays of later chunks).
     void merge(const IncidenceTally& other);
+    /// The rays from now on come in batches whose rays are not independent (quasi-random
+    /// points, ray_points.h): every close_batch() ends one, and the standard errors come from
+    /// the spread between batches (batch_means.h) instead of between rays.
+    void start_batches();
+    void close_batch();
+    bool batched() const { return !m_counts.empty(); }
     /// Its counters and statistics, little-endian (a checkpoint's; checkpoint.h).
     void save(std::vector<uint8_t>& out) const;
     /// The counters and statistics saved by save() into this tally, which has the saved one's
@@ -51,7 +60,10 @@ class IncidenceTally {
     int wavelengths() const { return m_wavelengths; }
 
   private:
-    Estimate of(const std::vector<RunningStats>& v, int wavelength) const;
+    Estimate of(const std::vector<RunningStats>& v, const std::vector<BatchSums>& b, int wavelength) const;
+    /// The six statistics vectors of t (R, T, lost, absorbed, top and bottom dome) with their
+    /// batch sums, in one order for batches, merge and load.
+    template <class Tally> static auto all_stats(Tally& t);
 
     int m_wavelengths = 0;
     DomeCapture m_top, m_bottom;
@@ -60,6 +72,12 @@ class IncidenceTally {
     // Per wavelength, the non-zero contributions of rays: reflected, transmitted, lost, absorbed.
     std::vector<RunningStats> m_r, m_t, m_l, m_a;
     DomeTally m_dome_top, m_dome_bottom;
+    // Batches (start_batches): sums over closed batches per statistic, per wavelength the batch
+    // count (also in each dome's batch_counts), the open batch, the rays carried before it.
+    std::vector<BatchSums> m_rb, m_tb, m_lb, m_ab;
+    std::vector<BatchCount> m_counts;
+    std::array<OpenBatch, 6> m_batch;
+    std::vector<int64_t> m_carried_before_batch, m_carried_in_batch;
 };
 
 }  // namespace folio

@@ -27,9 +27,16 @@ struct Incidence {
 /// errors is at most target_rel_error (rays_per_incidence then the most it traces).
 enum class StopWhen { Rays, Median, P90 };
 
+/// How a path's first draws are made: independent pseudo-random numbers, or randomised
+/// quasi-Monte Carlo -- the entry point and the first Fresnel decisions of the rays of each
+/// batch of 512 from one Owen-scrambled Sobol' net (sobol.h, capture/ray_points.h), standard
+/// errors then from the spread between batches.
+enum class Sampling { Random, Sobol };
+
 struct CaptureSpec {
     bool transmission = false;
     StopWhen stop_when = StopWhen::Rays;
+    Sampling sampling = Sampling::Random;
     int max_depth = 5;
     double target_rel_error = 0.05;
     /// Thin-film stacks: "analytic" (Rouard's recursion) or "branch" (every partial wave).

@@ -43,6 +43,7 @@ struct CheckpointKey {
     std::string version;
     uint64_t model_hash = 0;  ///< fnv1a_64 of the model file's JSON, canonically dumped
     uint64_t seed = 0;
+    uint64_t ray_seed = 0;  ///< the rays' streams' (the seed unless --ray-seed)
     int64_t rays = 0;
     bool table = false;
 };

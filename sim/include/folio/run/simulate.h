@@ -24,8 +24,11 @@
 namespace folio {
 
 struct SimOptions {
-    int64_t rays = 0;                    ///< rays per incidence; 0 keeps the model's rays_per_incidence
-    int64_t seed = -1;                   ///< -1 keeps the model's seed
+    int64_t rays = 0;   ///< rays per incidence; 0 keeps the model's rays_per_incidence
+    int64_t seed = -1;  ///< -1 keeps the model's seed
+    /// The rays' streams from this seed instead of the sample's: the same sheet traced with
+    /// other rays (repeats that show the Monte Carlo error alone); -1: the seed.
+    int64_t ray_seed = -1;
     int threads = 0;                     ///< 0: all hardware threads
     bool force_stokes = false;           ///< never leave the Stokes vector out (tests of what is left out)
     bool force_all_wavelengths = false;  ///< trace wavelengths together even if dispersive (tests only)
@@ -71,6 +74,9 @@ struct Report {
     int64_t rays = 0, segments = 0;
     double seconds = 0, build_seconds = 0;
     std::string stop_when = "rays";  ///< capture.stop_when of the run
+    /// capture.sampling: "random", or "sobol" (quasi-random first draws; standard errors from
+    /// the spread between batches of 512 rays)
+    std::string sampling = "random";
     /// A resumed run: the checkpoint's side, round (its first block) and the items of that round
     /// it continued from (side -1: not resumed); checkpoints this run wrote.
     int resumed_side = -1;
@@ -83,6 +89,7 @@ struct Report {
     /// included) and merging the others' blocks.
     double exchange_seconds = 0;
     uint64_t seed = 0;
+    uint64_t ray_seed = 0;  ///< the seed of the rays' streams (the seed unless --ray-seed)
     bool dispersive = false;
     size_t primitives = 0;
     double z_top_um = 0;

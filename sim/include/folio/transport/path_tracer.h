@@ -69,8 +69,18 @@ struct PathOutcome {
     int64_t segments = 0;  ///< ray-scene queries
 };
 
-/// Traces ray number ray_index (selects s or p in ScalarSP, the wavelength when dispersive).
+/// The first draws of a path from a quasi-random point (capture/ray_points.h): u[0], u[1] place
+/// its entry on the tile, u[2..count) decide its first Fresnel branchings in turn; every later
+/// draw comes from the path's Rng.
+struct PathDraws {
+    static constexpr int kMax = 8;
+    std::array<double, kMax> u{};
+    int count = 0;
+};
+
+/// Traces ray number ray_index (selects s or p in ScalarSP, the wavelength when dispersive);
+/// draws, when given, are its first draws.
 void trace_path(const SampleScene& scene, const PathSetup& setup, int64_t ray_index, Rng& rng,
-                PathOutcome& out);
+                PathOutcome& out, const PathDraws* draws = nullptr);
 
 }  // namespace folio
