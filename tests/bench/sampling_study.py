@@ -4,8 +4,10 @@
 Each scene (one sample: the model's seed) is traced with --ray-seed 1..N at each ray count, by
 each sampling. The spread of R over the N runs is the true error; the root mean square of the
 reported standard errors is what the runs claimed; time is the mean wall-clock time of a run.
-The time to equal error of sobol against random is (spread_r^2 t_r) / (spread_s^2 t_s) (error
-falls as 1/sqrt(time) for both at these sizes: batches are independent replicates).
+The variance ratio random / sobol at equal rays is given from the mean reported variances
+(known to a few per cent: each run's error comes from many rays or batches) and from the spreads
+(known to 1 / sqrt(2 (N - 1))); the cost per ray is the same, so it is the ratio of the times to
+equal error (error falls as 1/sqrt(time) for both: batches are independent replicates).
 
   python3 tests/bench/sampling_study.py build/release/bin/folio-sim [--seeds 32] [--rays 4096,16384]
 """
@@ -44,7 +46,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--scenes", default="stack-of-plates,sphere-pack,halftone,fibre-web")
     a = ap.parse_args()
-    print("| scene | rays | sampling | R | spread | reported | spread / reported | s per run | time to equal error, random / sobol |")
+    print("| scene | rays | sampling | R | spread | reported | spread / reported | s per run | variance ratio (reported, spread) |")
     print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
         for scene in a.scenes.split(","):
@@ -58,11 +60,11 @@ def main():
                     spread = statistics.stdev(r)
                     reported = math.sqrt(statistics.mean([x[1] ** 2 for x in runs]))
                     t = statistics.mean([x[2] for x in runs])
-                    got[sampling] = (spread, t)
+                    got[sampling] = (spread, reported)
                     gain = ""
                     if sampling == "sobol":
-                        (sr, tr), (ss, ts) = got["random"], got["sobol"]
-                        gain = f"{(sr * sr * tr) / (ss * ss * ts):.2f}"
+                        (sr, rr), (ss, rs) = got["random"], got["sobol"]
+                        gain = f"{(rr / rs) ** 2:.2f}, {(sr / ss) ** 2:.2f}"
                     print(f"| {scene} | {rays} | {sampling} | {statistics.mean(r):.4f} | {spread:.5f} | {reported:.5f} | "
                           f"{spread / reported:.2f} | {t:.3f} | {gain} |", flush=True)
     # The spread of N runs is known to 1 / sqrt(2 (N - 1)) relative.

@@ -5,7 +5,7 @@
 // eight). The rays of a batch that estimate the same thing -- one class per wavelength of a
 // dispersive model, times s and p when unpolarised light is traced as both -- take consecutive
 // points of one Owen-scrambled Sobol' net (sobol.h): the j-th ray of class c in the batch starts
-// from point j. Its first two coordinates place the entry on the tile, the next ones decide the
+// from point j. Its first two coordinates place the entry on the tile, the next six decide the
 // first Fresnel branchings (PathDraws). Each point is uniform, so every estimate stays unbiased;
 // the net spreads a class's entries and first decisions evenly, which is where the variance of
 // a sheet whose structure is coarse next to the tile (spheres, fibres) comes from.
@@ -24,8 +24,10 @@ namespace folio {
 class RayPoints {
   public:
     static constexpr int64_t kBatchRays = 512;
-    /// Entry point plus the first two Fresnel decisions.
-    static constexpr int kDraws = 4;
+    /// Entry point plus the first six Fresnel decisions: all the net's dimensions (on the
+    /// stack of plates 1.44x less variance than with the first two decisions' 1.13x).
+    static constexpr int kDraws = OwenSobol::kDimensions;
+    static_assert(kDraws <= PathDraws::kMax, "a path takes at most PathDraws::kMax draws");
 
     /// classes: the interleaved estimators of the rays (ray r is of class r mod classes);
     /// seed and stream: the run's seed and the incidence's chunk stream family (one per pass).
