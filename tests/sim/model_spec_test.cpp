@@ -175,6 +175,9 @@ TEST(ModelSpec, PhysicallyImpossibleValues) {
     j = good();
     j["sample"]["backing"] = "grey";
     expect_error(j, "sample.backing: expected \"none\", \"black\" or \"white\"");
+    j = good();
+    j["capture"] = {{"sampling", "halton"}};
+    expect_error(j, "capture.sampling: expected \"random\" or \"sobol\", got \"halton\"");
 }
 
 TEST(ModelSpec, WavelengthOutsideAMaterialTable) {
