@@ -147,7 +147,13 @@ void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& 
                               const std::vector<double>& albedo_stderr,
                               const std::vector<double>& transmittance,
                               const std::vector<double>& transmittance_stderr,
-                              const std::vector<int64_t>& rays_per_wavelength) {
+                              const std::vector<int64_t>& rays_per_wavelength,
+                              const std::vector<BatchCount>& batch_counts) {
+    const bool batched = reflection.batched() || (transmission && transmission->batched());
+    if (batched && batch_counts.size() != m_wavelengths.size())
+        throw Error("TableBuilder::set_result: batched tallies of incidence " + std::to_string(incidence) +
+                    " need batch counts for " + std::to_string(m_wavelengths.size()) + " wavelengths, got " +
+                    std::to_string(batch_counts.size()));
     TableIncidence& r = m_results.at(incidence);
     r.theta_deg = m_incidences[incidence].first;
     r.phi_deg = m_incidences[incidence].second;
@@ -158,6 +164,8 @@ void TableBuilder::set_result(size_t incidence, uint64_t rays, const DomeTally& 
     r.transmittance_stderr = transmittance_stderr;
     m_rays_per_wavelength.resize(m_incidences.size());
     m_rays_per_wavelength[incidence] = rays_per_wavelength;
+    m_batch_counts.resize(m_incidences.size());
+    m_batch_counts[incidence] = batch_counts;
     m_reflection_tallies[incidence] = reflection;
     if (transmission) m_transmission_tallies[incidence] = *transmission;
 }
@@ -200,7 +208,7 @@ TaggedDome TableBuilder::make_dome(bool transmitted) const {
                 const RunningStats all = t.stats[i].with_zeros(trials(w));
                 d.value.push_back(all.mean / omega_p);
                 const double se = t.batched() ? batch_stderr(t.stats[i].sum(), trials(w), t.batch_sums[i],
-                                                             t.batch_counts[w])
+                                                             m_batch_counts[k][w])
                                               : std::sqrt(all.variance() / static_cast<double>(all.n));
                 d.stderr_.push_back(se / omega_p);
             }

@@ -32,12 +32,11 @@ struct CaptureSettings {
 
 /// Tallies of one incidence on one dome: the running statistics of the non-zero exit weights
 /// per leaf and wavelength (the rays that missed a leaf contribute zeros to it), and -- when
-/// the rays came in batches of quasi-random points -- the batch sums the standard errors then
-/// come from (batch_means.h).
+/// the rays came in batches that are not independent inside -- the batch sums the standard
+/// errors then come from (batch_means.h; the incidence's batch counts beside them).
 struct DomeTally {
-    std::vector<RunningStats> stats;       ///< leaf * W + wavelength
-    std::vector<BatchSums> batch_sums;     ///< as stats, or empty: errors from single rays
-    std::vector<BatchCount> batch_counts;  ///< per wavelength, with batch_sums
+    std::vector<RunningStats> stats;    ///< leaf * W + wavelength
+    std::vector<BatchSums> batch_sums;  ///< as stats, or empty: errors from single rays
     bool batched() const { return !batch_sums.empty(); }
 };
 
@@ -67,12 +66,14 @@ class TableBuilder {
 
     /// The main pass's tallies of one incidence and its albedo / transmittance estimates.
     /// `rays_per_wavelength`: the rays that carried each wavelength (a dispersive capture gives
-    /// each ray one); empty when every ray carried all of them.
+    /// each ray one); empty when every ray carried all of them. `batch_counts`: per wavelength,
+    /// the batches of tallies that are batched (DomeTally::batched), empty otherwise.
     void set_result(size_t incidence, uint64_t rays, const DomeTally& reflection,
                     const DomeTally* transmission, const std::vector<double>& albedo,
                     const std::vector<double>& albedo_stderr, const std::vector<double>& transmittance,
                     const std::vector<double>& transmittance_stderr,
-                    const std::vector<int64_t>& rays_per_wavelength = {});
+                    const std::vector<int64_t>& rays_per_wavelength = {},
+                    const std::vector<BatchCount>& batch_counts = {});
 
     /// The table. Energy in leaves the frame gives no projected solid angle is dropped and
     /// counted in dropped_energy().
@@ -98,6 +99,7 @@ class TableBuilder {
     GeodesicDome m_reflection_dome{0}, m_transmission_dome{0};
     std::vector<TableIncidence> m_results;
     std::vector<std::vector<int64_t>> m_rays_per_wavelength;  // per incidence; empty: rays
+    std::vector<std::vector<BatchCount>> m_batch_counts;      // per incidence (batched tallies)
     std::vector<DomeTally> m_reflection_tallies, m_transmission_tallies;
     mutable double m_dropped = 0;
 };

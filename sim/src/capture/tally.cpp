@@ -35,7 +35,6 @@ void IncidenceTally::start_batches() {
         m_batch[k++].resize(stats->size());
     }
     m_counts.assign(m_carried.size(), BatchCount{});
-    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
     m_carried_before_batch = m_carried;
 }
 
@@ -51,7 +50,6 @@ void IncidenceTally::close_batch() {
     size_t k = 0;
     for (auto [stats, sums] : all_stats(*this))
         m_batch[k++].close(*sums, carried);
-    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
     m_carried_before_batch = m_carried;
 }
 
@@ -120,7 +118,6 @@ void IncidenceTally::merge(const IncidenceTally& other) {
     if (m_counts.size() < other.m_counts.size()) m_counts.resize(other.m_counts.size());
     for (size_t l = 0; l < other.m_counts.size(); ++l)
         m_counts[l].merge(other.m_counts[l]);
-    m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
 }
 
 namespace {
@@ -201,7 +198,6 @@ bool IncidenceTally::load(const uint8_t* data, size_t size) {
         m_counts.assign(m_carried.size(), BatchCount{});
         for (BatchCount& c : m_counts)
             if (!r.get(c.batches) || !r.get(c.n2)) return false;
-        m_dome_top.batch_counts = m_dome_bottom.batch_counts = m_counts;
     }
     return r.remaining() == 0;
 }

@@ -83,7 +83,7 @@ FacetErrorStats facet_errors(const IncidenceTally& t) {
         const double mean = s.sum() / static_cast<double>(total);
         if (!(mean > 0)) continue;
         const double se = dome.batched()
-                              ? batch_stderr(s.sum(), total, dome.batch_sums[e], dome.batch_counts[l])
+                              ? batch_stderr(s.sum(), total, dome.batch_sums[e], t.batch_counts()[l])
                               : std::sqrt(s.with_zeros(total).variance() / static_cast<double>(total));
         rel.push_back(se / mean);
     }
@@ -860,7 +860,7 @@ TableData finish_side(TableBuilder& builder, std::vector<IncidenceResult>& resul
         }
         builder.set_result(i, static_cast<uint64_t>(r.tally.rays()), r.tally.dome_top(),
                            recipe.transmission ? &r.tally.dome_bottom() : nullptr, a, ae, t, te,
-                           r.tally.rays_per_wavelength());
+                           r.tally.rays_per_wavelength(), r.tally.batch_counts());
     }
     TableData side = builder.finish(recipe.name, recipe.seed, recipe.polarization, recipe.isotropic,
                                     recipe.isotropy_assumed);

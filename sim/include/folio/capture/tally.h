@@ -40,6 +40,8 @@ class IncidenceTally {
     void start_batches();
     void close_batch();
     bool batched() const { return !m_counts.empty(); }
+    /// Per wavelength, the closed batches (empty unless batched).
+    const std::vector<BatchCount>& batch_counts() const { return m_counts; }
     /// Its counters and statistics, little-endian (a checkpoint's; checkpoint.h).
     void save(std::vector<uint8_t>& out) const;
     /// The counters and statistics saved by save() into this tally, which has the saved one's
@@ -72,8 +74,8 @@ class IncidenceTally {
     // Per wavelength, the non-zero contributions of rays: reflected, transmitted, lost, absorbed.
     std::vector<RunningStats> m_r, m_t, m_l, m_a;
     DomeTally m_dome_top, m_dome_bottom;
-    // Batches (start_batches): sums over closed batches per statistic, per wavelength the batch
-    // count (also in each dome's batch_counts), the open batch, the rays carried before it.
+    // Batches (start_batches): sums over closed batches per statistic (the domes' in their
+    // DomeTally), per wavelength the batch count, the open batch, the rays carried before it.
     std::vector<BatchSums> m_rb, m_tb, m_lb, m_ab;
     std::vector<BatchCount> m_counts;
     std::array<OpenBatch, 6> m_batch;
