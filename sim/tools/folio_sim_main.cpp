@@ -384,9 +384,10 @@ int main(int argc, char** argv) {
     run->add_option("--checkpoint-every", ck.every_s, "seconds between checkpoints")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
-    run->add_option("--resume", ck.resume,
-                    "continue the capture saved in this checkpoint (same model, --seed, --rays and -o); "
-                    "it keeps checkpointing there unless --checkpoint names another file");
+    run->add_option(
+        "--resume", ck.resume,
+        "continue the capture saved in this checkpoint (same model, --seed, --ray-seed, --rays and -o); "
+        "it keeps checkpointing there unless --checkpoint names another file");
     run->add_flag("--json", print_json, "print the report as JSON on stdout");
     int run_pad = 1;
     run->add_option("--pad", run_pad, "trace a pad of this many copies of the sheet (backing none)")
