@@ -147,10 +147,13 @@ double RglBsdf::scale(const Lookup& q) const {
 }
 
 std::vector<double> RglBsdf::f(const Vec3& wi, const Vec3& wo) const {
+    return f_of(lookup(wi, wo), wo.z);
+}
+
+std::vector<double> RglBsdf::f_of(const Lookup& q, double cos_o) const {
     std::vector<double> out(channel_count(), 0.0);
-    const Lookup q = lookup(wi, wo);
     if (!q.valid) return out;
-    const double k = scale(q) / wo.z;
+    const double k = scale(q) / cos_o;
     for (int c = 0; c < channel_count(); ++c) {
         const double p[3] = {q.params[0], q.params[1], m_rgb ? c : m_wavelengths[c]};
         out[c] = std::max(0.0, m_spectra.eval(q.s.x, q.s.y, p) * k);
@@ -166,7 +169,10 @@ double RglBsdf::f_at(const Vec3& wi, const Vec3& wo, double wavelength_nm) const
 }
 
 double RglBsdf::pdf(const Vec3& wi, const Vec3& wo) const {
-    const Lookup q = lookup(wi, wo);
+    return pdf_of(lookup(wi, wo), wi);
+}
+
+double RglBsdf::pdf_of(const Lookup& q, const Vec3& wi) const {
     if (!q.valid) return 0;
     const double p_lum = m_luminance.eval(q.s.x, q.s.y, q.params);
     const double sin_m = std::sqrt(q.wm.x * q.wm.x + q.wm.y * q.wm.y);
@@ -186,8 +192,11 @@ std::optional<RglSample> RglBsdf::sample(const Vec3& wi, double u1, double u2) c
     if (!(wo.z > 0)) return std::nullopt;
     RglSample out;
     out.wo = normalize(wo);
-    out.f = f(wi, out.wo);
-    out.pdf = pdf(wi, out.wo);
+    // The density is that of the direction as pdf() finds it (the warp inverted at wo's own
+    // half vector), so sample() and pdf() agree to the last bit.
+    const Lookup q = lookup(wi, out.wo);
+    out.f = f_of(q, out.wo.z);
+    out.pdf = pdf_of(q, wi);
     if (!(out.pdf > 0) || !std::isfinite(out.pdf)) return std::nullopt;
     return out;
 }

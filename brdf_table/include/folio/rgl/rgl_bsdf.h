@@ -84,6 +84,9 @@ class RglBsdf {
     Lookup lookup(const Vec3& wi, const Vec3& wo) const;
     /// D / (4 sigma) when the file holds S / (D / 4 sigma), else 1.
     double scale(const Lookup& q) const;
+    /// f per channel and the density at one lookup (sample() needs both: one vndf inversion).
+    std::vector<double> f_of(const Lookup& q, double cos_o) const;
+    double pdf_of(const Lookup& q, const Vec3& wi) const;
 
     bool m_isotropic = true, m_rgb = false, m_jacobian = true;
     int m_resolution = 0;
