@@ -96,8 +96,9 @@ folio::CheckpointKey capture_key(const std::string& model_path, const folio::Mod
     folio::CheckpointKey key;
     key.version = FOLIO_VERSION;
     key.model_hash = folio::fnv1a_64(folio::parse_json_file(model_path).dump());
-    key.seed = seeds.seed >= 0 ? static_cast<uint64_t>(seeds.seed) : model.seed;
-    key.ray_seed = seeds.ray_seed >= 0 ? static_cast<uint64_t>(seeds.ray_seed) : key.seed;
+    const folio::RunSeeds resolved = folio::run_seeds(model, seeds.seed, seeds.ray_seed);
+    key.seed = resolved.seed;
+    key.ray_seed = resolved.ray_seed;
     key.rays = rays > 0 ? rays : model.rays_per_incidence;
     key.table = table;
     return key;

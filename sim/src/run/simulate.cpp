@@ -128,8 +128,9 @@ class Simulation {
                    static_cast<int64_t>(m_incidences.size()), options.capture_table) {
         m_report.model_name = model.name;
         m_report.wavelengths_nm = model.wavelengths_nm;
-        m_report.seed = options.seed >= 0 ? static_cast<uint64_t>(options.seed) : model.seed;
-        m_report.ray_seed = options.ray_seed >= 0 ? static_cast<uint64_t>(options.ray_seed) : m_report.seed;
+        const RunSeeds seeds = run_seeds(model, options.seed, options.ray_seed);
+        m_report.seed = seeds.seed;
+        m_report.ray_seed = seeds.ray_seed;
         m_report.threads = options.threads > 0 ? options.threads : hardware_threads();
         m_report.sampling = model.capture.sampling == Sampling::Sobol ? "sobol" : "random";
         m_report.stop_when = model.capture.stop_when == StopWhen::Median ? "median"
@@ -823,6 +824,13 @@ PolarizationMode choose_mode(Polarization light, const SampleScene& scene, bool 
 
 bool floor_open_to_air(const SampleScene& scene) {
     return scene.backing() == Backing::None && scene.floor_medium() == kAirMedium;
+}
+
+RunSeeds run_seeds(const ModelSpec& model, int64_t seed, int64_t ray_seed) {
+    RunSeeds s;
+    s.seed = seed >= 0 ? static_cast<uint64_t>(seed) : model.seed;
+    s.ray_seed = ray_seed >= 0 ? static_cast<uint64_t>(ray_seed) : s.seed;
+    return s;
 }
 
 Report simulate(const ModelSpec& model, const SimOptions& options) {

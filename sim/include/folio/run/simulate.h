@@ -112,6 +112,13 @@ struct Report {
 
 Report simulate(const ModelSpec& model, const SimOptions& options = {});
 
+/// The seeds a run uses: the sample's (the model's unless `seed` >= 0) and the rays' streams'
+/// (the sample's unless `ray_seed` >= 0).
+struct RunSeeds {
+    uint64_t seed = 0, ray_seed = 0;
+};
+RunSeeds run_seeds(const ModelSpec& model, int64_t seed, int64_t ray_seed);
+
 /// What a side's table is told when it is finished (TableBuilder::finish).
 struct TableRecipe {
     std::string name;
