@@ -10,9 +10,10 @@ incidence reaches TARGET.
 Prints a Markdown table: per grade and ray count the time (build, pilot), the facets, the range
 of the incidences' median facet errors; then the slope (log error against log rays, between the
 two counts, of the worst incidence) and the extrapolated rays per incidence and time to TARGET
-(build + pilot + the main pass at the larger count's rate). An extrapolation, not a capture: the
-slope is steeper than -1/2 only when the dome stops refining; capture.stop_when "median" gives
-the real figure (docs/grades.md has one).
+(build + pilot + the main pass at the larger count's rate). An extrapolation, not a capture: while
+the dome still refines, the slope is shallower than Monte Carlo's -1/2, and the extrapolation
+holds only as far as the dome refines no further; a capture with capture.stop_when "median"
+measures the real figure.
 """
 import json
 import math
