@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # folio-sim run --checkpoint / --resume: a two-sided capture killed (SIGKILL) at a random moment
-# of its main pass, or stopped by SIGTERM, and resumed gives the uninterrupted run's table byte
+# of its main pass, or stopped by SIGTERM (in the main pass or the pilot), and resumed gives the uninterrupted run's table byte
 # for byte and its report's numbers, with a fixed ray count and with capture.stop_when "median";
 # checkpoints of another seed, ray seed, ray count, model or a damaged one are refused by name.
 set -u
@@ -68,6 +68,27 @@ else
 fi
 "$sim" run "$tmp/two.json" -o "$tmp/resumed.gbrdf" --threads 2 --quiet --resume "$tmp/ck.bin" || fail "resume after SIGTERM"
 cmp -s "$tmp/full.gbrdf" "$tmp/resumed.gbrdf" || fail "after SIGTERM the resumed table differs"
+
+# SIGTERM in the pilot (a tenth of the rays: many minutes on a large sheet) stops the run at
+# once: the checkpoint holds nothing of the side, and the resumed run traces the pilot again and
+# the whole main pass. One side at 1.5 million rays per incidence, so the pilot outlasts 0.5 s.
+sed 's/"sides": "both", //' "$tmp/two.json" > "$tmp/one.json"
+rm -f "$tmp/pk.bin"
+"$sim" run "$tmp/one.json" -o "$tmp/part.gbrdf" --rays 1500000 --threads 2 --quiet --checkpoint "$tmp/pk.bin" \
+  --checkpoint-every 1000 2>"$tmp/err" &
+pid=$!
+sleep 0.5
+kill -TERM "$pid"; wait "$pid"; code=$?
+[[ $code == 1 ]] && grep -q "interrupted: the capture so far is in $tmp/pk.bin; continue it with --resume" "$tmp/err" \
+  || fail "SIGTERM in the pilot: exit $code, $(cat "$tmp/err")"
+"$sim" run "$tmp/one.json" -o "$tmp/presumed.gbrdf" --rays 1500000 --report "$tmp/presumed.json" --threads 2 --quiet \
+  --resume "$tmp/pk.bin" 2>"$tmp/resume.err" || fail "resume after SIGTERM in the pilot: $(cat "$tmp/resume.err")"
+/usr/bin/python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r['resumed'] == {'side': 'front', 'round_block': 0, 'items': 0, 'pilot': 'traced again'}, r['resumed']
+assert all(i['rays'] == 1500000 for i in r['incidences']), [i['rays'] for i in r['incidences']]
+" "$tmp/presumed.json" || fail "SIGTERM in the pilot: the checkpoint should hold nothing of the side"
 
 expect() {  # expect FRAGMENT ARGS...: exit 1 naming the fragment
   local fragment=$1; shift

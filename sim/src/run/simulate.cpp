@@ -178,9 +178,7 @@ class Simulation {
             const bool resuming_back = resume && resume->side == 1;
             if (!resuming_back && !m_options.checkpoint_path.empty()) {
                 // The back's first round is next: every incidence, from block 0.
-                std::vector<size_t> every(m_incidences.size());
-                std::iota(every.begin(), every.end(), size_t{0});
-                write_checkpoint_now(0, every, 0, true);
+                write_side_unbegun();
             }
             run_side(resuming_back ? resume : nullptr);
         }
@@ -243,22 +241,23 @@ class Simulation {
     }
 
     /// The state after `merged` items of the main pass's round that starts at block
-    /// `round_block` and traces the incidences `active`, on the side being captured (front_done:
-    /// the front finished, the back not begun), written atomically.
+    /// `round_block` and traces the incidences `active`, on the side being captured (side_unbegun:
+    /// nothing of that side kept -- the front finished and the back not begun, or a stop before
+    /// the side's pilot ended), written atomically.
     void write_checkpoint_now(int64_t round_block, const std::vector<size_t>& active, int64_t merged,
-                              bool front_done = false) {
+                              bool side_unbegun = false) {
         Checkpoint c;
         c.key = m_options.checkpoint_key;
         c.side = m_back ? 1 : 0;
         c.merged = merged;
         c.round_block = round_block;
-        if (m_table && !front_done) {  // the back's pilot has not run at the front's end
+        if (m_table && !side_unbegun) {
             c.reflection_splits = m_table->dome(false).split_bits();
             c.transmission_splits = m_table->dome(true).split_bits();
         }
         for (size_t i : active)
             c.active.push_back(static_cast<uint32_t>(i));
-        if (!front_done)
+        if (!side_unbegun)
             for (size_t i = 0; i < results().size(); ++i) {
                 c.tallies.emplace_back();
                 results()[i].tally.save(c.tallies.back().bytes);
@@ -278,6 +277,30 @@ class Simulation {
         write_checkpoint(c, m_options.checkpoint_path);
         ++m_report.checkpoints_written;
         m_last_checkpoint = Clock::now();
+    }
+
+    /// A checkpoint from which the side being captured starts again: its pilot and then every
+    /// incidence from block 0 (what a finished front and an unbegun back are, too).
+    void write_side_unbegun() {
+        std::vector<size_t> every(m_incidences.size());
+        std::iota(every.begin(), every.end(), size_t{0});
+        write_checkpoint_now(0, every, 0, true);
+    }
+
+    /// SIGINT/SIGTERM (Options::stop_requested) in a run that writes checkpoints.
+    bool stop_requested() const {
+        return !m_options.checkpoint_path.empty() && m_options.stop_requested &&
+               m_options.stop_requested->load();
+    }
+
+    /// A stop after the sample's build or in a side's pilot, which is a tenth of the rays and on a
+    /// large sheet many minutes: the pilot is abandoned (its chunks not begun return at once),
+    /// and the checkpoint keeps the finished front if any, so the resumed run traces this side's
+    /// pilot again -- the same rays, so the same domes and table.
+    void stop_before_main_pass() {
+        write_side_unbegun();
+        throw Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
+                    "; continue it with --resume " + m_options.checkpoint_path);
     }
 
     /// The results of the side being captured.
@@ -439,6 +462,7 @@ class Simulation {
 
     /// The pilot pass: exits (direction, mean weight) tell the table where to subdivide.
     void pilot_and_refine() {
+        if (stop_requested()) stop_before_main_pass();
         const Clock::time_point tp = Clock::now();
         start_table();
         const int64_t chunks = m_budget.pilot_chunks, pilot_rays = m_budget.pilot_rays;
@@ -454,6 +478,8 @@ class Simulation {
         run_ordered<std::vector<PilotExit>>(
             m_report.threads, static_cast<int64_t>(mine.size()),
             [&](int64_t item) {
+                std::vector<PilotExit> out;
+                if (stop_requested()) return out;
                 const int64_t chunk = mine[static_cast<size_t>(item)];
                 const size_t inc = static_cast<size_t>(chunk / chunks);
                 const int64_t first = (chunk % chunks) * kChunkRays;
@@ -462,7 +488,6 @@ class Simulation {
                         streams::pilot_chunk(stream_incidence(inc), static_cast<uint64_t>(chunk % chunks)));
                 const std::optional<RayPoints> points = ray_points(inc, true);
                 PathDraws draws;
-                std::vector<PilotExit> out;
                 PathOutcome o;
                 for (int64_t k = 0; k < count; ++k) {
                     if (points) points->draws(first + k, draws);
@@ -484,6 +509,7 @@ class Simulation {
                 add_pilot_exits(chunk, static_cast<size_t>(chunks), out);
             },
             [&](int64_t merged) { report_progress(std::min(merged * kChunkRays, m_progress_pilot)); });
+        if (stop_requested()) stop_before_main_pass();  // a pilot cut short refines nothing
         if (split) {
             const Clock::time_point tx = Clock::now();
             share_pilot_exits(mine, exits);

@@ -41,7 +41,8 @@ struct SimOptions {
     std::function<void(int64_t, int64_t)> progress;
     /// Checkpoints (checkpoint.h): written to checkpoint_path every checkpoint_every_s seconds of
     /// the main pass, at the end of a two-sided capture's front, and when *stop_requested turns
-    /// true (the run then throws folio::Error saying where its state is); resume continues one.
+    /// true (the run then throws folio::Error saying where its state is; a stop in a pilot
+    /// abandons it, and the resumed run traces it again); resume continues one.
     std::string checkpoint_path;
     double checkpoint_every_s = 60;
     CheckpointKey checkpoint_key;
