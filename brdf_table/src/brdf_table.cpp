@@ -78,6 +78,17 @@ BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup looku
     if (m_data.has_transmission)
         m_sampling[1] = Sampling(m_transmission, I, m_data.transmission.dome.leaf_count());
     if (m_data.back) m_back = std::make_shared<const BrdfTable>(*m_data.back, where + " (back side)", lookup);
+    m_reciprocal = lookup == TableLookup::Reciprocal && m_data.polarization == Polarization::Unpolarized &&
+                   m_thetas.size() > 1;
+    if (m_reciprocal) {
+        // The reciprocal's share falls off over the outer quarter of the last bracket and the
+        // outer half of the first (only when it does not start at normal incidence).
+        const size_t last = m_thetas.size() - 1;
+        m_recip_lo = m_thetas[0];
+        m_recip_lo_in = m_thetas[0] > 0 ? 0.5 * (m_thetas[0] + m_thetas[1]) : m_thetas[0];
+        m_recip_hi = m_thetas[last];
+        m_recip_hi_in = m_thetas[last] - 0.25 * (m_thetas[last] - m_thetas[last - 1]);
+    }
 }
 
 BrdfTable::Sampling::Sampling(const DomeReconstruction& r, size_t incidences, int32_t leaf_count)
@@ -295,8 +306,58 @@ Spectrum BrdfTable::f(const Vec3& wi, const Vec3& wo) const {
     Spectrum out(wavelength_count());
     if (!(wi.z > 0) || !(wo.z > 0)) return out;
     const Query q = query(wi);
-    interpolate(q, m_reflection, slot_points(q, wo), out);
+    reflection_value(q, wi, wo, slot_points(q, wo), out);
     return out;
+}
+
+namespace {
+
+/// Linear from 1 at `one` to 0 at `zero` (either order), constant beyond both.
+double ramp(double theta, double one, double zero) {
+    if (one == zero) return (theta < one) == (zero > one) ? 1.0 : 0.0;
+    return std::clamp((zero - theta) / (zero - one), 0.0, 1.0);
+}
+
+double theta_of_direction(const Vec3& w) {
+    return std::atan2(std::sqrt(w.x * w.x + w.y * w.y), w.z);
+}
+
+}  // namespace
+
+void BrdfTable::reciprocal_weights(const Vec3& wi, const Vec3& wo, double& a, double& b) const {
+    // b = s_o (1 - A s_i), a = 1 - b (brdf_table.h). Scaling shares rather than weights keeps the
+    // fall gentle where the other weight, a cosine, is small itself (an exit near the horizon).
+    // s_o: the reciprocal's incidence wo inside the sampled thetas (1 up to the outer quarter of
+    // the last bracket, 0 at its end and beyond; likewise over the outer half of the first when
+    // it is not normal incidence); s_i: the direct one's wi, 1 up to the last sampled theta and 0
+    // half-way from it to the horizon (at a sampled theta the direct lookup is exact in theta).
+    const double theta_i = theta_of_direction(wi), theta_o = theta_of_direction(wo);
+    const double so = ramp(theta_o, m_recip_hi_in, m_recip_hi) * ramp(theta_o, m_recip_lo_in, m_recip_lo);
+    const double si = ramp(theta_i, m_recip_hi, 0.5 * (m_recip_hi + 0.5 * kPi)) *
+                      ramp(theta_i, m_recip_lo, 0.5 * m_recip_lo);
+    const double ci = std::max(wi.z, 0.0), co = std::max(wo.z, 0.0);
+    if (!(ci + co > 0)) {
+        a = 1;
+        b = 0;
+        return;
+    }
+    const double A = co / (ci + co);
+    b = so * (1 - A * si);
+    a = 1 - b;
+}
+
+void BrdfTable::reflection_value(const Query& q, const Vec3& wi, const Vec3& wo, const SlotPoints& at,
+                                 Spectrum& out) const {
+    interpolate(q, m_reflection, at, out);
+    if (!m_reciprocal) return;
+    double a = 1, b = 0;
+    reciprocal_weights(wi, wo, a, b);
+    if (!(b > 0)) return;
+    const Query r = query(wo);
+    Spectrum back(wavelength_count());
+    interpolate(r, m_reflection, slot_points(r, wi), back);
+    for (int l = 0; l < out.n; ++l)
+        out.v[l] = a * out.v[l] + b * back.v[l];
 }
 
 namespace {
@@ -396,6 +457,29 @@ void node_values(const ThetaNodes& n, const double node[4][kMaxWavelengths], siz
 
 }  // namespace
 
+bool BrdfTable::share_a_leaf(const Query& q, const SlotPoints& p, const Query& r, const SlotPoints& s) const {
+    // The (incidence, leaf) pairs a lookup reads: per phi column in use, its theta nodes.
+    const auto read = [&](const Query& x, const SlotPoints& at, std::pair<uint16_t, int32_t> out[8]) {
+        int count = 0;
+        for (int c = 0; c < 2; ++c) {
+            if (!(x.wphi[c] > 0)) continue;
+            const ThetaNodes n = theta_nodes(x.i0, x.i1, x.j[c], m_thetas, m_phis.size(), m_grid);
+            for (int k = 0; k < 4; ++k) {
+                const bool used =
+                    k == 1 || (n.bracket && (k == 2 || (k == 0 && n.prev) || (k == 3 && n.next)));
+                if (used) out[count++] = {n.incidence[k], at.p[c][k].leaf};
+            }
+        }
+        return count;
+    };
+    std::pair<uint16_t, int32_t> mine[8], theirs[8];
+    const int m = read(q, p, mine), t = read(r, s, theirs);
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < t; ++j)
+            if (mine[i] == theirs[j]) return true;
+    return false;
+}
+
 void BrdfTable::interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p,
                             Spectrum& out) const {
     const size_t W = m_data.wavelength_count();
@@ -442,7 +526,23 @@ Spectrum BrdfTable::f_at_incidence(uint16_t k, const Vec3& wo, Spectrum* stderr_
 Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || !(wo.z > 0)) return Spectrum(wavelength_count());
     const Query q = query(wi);
-    return stderr_at(q, m_reflection, slot_points(q, wo));
+    const SlotPoints at = slot_points(q, wo);
+    Spectrum out = stderr_at(q, m_reflection, at);
+    if (!m_reciprocal) return out;
+    double a = 1, b = 0;
+    reciprocal_weights(wi, wo, a, b);
+    if (!(b > 0)) return out;
+    // var (a x + b y), a + b = 1, x and y independent unless they read a common leaf (then taken
+    // as one: the errors add linearly).
+    const Query r = query(wo);
+    const SlotPoints back_at = slot_points(r, wi);
+    const Spectrum back = stderr_at(r, m_reflection, back_at);
+    const bool correlated = share_a_leaf(q, at, r, back_at);
+    for (int l = 0; l < out.n; ++l) {
+        const double x = a * out.v[l], y = b * back.v[l];
+        out.v[l] = correlated ? x + y : std::sqrt(x * x + y * y);
+    }
+    return out;
 }
 
 Spectrum BrdfTable::stderr_at(const Query& q, const DomeReconstruction& r, const SlotPoints& p) const {
@@ -579,7 +679,10 @@ std::optional<ExitSample> BrdfTable::sample_part(const Query& q, const Vec3& wi,
     out.pdf = density(q, at, total, part);
     if (!(out.pdf > 0)) return std::nullopt;
     out.f = Spectrum(wavelength_count());
-    interpolate(q, r, at, out.f);
+    if (part == 0)
+        reflection_value(q, wi, out.wo, at, out.f);
+    else
+        interpolate(q, r, at, out.f);
     return out;
 }
 
@@ -604,7 +707,10 @@ BsdfEval BrdfTable::f_and_exit_pdf(const Vec3& wi, const Vec3& wo) const {
 BsdfEval BrdfTable::eval_part(const Query& q, const Vec3& wi, const Vec3& wo, int part) const {
     BsdfEval out{Spectrum(wavelength_count()), 0};
     const SlotPoints at = part == 1 ? transmission_points(q, wi, wo, true) : slot_points(q, wo, true);
-    interpolate(q, part == 1 ? m_transmission : m_reflection, at, out.f);
+    if (part == 0)
+        reflection_value(q, wi, wo, at, out.f);
+    else
+        interpolate(q, m_transmission, at, out.f);
     const double total = mixture_total(q, part);
     out.pdf = total > 0 ? density(q, at, total, part) : 0.0;
     return out;

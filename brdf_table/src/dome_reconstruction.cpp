@@ -144,7 +144,7 @@ DomeReconstruction::DomeReconstruction(const TaggedDome& d, const std::vector<Ve
                     m_stderr[(k * L + l) * W + w] = one_ray;
         }
 
-    if (lookup == TableLookup::Smooth) {
+    if (lookup == TableLookup::Smooth || lookup == TableLookup::Reciprocal) {
         m_raw_stderr = m_stderr;
         // The ring of each leaf: the leaves sharing a corner with it (itself included).
         m_ring_begin.assign(L + 1, 0);

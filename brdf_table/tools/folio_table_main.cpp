@@ -423,12 +423,15 @@ int main(int argc, char** argv) {
     bool json = false;
     double step = 1.0;
     std::string lookup_name = "smooth";
-    const std::map<std::string, folio::TableLookup> lookups = {{"smooth", folio::TableLookup::Smooth},
-                                                               {"continuous", folio::TableLookup::Continuous},
-                                                               {"facets", folio::TableLookup::Facets}};
+    const std::map<std::string, folio::TableLookup> lookups = {
+        {"smooth", folio::TableLookup::Smooth},
+        {"continuous", folio::TableLookup::Continuous},
+        {"facets", folio::TableLookup::Facets},
+        {"reciprocal", folio::TableLookup::Reciprocal}};
     const char* lookup_help =
-        "smooth (default: noise-aware, continuous), continuous (over the stored averages) or facets (the "
-        "stored averages)";
+        "smooth (default: noise-aware, continuous), reciprocal (smooth, each value blended with the "
+        "swapped pair's by reciprocity), continuous (over the stored averages) or facets (the stored "
+        "averages)";
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
     c_info->add_option("file", file, "table (.gbrdf) or RGL file (.bsdf)")->required();
@@ -441,7 +444,7 @@ int main(int argc, char** argv) {
         ->required();
     c_eval->add_flag("--json", json, "as JSON");
     c_eval->add_option("--lookup", lookup_name, lookup_help)
-        ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
+        ->check(CLI::IsMember({"smooth", "reciprocal", "continuous", "facets"}));
     CLI::App* c_slice = app.add_subcommand("slice", "the in-plane curve, exit angle -90..90 deg, as CSV");
     c_slice->add_option("file", file, "table (.gbrdf)")->required();
     c_slice->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
@@ -450,7 +453,7 @@ int main(int argc, char** argv) {
     bool transmitted = false;
     c_slice->add_flag("--transmitted", transmitted, "the exits on the far side of the sheet (transmission)");
     c_slice->add_option("--lookup", lookup_name, lookup_help)
-        ->check(CLI::IsMember({"smooth", "continuous", "facets"}));
+        ->check(CLI::IsMember({"smooth", "reciprocal", "continuous", "facets"}));
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
     CLI::App* c_merge = app.add_subcommand(

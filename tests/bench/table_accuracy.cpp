@@ -8,9 +8,10 @@
 //  4. a Lambert + GGX capture against the analytic BRDF at 10^4 random pairs below 80 deg, for
 //     3, 5, 7 and 10 sampled incidences and two ray counts.
 // The mirror spike's facet is left out of 1-3 (the closed form there is a delta). Each capture is
-// looked up the three ways a table can reconstruct (TableLookup): the stored leaf averages
-// ("facets"), continuous over them ("continuous"), and noise-aware smoothed and continuous
-// ("smooth", the default) -- before and after, from the same rays.
+// looked up the four ways a table can reconstruct (TableLookup): the stored leaf averages
+// ("facets"), continuous over them ("continuous"), noise-aware smoothed and continuous
+// ("smooth", the default), and that blended with the reciprocal pair ("reciprocal") -- before
+// and after, from the same rays.
 //   folio_table_accuracy [--quick]    (--quick: 10x fewer rays, for the smoke test)
 #include <algorithm>
 #include <chrono>
@@ -36,10 +37,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-const TableLookup kLookups[] = {TableLookup::Facets, TableLookup::Continuous, TableLookup::Smooth};
+const TableLookup kLookups[] = {TableLookup::Facets, TableLookup::Continuous, TableLookup::Smooth,
+                                TableLookup::Reciprocal};
 
 const char* name_of(TableLookup l) {
-    return l == TableLookup::Facets ? "facets" : l == TableLookup::Continuous ? "continuous" : "smooth";
+    return l == TableLookup::Facets       ? "facets"
+           : l == TableLookup::Continuous ? "continuous"
+           : l == TableLookup::Smooth     ? "smooth"
+                                          : "reciprocal";
 }
 
 TableData slab_capture(int64_t rays) {
@@ -59,10 +64,13 @@ double closed_form(const Vec3& wi, const Vec3& wo) {
     return kSlab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
 }
 
-// The facet that holds the query's mirror direction: there the table holds the spike.
+// The facet that holds the query's mirror direction: there the table holds the spike (for the
+// reciprocal lookup, the facet of either pair).
 bool in_mirror_facet(const BrdfTable& t, const Vec3& wi, const Vec3& wo) {
     const GeodesicDome& dome = t.data().reflection.dome;
-    return dome.locate(t.dome_direction(wi, wo)) == dome.locate({0, 0, 1});
+    const int32_t mirror = dome.locate({0, 0, 1});
+    if (dome.locate(t.dome_direction(wi, wo)) == mirror) return true;
+    return t.lookup() == TableLookup::Reciprocal && dome.locate(t.dome_direction(wo, wi)) == mirror;
 }
 
 struct Errors {

@@ -90,6 +90,18 @@ void BM_TableF(benchmark::State& state) {
     if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
 }
 
+// The reciprocal lookup (TableLookup::Reciprocal) of the same table: two lookups per call.
+void BM_TableFReciprocal(benchmark::State& state) {
+    static const BrdfTable t(table().data(), "bench", TableLookup::Reciprocal);
+    const Queries& q = queries();
+    const double ns = time_ns_per_call(state, [&](int i) {
+        const Spectrum f = t.f(q.wi[i], q.wo[i]);
+        benchmark::DoNotOptimize(f[0]);
+    });
+    state.counters["ns_per_call"] = ns;
+    if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
+}
+
 void BM_TableSampleF(benchmark::State& state) {
     const BrdfTable& t = table();
     const Queries& q = queries();
@@ -155,6 +167,7 @@ void BM_AdaptiveCapture(benchmark::State& state) {
 BENCHMARK(BM_GgxF);
 BENCHMARK(BM_GgxSampleF);
 BENCHMARK(BM_TableF);
+BENCHMARK(BM_TableFReciprocal);
 BENCHMARK(BM_TableSampleF);
 BENCHMARK(BM_TableBytesAgainstDenseGrid)->Iterations(3);
 BENCHMARK(BM_AdaptiveCapture)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -270,12 +270,14 @@ TEST(BrdfTable, TransmissionBetweenIncidencesKeepsTheHorizonFallOff) {
 // independent captures: 40 seeds of a Lambert + GGX capture, f and f_stderr at interpolated
 // incidences and a spread of exits; the ratio of the observed spread to the mean reported error,
 // pooled over the points, lies within 15 % of 1 (40 seeds resolve a spread to about 11 % each).
-TEST(BrdfTable, StandardErrorBetweenSampledIncidencesIsTheSpreadOverSeeds) {
+class StandardErrorOverSeeds : public testing::TestWithParam<TableLookup> {};
+
+TEST_P(StandardErrorOverSeeds, BetweenSampledIncidencesIsTheSpreadOverSeeds) {
     const test::AnalyticBrdf brdf;
     const std::vector<double> thetas = {0, 20, 40, 60, 80};
     std::vector<BrdfTable> tables;
     for (uint64_t seed = 1; seed <= 40; ++seed)
-        tables.emplace_back(test::capture_analytic(brdf, thetas, {0}, 20000, seed));
+        tables.emplace_back(test::capture_analytic(brdf, thetas, {0}, 20000, seed), "seed", GetParam());
     double ratio2 = 0;
     int points = 0;
     for (double theta_i : {10.0, 30.0, 50.0, 70.0})
@@ -297,6 +299,54 @@ TEST(BrdfTable, StandardErrorBetweenSampledIncidencesIsTheSpreadOverSeeds) {
     const double ratio = std::sqrt(ratio2 / points);
     std::printf("observed spread / reported error between sampled incidences: %.3f\n", ratio);
     EXPECT_NEAR(ratio, 1.0, 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(BrdfTable, StandardErrorOverSeeds,
+                         testing::Values(TableLookup::Smooth, TableLookup::Reciprocal),
+                         [](const testing::TestParamInfo<TableLookup>& i) {
+                             return i.param == TableLookup::Smooth ? "Smooth" : "Reciprocal";
+                         });
+
+// The reciprocal lookup (brdf_table.h): where both directions lie inside the sampled thetas'
+// inner range, f(wi, wo) == f(wo, wi) to rounding (the shares swap with the pair); it is the
+// direct lookup's blend with the swapped one; a sample returns it; a table of s light is looked
+// up directly.
+TEST(BrdfTable, ReciprocalLookupIsReciprocal) {
+    const BrdfTable& direct = isotropic_table();
+    const BrdfTable t(direct.data(), "iso", TableLookup::Reciprocal);
+    std::mt19937_64 gen(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    int differ = 0;
+    for (int i = 0; i < 2000; ++i) {
+        // Thetas 0-75 deg (the last bracket, 60-80, ramps the reciprocal out over 75-80).
+        const Vec3 wi = direction_deg(75 * u(gen), 360 * u(gen)),
+                   wo = direction_deg(75 * u(gen), 360 * u(gen));
+        const double fo = t.f(wi, wo)[0], back = t.f(wo, wi)[0];
+        EXPECT_NEAR(fo, back, 1e-12 * std::max(fo, 1e-300));
+        // Between the two direct lookups, the cosine of each one's exit weighting it.
+        const double a = direct.f(wi, wo)[0], b = direct.f(wo, wi)[0];
+        EXPECT_NEAR(fo, (wo.z * a + wi.z * b) / (wi.z + wo.z), 1e-12 * std::max(fo, 1e-300));
+        if (std::fabs(a - b) > 1e-3 * a) ++differ;
+    }
+    EXPECT_GT(differ, 1000);  // the direct lookup is not reciprocal by itself
+    // A drawn exit carries the reciprocal lookup's f; its density is the direct one's.
+    for (double uc : {0.1, 0.5, 0.9}) {
+        const Vec3 wi = direction_deg(37, 20);
+        const std::optional<ExitSample> smp = t.sample_exit(wi, uc, 0.3, 0.7);
+        ASSERT_TRUE(smp);
+        EXPECT_DOUBLE_EQ(smp->f[0], t.f(wi, smp->wo)[0]);
+        EXPECT_DOUBLE_EQ(smp->pdf, direct.exit_pdf(wi, smp->wo));
+        EXPECT_DOUBLE_EQ(t.f_and_exit_pdf(wi, smp->wo).f[0], smp->f[0]);
+    }
+    // Beyond the last sampled theta the swapped lookup would only repeat it: the direct one alone.
+    const Vec3 wi = direction_deg(30, 0), grazing = direction_deg(85, 120);
+    EXPECT_DOUBLE_EQ(t.f(wi, grazing)[0], direct.f(wi, grazing)[0]);
+    // s light: its reciprocal is another channel.
+    TableData s_light = direct.data();
+    s_light.polarization = Polarization::S;
+    const BrdfTable s_direct(s_light, "s"), s_table(s_light, "s", TableLookup::Reciprocal);
+    EXPECT_EQ(s_table.f(direction_deg(20, 0), direction_deg(50, 100))[0],
+              s_direct.f(direction_deg(20, 0), direction_deg(50, 100))[0]);
 }
 
 TEST(BrdfTable, ExactAtSampledIncidencesContinuousAndSeamless) {
@@ -434,28 +484,32 @@ TEST(BrdfTable, SamplingMatchesPdfChiSquare) {
 }
 
 TEST(BrdfTable, StiffDirectionsGiveFiniteValues) {
-    const BrdfTable& t = isotropic_table();
-    Spectrum f, s;
-    for (const Vec3& wi : {direction_deg(0, 0), direction_deg(89.9, 0), direction_deg(89.9999999, 45),
-                           direction_deg(37, 359.9999999)}) {
-        for (const Vec3& wo : {mirror_direction(wi), wi, direction_deg(90, 10), direction_deg(89.9999, 180),
-                               direction_deg(0, 0), Vec3{0, 0, -1}}) {
-            f = t.f(wi, wo);
-            s = t.f_stderr(wi, wo);
-            const double p = t.exit_pdf(wi, wo);
-            EXPECT_TRUE(std::isfinite(f[0]) && f[0] >= 0);
-            EXPECT_TRUE(std::isfinite(s[0]) && s[0] >= 0);
-            EXPECT_TRUE(std::isfinite(p) && p >= 0);
-        }
-        for (double uc : {0.0, 0.5, 0.9999999999}) {
-            if (const std::optional<ExitSample> smp = t.sample_exit(wi, uc, 0.9999999999, 0.0)) {
-                EXPECT_TRUE(is_finite(smp->wo) && std::isfinite(smp->pdf) && smp->pdf > 0);
+    const BrdfTable reciprocal(isotropic_table().data(), "iso", TableLookup::Reciprocal);
+    for (const BrdfTable* table : {&isotropic_table(), &reciprocal}) {
+        const BrdfTable& t = *table;
+        Spectrum f, s;
+        for (const Vec3& wi : {direction_deg(0, 0), direction_deg(89.9, 0), direction_deg(89.9999999, 45),
+                               direction_deg(37, 359.9999999)}) {
+            for (const Vec3& wo : {mirror_direction(wi), wi, direction_deg(90, 10),
+                                   direction_deg(89.9999, 180), direction_deg(0, 0), Vec3{0, 0, -1}}) {
+                f = t.f(wi, wo);
+                s = t.f_stderr(wi, wo);
+                const double p = t.exit_pdf(wi, wo);
+                EXPECT_TRUE(std::isfinite(f[0]) && f[0] >= 0);
+                EXPECT_TRUE(std::isfinite(s[0]) && s[0] >= 0);
+                EXPECT_TRUE(std::isfinite(p) && p >= 0);
+            }
+            for (double uc : {0.0, 0.5, 0.9999999999}) {
+                if (const std::optional<ExitSample> smp = t.sample_exit(wi, uc, 0.9999999999, 0.0)) {
+                    EXPECT_TRUE(is_finite(smp->wo) && std::isfinite(smp->pdf) && smp->pdf > 0 &&
+                                std::isfinite(smp->f[0]) && smp->f[0] >= 0);
+                }
             }
         }
+        // Below the sheet: zero.
+        f = t.f(direction_deg(30, 0), Vec3{0, 0, -1});
+        EXPECT_EQ(f[0], 0.0);
     }
-    // Below the sheet: zero.
-    f = t.f(direction_deg(30, 0), Vec3{0, 0, -1});
-    EXPECT_EQ(f[0], 0.0);
 }
 
 }  // namespace

@@ -40,6 +40,18 @@ f, s = curve("facets"), curve("smooth")
 repeats = lambda c: sum(1 for a, b in zip(c, c[1:]) if a == b)
 assert repeats(f) > len(f) // 2 and repeats(s) == 0, (repeats(f), repeats(s), len(f))
 PY
+# --lookup reciprocal: inside the sampled thetas (this table's are 0/30/60) the pair and its
+# swap read the same value; the default lookup does not.
+"$table" eval "$tmp/a.gbrdf" --wi 20,0 --wo 35,100 --json --lookup reciprocal > "$tmp/r1.json" || fail "eval --lookup reciprocal"
+"$table" eval "$tmp/a.gbrdf" --wi 35,100 --wo 20,0 --json --lookup reciprocal > "$tmp/r2.json" || fail "eval --lookup reciprocal (swapped)"
+"$table" eval "$tmp/a.gbrdf" --wi 20,0 --wo 35,100 --json > "$tmp/s1.json" || fail "eval (default)"
+"$table" eval "$tmp/a.gbrdf" --wi 35,100 --wo 20,0 --json > "$tmp/s2.json" || fail "eval (default, swapped)"
+/usr/bin/python3 - "$tmp" <<'PY' || fail "eval --lookup reciprocal is reciprocal"
+import json, sys
+v = lambda n: json.load(open(f"{sys.argv[1]}/{n}.json"))["brdf"][0]
+assert abs(v("r1") - v("r2")) <= 1e-9 * v("r1"), (v("r1"), v("r2"))
+assert abs(v("s1") - v("s2")) > 1e-4 * v("s1"), (v("s1"), v("s2"))
+PY
 "$table" check "$tmp/a.gbrdf" > "$tmp/check.txt" || fail "check of a good table: $(cat "$tmp/check.txt")"
 "$table" merge "$tmp/a.gbrdf" "$tmp/b.gbrdf" -o "$tmp/m.gbrdf" > /dev/null || fail "merge"
 "$table" info "$tmp/m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['incidences'][0]['rays']==40000, d['incidences'][0]" || fail "merged ray count"
@@ -124,7 +136,7 @@ sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [600]/' "$model" > "$tmp/othe
 expect 1 "cannot merge tables of different models: the wavelengths differ" merge "$tmp/a.gbrdf" "$tmp/c.gbrdf" -o "$tmp/x.gbrdf"
 expect 1 "one is two-sided" merge "$tmp/a.gbrdf" "$tmp/two.gbrdf" -o "$tmp/x.gbrdf"
 expect 2 "" eval "$tmp/a.gbrdf"
-expect 2 "--lookup: nearest not in {smooth,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
+expect 2 "--lookup: nearest not in {smooth,reciprocal,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
 expect 1 "--resolution 2: expected 4..256" export "$tmp/a.gbrdf" -o "$tmp/x.bsdf" --resolution 2
 expect 1 "reflects only" eval "$tmp/a.bsdf" --wi 30,0 --wo 120,0
 head -c 200 "$tmp/a.bsdf" > "$tmp/cut.bsdf"

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "folio/brdf_table.h"
+#include "folio/rng.h"
 #include "folio/spherical_polygon.h"
 #include "folio/table_check.h"
 #include "folio/theory/clear_slab.h"
@@ -87,15 +88,23 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingAlbedoIsOne) {
 }
 
 // The table at 300 000 rays per incidence against the closed form at the query itself, sampled
-// (0/30/60/80) and interpolated (15/45/70) incidences, exits 5-85 deg at 30 deg azimuth steps:
-// RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 10 of 1499, at the
-// horizon, where a leaf spans the steep fall-off, and at 70 deg, between the two most grazing
-// incidences) and none beyond 4 sigma + 15 %. The mirror leaf (a delta there) and leaves too
-// few rays reach for a normal error (slivers at the horizon) are left out.
-TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
-    const BrdfTable& t = slab_table();
+// (0/30/60/80) and interpolated (15/45/70) incidences, exits 5-85 deg at 30 deg azimuth steps.
+// The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 10
+// of 1499, at the horizon, where a leaf spans the steep fall-off, and at 70 deg, between the two
+// most grazing incidences) and none beyond 4 sigma + 15 %. The reciprocal lookup: the same
+// bounds, RMS below 5.2 % (measured 5.1 % against 5.3 %, 8 values beyond 4 sigma + 3 %: this grid
+// is weighted to the horizon, exits up to 85 deg, beyond the last sampled theta, where the
+// reciprocal lookup steps aside). The mirror leaf (a delta there; for the reciprocal lookup either pair's)
+// and leaves too few rays reach for a normal error (slivers at the horizon) are left out.
+struct ClosedFormComparison {
     int checked = 0, outside = 0;
+    double rms = 0;
+};
+
+ClosedFormComparison compare_with_closed_form(const BrdfTable& t) {
+    ClosedFormComparison c;
     double worst = 0, sum_rel2 = 0, beyond = 0;
+    const int32_t mirror = t.data().reflection.dome.locate({0, 0, 1});
     for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {  // sampled, then interpolated
         for (double phi_i : {0.0, 140.0}) {
             const Vec3 wi = direction_deg(theta_i, phi_i);
@@ -106,16 +115,19 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
                     const Vec3 wo = direction_deg(theta_o, phi_o);
                     const LeafTruth truth = closed_form_over_leaf(t, wi, wo);
                     if (truth.specular || !truth.resolved) continue;
+                    if (t.lookup() == TableLookup::Reciprocal &&
+                        t.data().reflection.dome.locate(t.dome_direction(wo, wi)) == mirror)
+                        continue;
                     const double f = t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
                     const double point =
                         kSlab.diffuse_brdf(radians(theta_i), radians(theta_o), Polarization::Unpolarized);
-                    ++checked;
+                    ++c.checked;
                     const double dev = std::fabs(f - point);
                     worst = std::max(worst, dev / s);
                     sum_rel2 += (dev / point) * (dev / point);
                     beyond = std::max(beyond, (dev - 4 * s) / point);
                     if (dev > 4 * s + 0.03 * point) {
-                        ++outside;
+                        ++c.outside;
                         std::printf("beyond 4 sigma + 3 %%: wi %g,%g wo %g,%g: table %.4f +- %.4f, closed "
                                     "form %.4f\n",
                                     theta_i, phi_i, theta_o, phi_o, f, s, point);
@@ -126,13 +138,65 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
             }
         }
     }
+    c.rms = std::sqrt(sum_rel2 / c.checked);
     std::printf("clear slab on white: %d table values, %d beyond 4 sigma + 3 %%, worst %.2f sigma (4 sigma + "
-                "%.1f %%), "
-                "RMS %.2f %%\n",
-                checked, outside, worst, 100 * beyond, 100 * std::sqrt(sum_rel2 / checked));
-    EXPECT_GT(checked, 1400);
-    EXPECT_LE(outside, checked / 100);  // at most 1 % beyond 4 sigma + 3 %, all within 4 sigma + 15 %
-    EXPECT_LT(std::sqrt(sum_rel2 / checked), 0.06);
+                "%.1f %%), RMS %.2f %%\n",
+                c.checked, c.outside, worst, 100 * beyond, 100 * c.rms);
+    return c;
+}
+
+TEST(ValidationTable, ClearSlabOnWhiteBackingMatchesTheClosedForm) {
+    const ClosedFormComparison c = compare_with_closed_form(slab_table());
+    EXPECT_GT(c.checked, 1400);
+    EXPECT_LE(c.outside, c.checked / 100);  // at most 1 % beyond 4 sigma + 3 %, all within 4 sigma + 15 %
+    EXPECT_LT(c.rms, 0.06);
+}
+
+TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
+    const BrdfTable t(slab_table().data(), "slab", TableLookup::Reciprocal);
+    const ClosedFormComparison c = compare_with_closed_form(t);
+    EXPECT_GT(c.checked, 1300);
+    EXPECT_LE(c.outside, c.checked / 100);
+    EXPECT_LT(c.rms, 0.052);
+}
+
+// A quick capture (30 000 rays per incidence, 0/30/60/80 deg) at 10^4 random direction pairs
+// below 80 deg against the closed form at the pair: RMS relative error 4.4 % with the default
+// lookup (the test allows 4.6 %), 3.4 % with the reciprocal one (allowed 3.6 %). The pairs whose
+// lookup holds the mirror spike (a delta there) are left out.
+TEST(ValidationTable, QuickCaptureAtRandomPairs) {
+    ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
+    m.theta_deg = {0, 30, 60, 80};
+    SimOptions o;
+    o.rays = 30000;
+    o.threads = 2;
+    o.capture_table = true;
+    const TableData d = *simulate(m, o).table;
+    const BrdfTable smooth(d, "slab"), reciprocal(d, "slab", TableLookup::Reciprocal);
+    const GeodesicDome& dome = d.reflection.dome;
+    const int32_t mirror = dome.locate({0, 0, 1});
+    Rng rng(5, 1);
+    double sum_smooth = 0, sum_reciprocal = 0;
+    int n = 0;
+    for (int i = 0; i < 10000; ++i) {
+        const Vec3 wi = direction_deg(80 * rng.uniform(), 360 * rng.uniform());
+        const double cos_o = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+        const Vec3 wo = spherical_direction(std::acos(cos_o), 2 * kPi * rng.uniform());
+        if (dome.locate(smooth.dome_direction(wi, wo)) == mirror ||
+            dome.locate(smooth.dome_direction(wo, wi)) == mirror)
+            continue;
+        const double truth = kSlab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
+        const double a = (smooth.f(wi, wo)[0] - truth) / truth, b = (reciprocal.f(wi, wo)[0] - truth) / truth;
+        sum_smooth += a * a;
+        sum_reciprocal += b * b;
+        ++n;
+    }
+    const double rms_smooth = std::sqrt(sum_smooth / n), rms_reciprocal = std::sqrt(sum_reciprocal / n);
+    std::printf("30 000 rays, %d random pairs below 80 deg: RMS %.2f %% (smooth), %.2f %% (reciprocal)\n", n,
+                100 * rms_smooth, 100 * rms_reciprocal);
+    EXPECT_GT(n, 9500);
+    EXPECT_LT(rms_smooth, 0.046);
+    EXPECT_LT(rms_reciprocal, 0.036);
 }
 
 TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {

@@ -42,6 +42,33 @@
 //   exit_pdf(wi, wo) = sum_k P_k (E_kL / E_k) g_kL(v_k) |d omega_k / d omega|,
 // v_k the lookup of k and L its leaf, the warp's Jacobian stretch sin(rho_k) / sin(rho);
 // directions that land below the sheet are returned as failures, so it integrates to <= 1.
+//
+// TableLookup::Reciprocal: Helmholtz reciprocity, f(wi, wo) = f(wo, wi) for a passive sheet under
+// unpolarised light, gives every reflection value a second estimate from the same table: the
+// lookup with the directions swapped, which reads other sampled incidences and other facets. The
+// two err most in different places -- the direct one where wo is grazing (one facet spans the
+// horizon fall-off, reconstructed piecewise linearly) or wi lies between sampled incidences, the
+// reciprocal one where wi is grazing or wo lies between them -- so each is weighted by the cosine
+// of its own exit. The reciprocal's share is scaled by how far its incidence wo lies inside the
+// sampled thetas, s_o: 1 inside, falling linearly to 0 over the outer quarter of the last bracket
+// (and the outer half of the first, when it does not start at normal incidence), 0 beyond, where
+// a lookup only repeats the nearest sampled theta (up to 56 % off at 85 deg for a slab sampled to
+// 80 deg). The direct one's share likewise by s_i, 1 up to the last sampled theta (where it is
+// exact in theta) and 0 half-way from there to the horizon, what it takes away going to the
+// reciprocal as far as s_o lets:
+//   f = a f(wi, wo) + b f(wo, wi),  A = cos theta_o / (cos theta_i + cos theta_o),
+//   b = s_o (1 - A s_i),  a = 1 - b.
+// On a clear slab captured at 0/30/60/80 deg this takes the RMS error at random pairs below 80 deg
+// from 4.4 % to 3.4 % at 30 000 rays per incidence, on Lambert + GGX captures from 10.2 % to 6.9 %
+// (10 incidences, 30 000 rays) and from 3.5 % to 2.7 % (300 000) (folio_table_accuracy; a
+// quarter rather than half the last bracket for the ramp was the better of the two on both).
+// The standard error is the blend's, the two lookups independent unless they read a common
+// (incidence, leaf), as near the retro direction wo = wi, where they are taken as one (over 40
+// seeds the spread is 1.11x the reported error). Sampling still draws from the direct
+// reconstruction (sample_exit returns the blended f with the direct density), and each lookup
+// costs two. Tables of s or p light are looked up directly: the reciprocal of a polarised
+// channel is another channel.
+//
 // TableBsdf (table_bsdf.h) presents a table in the convention of bsdf.h.
 #include <cstdint>
 #include <memory>
@@ -75,7 +102,8 @@ class BrdfTable {
     const DomeReconstruction& reflection() const { return m_reflection; }
     int wavelength_count() const { return static_cast<int>(m_data.wavelength_count()); }
 
-    /// f(wi, wo) for light from wi: the blend of wi's neighbouring incidences.
+    /// f(wi, wo) for light from wi: the blend of wi's neighbouring incidences (and, under
+    /// TableLookup::Reciprocal, of wo's).
     Spectrum f(const Vec3& wi, const Vec3& wo) const;
     /// Draws an exit wo for the incidence wi with density exit_pdf(wi, wo).
     std::optional<ExitSample> sample_exit(const Vec3& wi, double uc, double u1, double u2) const;
@@ -200,6 +228,14 @@ class BrdfTable {
                                           double u2) const;
     /// The standard error of the interpolated value at the points p of reconstruction r.
     Spectrum stderr_at(const Query& q, const DomeReconstruction& r, const SlotPoints& p) const;
+    /// The reflection value at the query q's points `at` for the pair (wi, wo), into out (zero):
+    /// the interpolation, blended with the reciprocal pair's under TableLookup::Reciprocal.
+    void reflection_value(const Query& q, const Vec3& wi, const Vec3& wo, const SlotPoints& at,
+                          Spectrum& out) const;
+    /// The weights a (of the pair wi, wo) and b (of the reciprocal wo, wi) of that blend.
+    void reciprocal_weights(const Vec3& wi, const Vec3& wo, double& a, double& b) const;
+    /// Whether two lookups read a common (incidence, leaf) of the reflection dome.
+    bool share_a_leaf(const Query& q, const SlotPoints& p, const Query& r, const SlotPoints& s) const;
     /// Adds the interpolated value at the points p of reconstruction r (reflection or
     /// transmission) into out.
     void interpolate(const Query& q, const DomeReconstruction& r, const SlotPoints& p, Spectrum& out) const;
@@ -231,6 +267,8 @@ class BrdfTable {
     };
     Sampling m_sampling[2];                   // reflection, transmission
     std::shared_ptr<const BrdfTable> m_back;  // the back side, or null
+    bool m_reciprocal = false;                // TableLookup::Reciprocal on an unpolarised table
+    double m_recip_lo = 0, m_recip_lo_in = 0, m_recip_hi_in = 0, m_recip_hi = 0;  // its ramps (radians)
 };
 
 }  // namespace folio

@@ -64,6 +64,7 @@ enum class TableLookup {
     Smooth,      ///< noise-aware smoothing, then continuous (the default)
     Continuous,  ///< continuous over the stored leaf averages
     Facets,      ///< the stored leaf averages, constant over each leaf (what the capture stored)
+    Reciprocal,  ///< Smooth, each reflection value blended with its reciprocal (brdf_table.h)
 };
 
 class DomeReconstruction {
