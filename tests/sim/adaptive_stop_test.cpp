@@ -80,5 +80,46 @@ TEST(AdaptiveStop, TheModelKeyIsParsedAndCheckedByName) {
     }
 }
 
+// capture.pilot_rays sets the pilot apart from the main pass's count: the pilot decides how far
+// the dome refines (a stronger one resolves smaller differences), and its rays are the
+// report's; 0 keeps the default.
+TEST(AdaptiveStop, ThePilotCanBeSetApartFromTheCap) {
+    ModelSpec m = slab("median", 0.05);
+    m.capture.stop_when = StopWhen::Rays;
+    SimOptions o;
+    o.rays = 400000;  // enough main-pass rays that the children a pilot tells apart can be resolved
+    o.threads = 2;
+    o.capture_table = true;
+    m.capture.pilot_rays = 8192;
+    const Report small = simulate(m, o);
+    m.capture.pilot_rays = 200000;
+    const Report large = simulate(m, o);
+    m.capture.pilot_rays = 0;
+    const Report fallback = simulate(m, o);
+    EXPECT_EQ(small.pilot_rays_per_incidence, 8192);
+    EXPECT_EQ(large.pilot_rays_per_incidence, 200000);
+    EXPECT_EQ(fallback.pilot_rays_per_incidence, 40000);  // a tenth of the rays
+    std::printf("reflection facets: pilot 8192: %d, 40 000: %d, 200 000: %d\n",
+                small.table->reflection.dome.leaf_count(), fallback.table->reflection.dome.leaf_count(),
+                large.table->reflection.dome.leaf_count());
+    // Which way depends on the sheet: on this slab a weak pilot splits a few facets on noise
+    // (measured 350, 347, 338); on newsprint-45 a 500 000-ray pilot resolved 1 925 facets where
+    // 24 000 rays resolved 320 (docs/grades.md).
+    EXPECT_NE(small.table->reflection.dome.leaf_count(), large.table->reflection.dome.leaf_count());
+    // Parsed from the model file and checked by name.
+    const std::string base = R"({"name": "s", "light": {"wavelengths_nm": [550]},
+        "incidence": {"theta_deg": [0], "phi_deg": [0]}, "rays_per_incidence": 1000,
+        "sample": {"tile_um": [10, 10], "backing": "white", "components": [
+          {"type": "layers", "count": 1, "material": "cellulose", "thickness_um": 5}]},
+        "materials": {"cellulose": {"ior": 1.5}}, "capture": {"pilot_rays": )";
+    EXPECT_EQ(parse_model(parse_json_text(base + "30000}}", "m.json"), "m.json").capture.pilot_rays, 30000);
+    try {
+        parse_model(parse_json_text(base + "0}}", "m.json"), "m.json");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("pilot_rays"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace
 }  // namespace folio

@@ -187,6 +187,8 @@ ModelSpec parse_model(const Json& document, const std::string& file) {
         m.capture.transmission = capture.boolean("transmission", false);
         m.capture.max_depth = static_cast<int>(capture.integer("max_depth", 0, 10, m.capture.max_depth));
         m.capture.target_rel_error = capture.positive("target_rel_error", m.capture.target_rel_error);
+        if (capture.has("pilot_rays"))
+            m.capture.pilot_rays = capture.integer("pilot_rays", 1, kMaxRaysPerIncidence, 1);
         if (capture.has("stop_when")) {
             const std::string stop = capture.string("stop_when");
             if (stop == "median")

@@ -47,12 +47,15 @@ struct RayBudget {
     int64_t incidences = 0;
     int64_t all_rays = 0;  ///< what progress counts to
 
-    RayBudget(int64_t rays_per_incidence, int64_t incidence_count, bool table)
+    RayBudget(int64_t rays_per_incidence, int64_t incidence_count, bool table, int64_t pilot_rays_asked)
         : rays(rays_per_incidence), incidences(incidence_count) {
-        // 10 % of the rays, at least 20 000 (or all of them) and at most 500 000.
+        // capture.pilot_rays, or 10 % of the rays, at least 20 000 (or all of them) and at most
+        // 500 000.
         if (table)
             pilot_rays =
-                std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
+                pilot_rays_asked > 0
+                    ? pilot_rays_asked
+                    : std::min<int64_t>(std::max<int64_t>(std::min<int64_t>(rays, 20000), rays / 10), 500000);
         pilot_chunks = (pilot_rays + kChunkRays - 1) / kChunkRays;
         main_chunks = (rays + kChunkRays - 1) / kChunkRays;
         block_chunks = std::max<int64_t>(1, main_chunks / 16);
@@ -125,7 +128,8 @@ class Simulation {
     Simulation(const ModelSpec& model, const SimOptions& options)
         : m_model(model), m_options(options), m_incidences(model.incidences()),
           m_budget(options.rays > 0 ? options.rays : model.rays_per_incidence,
-                   static_cast<int64_t>(m_incidences.size()), options.capture_table) {
+                   static_cast<int64_t>(m_incidences.size()), options.capture_table,
+                   model.capture.pilot_rays) {
         m_report.model_name = model.name;
         m_report.wavelengths_nm = model.wavelengths_nm;
         const RunSeeds seeds = run_seeds(model, options.seed, options.ray_seed);

@@ -39,6 +39,9 @@ struct CaptureSpec {
     Sampling sampling = Sampling::Random;
     int max_depth = 5;
     double target_rel_error = 0.05;
+    /// Pilot rays per incidence of a table capture; 0: a tenth of rays_per_incidence, at least
+    /// 20 000 (or all of them) and at most 500 000. The pilot decides how far the dome refines.
+    int64_t pilot_rays = 0;
     /// Thin-film stacks: "analytic" (Rouard's recursion) or "branch" (every partial wave).
     optics::FilmMode film_mode = optics::FilmMode::Analytic;
     double film_tolerance = 1e-6;  ///< branch mode: the smallest partial-wave amplitude followed
