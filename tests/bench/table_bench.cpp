@@ -79,8 +79,8 @@ void BM_GgxSampleF(benchmark::State& state) {
     state.counters["ns_per_call"] = g_ggx_sample_ns;
 }
 
-void BM_TableF(benchmark::State& state) {
-    const BrdfTable& t = table();
+// f of table t over the queries, and its ratio to GGX's f in the same run.
+void time_table_f(benchmark::State& state, const BrdfTable& t) {
     const Queries& q = queries();
     const double ns = time_ns_per_call(state, [&](int i) {
         const Spectrum f = t.f(q.wi[i], q.wo[i]);
@@ -90,16 +90,14 @@ void BM_TableF(benchmark::State& state) {
     if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
 }
 
+void BM_TableF(benchmark::State& state) {
+    time_table_f(state, table());
+}
+
 // The reciprocal lookup (TableLookup::Reciprocal) of the same table: two lookups per call.
 void BM_TableFReciprocal(benchmark::State& state) {
     static const BrdfTable t(table().data(), "bench", TableLookup::Reciprocal);
-    const Queries& q = queries();
-    const double ns = time_ns_per_call(state, [&](int i) {
-        const Spectrum f = t.f(q.wi[i], q.wo[i]);
-        benchmark::DoNotOptimize(f[0]);
-    });
-    state.counters["ns_per_call"] = ns;
-    if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
+    time_table_f(state, t);
 }
 
 void BM_TableSampleF(benchmark::State& state) {
