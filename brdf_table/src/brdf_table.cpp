@@ -318,10 +318,6 @@ double ramp(double theta, double one, double zero) {
     return std::clamp((zero - theta) / (zero - one), 0.0, 1.0);
 }
 
-double theta_of_direction(const Vec3& w) {
-    return std::atan2(std::sqrt(w.x * w.x + w.y * w.y), w.z);
-}
-
 }  // namespace
 
 void BrdfTable::reciprocal_weights(const Vec3& wi, const Vec3& wo, double& a, double& b) const {
@@ -331,7 +327,7 @@ void BrdfTable::reciprocal_weights(const Vec3& wi, const Vec3& wo, double& a, do
     // the last bracket, 0 at its end and beyond; likewise over the outer half of the first when
     // it is not normal incidence); s_i: the direct one's wi, 1 up to the last sampled theta and 0
     // half-way from it to the horizon (at a sampled theta the direct lookup is exact in theta).
-    const double theta_i = theta_of_direction(wi), theta_o = theta_of_direction(wo);
+    const double theta_i = theta_of(wi), theta_o = theta_of(wo);
     const double so = ramp(theta_o, m_recip_hi_in, m_recip_hi) * ramp(theta_o, m_recip_lo_in, m_recip_lo);
     const double si = ramp(theta_i, m_recip_hi, 0.5 * (m_recip_hi + 0.5 * kPi)) *
                       ramp(theta_i, m_recip_lo, 0.5 * m_recip_lo);

@@ -303,8 +303,13 @@ class Simulation {
     /// pilot again -- the same rays, so the same domes and table.
     void stop_before_main_pass() {
         write_side_unbegun();
-        throw Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
-                    "; continue it with --resume " + m_options.checkpoint_path);
+        throw interrupted();
+    }
+
+    /// What a stopped run throws, naming its checkpoint.
+    Error interrupted() const {
+        return Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
+                     "; continue it with --resume " + m_options.checkpoint_path);
     }
 
     /// The results of the side being captured.
@@ -653,7 +658,7 @@ class Simulation {
                     // (items not begun return at once; the caller throws). Throwing from here
                     // would leave the merged item pending, to be merged again.
                     if (m_options.checkpoint_path.empty() || m_interrupted) return;
-                    const bool stop = m_options.stop_requested && m_options.stop_requested->load();
+                    const bool stop = stop_requested();
                     if (stop || seconds_since(m_last_checkpoint) >= m_options.checkpoint_every_s)
                         write_checkpoint_now(b0, active, item + 1);
                     if (stop) m_interrupted = true;
@@ -662,9 +667,7 @@ class Simulation {
                     report_progress(traced + rays_before[static_cast<size_t>(merged + skip)] -
                                     rays_before[static_cast<size_t>(skip)]);
                 });
-            if (m_interrupted)
-                throw Error("interrupted: the capture so far is in " + m_options.checkpoint_path +
-                            "; continue it with --resume " + m_options.checkpoint_path);
+            if (m_interrupted) throw interrupted();
             traced += rays_before.back();
             const Clock::time_point tx = Clock::now();
             if (m_options.ranks && shares() > 1)
