@@ -7,6 +7,7 @@ add_library(folio_table STATIC
   src/dome_locator.cpp
   src/dome_reconstruction.cpp
   src/spherical_polygon.cpp
+  src/entry_coding.cpp
   src/gbrdf_format.cpp
   src/brdf_table.cpp
   src/table_builder.cpp

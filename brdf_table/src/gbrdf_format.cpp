@@ -1,5 +1,6 @@
 #include "folio/gbrdf_format.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "folio/crc32.h"
+#include "folio/entry_coding.h"
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
 #include "folio/output_file.h"
@@ -90,25 +92,48 @@ void check_dome_consistency(const TaggedDome& d, size_t W, size_t incidences, co
     }
 }
 
-void put_dome(Writer& w, const TaggedDome& d, size_t W) {
+std::vector<uint16_t> codes_of(const std::vector<double>& values) {
+    std::vector<uint16_t> out(values.size());
+    std::transform(values.begin(), values.end(), out.begin(), LogQuantizer::encode);
+    return out;
+}
+std::vector<double> values_of(const std::vector<uint16_t>& codes) {
+    std::vector<double> out(codes.size());
+    std::transform(codes.begin(), codes.end(), out.begin(), LogQuantizer::decode);
+    return out;
+}
+
+void put_dome(Writer& w, const TaggedDome& d, size_t W, size_t incidences, GbrdfLayout layout) {
     const std::vector<bool> bits = d.dome.split_bits();
     std::vector<uint8_t> packed((bits.size() + 7) / 8, 0);
     for (size_t i = 0; i < bits.size(); ++i)
         if (bits[i]) packed[i / 8] = static_cast<uint8_t>(packed[i / 8] | (1u << (i % 8)));
     w.bytes.insert(w.bytes.end(), packed.begin(), packed.end());
+    EntryCodes codes;
+    codes.leaf_begin = d.leaf_begin;
+    codes.tag = d.tag;
+    codes.value = codes_of(d.value);
+    codes.stderr_ = codes_of(d.stderr_);
+    if (layout == GbrdfLayout::Coded) {
+        const std::vector<uint8_t> coded = encode_entry_codes(codes, W, incidences, d.dome);
+        w.put<uint32_t>(static_cast<uint32_t>(coded.size()));
+        w.bytes.insert(w.bytes.end(), coded.begin(), coded.end());
+        return;
+    }
     for (int32_t l = 0; l < d.dome.leaf_count(); ++l)
         w.put<uint16_t>(static_cast<uint16_t>(d.leaf_begin[l + 1] - d.leaf_begin[l]));
-    for (uint16_t t : d.tag)
+    for (uint16_t t : codes.tag)
         w.put<uint16_t>(t);
-    for (size_t i = 0; i < d.tag.size() * W; ++i)
-        w.put<uint16_t>(LogQuantizer::encode(d.value[i]));
-    for (size_t i = 0; i < d.tag.size() * W; ++i)
-        w.put<uint16_t>(LogQuantizer::encode(d.stderr_[i]));
+    for (uint16_t c : codes.value)
+        w.put<uint16_t>(c);
+    for (uint16_t c : codes.stderr_)
+        w.put<uint16_t>(c);
 }
 
 TaggedDome get_dome(Reader& r, uint32_t nodes, uint32_t leaves, uint32_t entries, size_t W, size_t incidences,
-                    int max_depth, const std::string& where) {
-    // Sizes were checked against the file length by the caller, so these allocations are bounded.
+                    int max_depth, const std::string& where, GbrdfLayout layout) {
+    // Sizes were checked against the file length by the caller (Plain), or are checked against
+    // the coded stream's length before anything is allocated (Coded).
     const size_t packed = (static_cast<size_t>(nodes) + 7) / 8;
     r.need(packed);
     std::vector<bool> bits(nodes);
@@ -120,25 +145,36 @@ TaggedDome get_dome(Reader& r, uint32_t nodes, uint32_t leaves, uint32_t entries
     if (static_cast<uint32_t>(d.dome.leaf_count()) != leaves)
         r.fail(where + ": the tree has " + std::to_string(d.dome.leaf_count()) + " leaves, the header says " +
                std::to_string(leaves));
-    d.leaf_begin.assign(leaves + 1, 0);
-    for (uint32_t l = 0; l < leaves; ++l) {
-        const uint16_t n = r.get<uint16_t>();
-        if (n > incidences)
-            r.fail(where + ": leaf " + std::to_string(l) + " has more entries than incidences");
-        d.leaf_begin[l + 1] = d.leaf_begin[l] + n;
+    EntryCodes codes;
+    if (layout == GbrdfLayout::Coded) {
+        const uint32_t bytes = r.get<uint32_t>();
+        r.need(bytes);
+        codes = decode_entry_codes(r.here(), bytes, d.dome, entries, W, incidences, where);
+        r.skip(bytes);
+    } else {
+        codes.leaf_begin.assign(leaves + 1, 0);
+        for (uint32_t l = 0; l < leaves; ++l) {
+            const uint16_t n = r.get<uint16_t>();
+            if (n > incidences)
+                r.fail(where + ": leaf " + std::to_string(l) + " has more entries than incidences");
+            codes.leaf_begin[l + 1] = codes.leaf_begin[l] + n;
+        }
+        if (codes.leaf_begin[leaves] != entries)
+            r.fail(where + ": the leaves hold " + std::to_string(codes.leaf_begin[leaves]) +
+                   " entries, the header says " + std::to_string(entries));
+        codes.tag.resize(entries);
+        for (uint32_t e = 0; e < entries; ++e)
+            codes.tag[e] = r.get<uint16_t>();
+        for (auto* c : {&codes.value, &codes.stderr_}) {
+            c->resize(static_cast<size_t>(entries) * W);
+            for (uint16_t& x : *c)
+                x = r.get<uint16_t>();
+        }
     }
-    if (d.leaf_begin[leaves] != entries)
-        r.fail(where + ": the leaves hold " + std::to_string(d.leaf_begin[leaves]) +
-               " entries, the header says " + std::to_string(entries));
-    d.tag.resize(entries);
-    for (uint32_t e = 0; e < entries; ++e)
-        d.tag[e] = r.get<uint16_t>();
-    d.value.resize(static_cast<size_t>(entries) * W);
-    d.stderr_.resize(static_cast<size_t>(entries) * W);
-    for (double& v : d.value)
-        v = LogQuantizer::decode(r.get<uint16_t>());
-    for (double& v : d.stderr_)
-        v = LogQuantizer::decode(r.get<uint16_t>());
+    d.leaf_begin = std::move(codes.leaf_begin);
+    d.tag = std::move(codes.tag);
+    d.value = values_of(codes.value);
+    d.stderr_ = values_of(codes.stderr_);
     check_dome_consistency(d, W, incidences, where);
     return d;
 }
@@ -161,7 +197,13 @@ int64_t TaggedDome::find(int32_t leaf, uint16_t incidence) const {
     return (lo < leaf_begin[leaf + 1] && tag[lo] == incidence) ? static_cast<int64_t>(lo) : -1;
 }
 
-std::vector<uint8_t> encode_gbrdf(const TableData& t) {
+namespace {
+
+uint32_t version_of(GbrdfLayout layout, bool has_back) {
+    return layout == GbrdfLayout::Coded ? 3u : has_back ? 2u : 1u;
+}
+
+std::vector<uint8_t> encode(const TableData& t, GbrdfLayout layout) {
     const size_t W = t.wavelength_count();
     const std::string where = t.name.empty() ? "table" : t.name;
     if (W < 1 || W > static_cast<size_t>(kMaxWavelengths))
@@ -190,12 +232,12 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
         if (t.back->back) throw Error(where + ": the back side of a table cannot have a back side");
         if (t.back->wavelengths_nm != t.wavelengths_nm || t.back->polarization != t.polarization)
             throw Error(where + ": the back side needs the front's wavelengths and polarisation");
-        back = encode_gbrdf(*t.back);
+        back = encode(*t.back, layout);
     }
 
     Writer w;
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
-    w.put<uint32_t>(t.format_version());
+    w.put<uint32_t>(version_of(layout, t.back != nullptr));
     w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) |
                     (t.isotropy_assumed ? 4u : 0u) | (t.back ? 8u : 0u) |
                     (polarization_code(t.polarization) << 8));
@@ -222,14 +264,20 @@ std::vector<uint8_t> encode_gbrdf(const TableData& t) {
             for (double x : *v)
                 w.put<float>(static_cast<float>(x));
     }
-    put_dome(w, t.reflection, W);
-    if (t.has_transmission) put_dome(w, t.transmission, W);
+    put_dome(w, t.reflection, W, t.incidences.size(), layout);
+    if (t.has_transmission) put_dome(w, t.transmission, W, t.incidences.size(), layout);
     if (t.back) {
         w.put<uint64_t>(back.size());
         w.bytes.insert(w.bytes.end(), back.begin(), back.end());
     }
     w.put<uint32_t>(crc32(w.bytes.data(), w.bytes.size()));
     return w.bytes;
+}
+
+}  // namespace
+
+std::vector<uint8_t> encode_gbrdf(const TableData& t) {
+    return encode(t, t.layout);
 }
 
 void write_gbrdf(const TableData& table, const std::string& path) {
@@ -250,7 +298,8 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     const uint32_t flags = r.get<uint32_t>();
     if (flags & ~0x30Fu) r.fail("unknown flags");
     const bool has_back = flags & 8u;
-    if (has_back != (version == 2))
+    const GbrdfLayout layout = version == 3 ? GbrdfLayout::Coded : GbrdfLayout::Plain;
+    if (version != 3 && has_back != (version == 2))
         r.fail(has_back ? "a back side in a version-1 file" : "a version-2 file without a back side");
     if ((flags & 4u) && !(flags & 1u)) r.fail("isotropy assumed on an anisotropic table");
     const uint32_t W = r.get<uint32_t>(), I = r.get<uint32_t>();
@@ -273,27 +322,28 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
     const bool transmission = flags & 2u;
     if (!transmission && (counts[1][0] || counts[1][1] || counts[1][2]))
         r.fail("transmission counts without the transmission flag");
-    // The whole size follows from the header: compare before allocating anything.
+    // Plain: the whole size follows from the header, compared before allocating anything. Coded:
+    // the least it can be (each dome's stream its own length, checked as it is read).
     uint64_t expected = kHeaderBytes + name_bytes + 8ull * W + static_cast<uint64_t>(I) * (24ull + 16ull * W);
     for (int d = 0; d < (transmission ? 2 : 1); ++d) {
         const uint64_t nodes = counts[d][0], leaves = counts[d][1], entries = counts[d][2];
         if (nodes < 20 || leaves < 20 || leaves > nodes || entries > leaves * static_cast<uint64_t>(I))
             r.fail("impossible tree counts (nodes " + std::to_string(nodes) + ", leaves " +
                    std::to_string(leaves) + ")");
-        expected += dome_bytes(nodes, leaves, entries, W);
+        expected +=
+            layout == GbrdfLayout::Coded ? (nodes + 7) / 8 + 4 : dome_bytes(nodes, leaves, entries, W);
     }
-    const uint64_t front_bytes = expected;
     uint64_t back_bytes = 0;
-    if (has_back) {
-        if (front_bytes + 8 > size) r.fail("truncated before the back side");
-        std::memcpy(&back_bytes, data + front_bytes, 8);
+    if (has_back && layout == GbrdfLayout::Plain) {
+        if (expected + 8 > size) r.fail("truncated before the back side");
+        std::memcpy(&back_bytes, data + expected, 8);
         if (back_bytes > size) r.fail("the back side is longer than the file");
         expected += 8 + back_bytes;
     }
     expected += 4;
-    if (expected != size)
-        r.fail("the header describes " + std::to_string(expected) + " bytes but the file has " +
-               std::to_string(size));
+    if (layout == GbrdfLayout::Plain ? expected != size : expected > size)
+        r.fail("the header describes " + std::string(layout == GbrdfLayout::Coded ? "at least " : "") +
+               std::to_string(expected) + " bytes but the file has " + std::to_string(size));
     uint32_t stored_crc;
     std::memcpy(&stored_crc, data + size - 4, 4);
 #ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // the fuzzer explores past the checksum
@@ -303,6 +353,7 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
 #endif
 
     TableData t;
+    t.layout = layout;
     t.isotropic = flags & 1u;
     t.isotropy_assumed = flags & 4u;
     t.has_transmission = transmission;
@@ -339,19 +390,31 @@ TableData decode_gbrdf(const uint8_t* data, size_t size, const std::string& name
         }
         t.incidences.push_back(std::move(inc));
     }
-    t.reflection =
-        get_dome(r, counts[0][0], counts[0][1], counts[0][2], W, I, t.max_depth, name + " (reflection dome)");
+    t.reflection = get_dome(r, counts[0][0], counts[0][1], counts[0][2], W, I, t.max_depth,
+                            name + " (reflection dome)", layout);
     if (transmission)
         t.transmission = get_dome(r, counts[1][0], counts[1][1], counts[1][2], W, I, t.max_depth,
-                                  name + " (transmission dome)");
+                                  name + " (transmission dome)", layout);
     if (has_back) {
+        if (layout == GbrdfLayout::Coded) {
+            back_bytes = r.get<uint64_t>();
+            if (r.pos() + 4 > size || back_bytes > size - 4 - r.pos())
+                r.fail("the back side is longer than the file");
+        } else {
+            r.skip(8);
+        }
+        const size_t back_at = r.pos();
+        r.skip(static_cast<size_t>(back_bytes));
         auto back = std::make_shared<TableData>(
-            decode_gbrdf(data + front_bytes + 8, static_cast<size_t>(back_bytes), name + " (back side)"));
+            decode_gbrdf(data + back_at, static_cast<size_t>(back_bytes), name + " (back side)"));
         if (back->back) r.fail("the back side has a back side");
         if (back->wavelengths_nm != t.wavelengths_nm || back->polarization != t.polarization)
             r.fail("the back side's wavelengths or polarisation differ from the front's");
         t.back = std::move(back);
     }
+    if (r.pos() + 4 != size)
+        r.fail("the domes end at byte " + std::to_string(r.pos()) + " but the file has " +
+               std::to_string(size) + " (4 of them the checksum)");
     return t;
 }
 

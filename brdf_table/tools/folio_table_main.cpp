@@ -180,6 +180,20 @@ int rgl_eval(const std::string& path, const std::string& wi_text, const std::str
     return 0;
 }
 
+// The same table in another layout: version 3 (coded, the default) or 1 (plain; 2 with a back
+// side) for readers of the older versions. The values and errors are the same codes either way.
+int convert(const std::string& path, const std::string& out, int version) {
+    folio::TableData d = folio::read_gbrdf(path);
+    d.layout = version == 3 ? folio::GbrdfLayout::Coded : folio::GbrdfLayout::Plain;
+    folio::write_gbrdf(d, out);
+    std::cout << Json{{"format_version", d.format_version()},
+                      {"bytes", file_size(out)},
+                      {"from_bytes", file_size(path)}}
+                     .dump()
+              << "\n";
+    return 0;
+}
+
 int info(const std::string& path, bool json) {
     if (folio::file_is_tensor_file(path)) return rgl_info(path, json);
     const folio::BrdfTable table = folio::BrdfTable::load(path);
@@ -482,6 +496,15 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(1, 10000000));
     c_export->add_flag("--json", json, "the report as JSON");
+    CLI::App* c_convert = app.add_subcommand(
+        "convert", "rewrite a table as format version 3 (coded, the default) or 1 (plain, 2 when two-sided)");
+    c_convert->add_option("file", file, "table (.gbrdf)")->required();
+    c_convert->add_option("-o,--output", out, "the rewritten table")->required();
+    int format_version = 3;
+    c_convert
+        ->add_option("--format-version", format_version, "3 (coded entries) or 1 (plain; 2 when two-sided)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({1, 3}));
     return folio::tool_main("folio-table", app, argc, argv, [&] {
         if (c_info->parsed()) return info(file, json);
         const folio::TableLookup lookup = lookups.at(lookup_name);
@@ -490,6 +513,7 @@ int main(int argc, char** argv) {
         if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(merge_files, out, merge_report);
         if (c_export->parsed()) return export_rgl(file, out, rgl, pairs, json);
+        if (c_convert->parsed()) return convert(file, out, format_version);
         return 0;
     });
 }

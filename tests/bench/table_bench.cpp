@@ -12,6 +12,7 @@
 #include "folio/model/model_spec.h"
 #include "folio/run/simulate.h"
 #include "support/analytic_table.h"
+#include "support/dense_grid.h"
 
 namespace {
 
@@ -112,22 +113,21 @@ void BM_TableSampleF(benchmark::State& state) {
 
 // Bytes of the table against a dense (theta_i, phi_i, theta_o, phi_o) grid with the same
 // incidences and an exit grid as fine as the table's finest facet everywhere, storing the same
-// 16-bit value and 16-bit error per wavelength.
+// 16-bit value and 16-bit error per wavelength (support/dense_grid.h; the ratio is asserted by
+// GbrdfFormat.VersionThreeIsTenTimesSmallerThanADenseGrid), as written (version 3) and plain.
 void BM_TableBytesAgainstDenseGrid(benchmark::State& state) {
     const TableData& d = table().data();
+    TableData plain = d;
+    plain.layout = GbrdfLayout::Plain;
     size_t bytes = 0;
     for (auto _ : state)
         bytes = encode_gbrdf(d).size();
-    const int depth = d.reflection.dome.max_leaf_depth();
-    // Edge of a facet at that depth: the icosahedron's edge (63.43 deg) halved per level.
-    const double step_deg = 63.4349 / std::pow(2.0, depth);
-    const double cells = std::ceil(90.0 / step_deg) * std::ceil(360.0 / step_deg);
-    const double dense =
-        static_cast<double>(d.incidences.size()) * cells * 4.0 * static_cast<double>(d.wavelength_count());
+    const double dense = test::dense_grid_bytes(d);
     state.counters["table_bytes"] = static_cast<double>(bytes);
+    state.counters["plain_bytes"] = static_cast<double>(encode_gbrdf(plain).size());
     state.counters["dense_grid_bytes"] = dense;
     state.counters["dense_over_table"] = dense / static_cast<double>(bytes);
-    state.counters["finest_facet_deg"] = step_deg;
+    state.counters["finest_facet_deg"] = test::finest_facet_deg(d);
     state.counters["facets"] = d.reflection.dome.leaf_count();
 }
 

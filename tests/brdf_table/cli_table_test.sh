@@ -69,10 +69,29 @@ cp "$src/tests/data/models/two-walls-coated.model.json" "$tmp/two.json"  # two c
 "$table" info "$tmp/two.gbrdf" --json | /usr/bin/python3 -c "
 import json, sys
 d = json.load(sys.stdin)
-assert d['format_version'] == 2 and d['two_sided'] and d['transmission'], d
+assert d['format_version'] == 3 and d['two_sided'] and d['transmission'], d
 b = d['back']['incidences']
 assert len(b) == 2 and all(i['albedo'][0] + i['transmittance'][0] <= 1 + 1e-6 for i in b), b
 " || fail "info of a two-sided table"
+# convert: the same table as version 2 (plain, two-sided) and back to 3, byte for byte the original;
+# every lookup the same.
+"$table" convert "$tmp/two.gbrdf" -o "$tmp/two_v2.gbrdf" --format-version 1 > "$tmp/convert.json" || fail "convert to 1"
+/usr/bin/python3 -c "
+import json, sys
+c = json.load(open(sys.argv[1]))
+assert c['format_version'] == 2 and c['bytes'] > c['from_bytes'], c" "$tmp/convert.json" || fail "convert report"
+"$table" info "$tmp/two_v2.gbrdf" --json | /usr/bin/python3 -c "
+import json, sys; assert json.load(sys.stdin)['format_version'] == 2" || fail "info of the converted table"
+"$table" convert "$tmp/two_v2.gbrdf" -o "$tmp/two_v3.gbrdf" > /dev/null || fail "convert to 3"
+cmp -s "$tmp/two.gbrdf" "$tmp/two_v3.gbrdf" || fail "version 3 -> 2 -> 3 is not the same file"
+for f in two two_v2; do
+  "$table" eval "$tmp/$f.gbrdf" --wi 150,0 --wo 30,180 --json > "$tmp/$f.eval.json" || fail "eval $f"
+done
+cmp -s "$tmp/two.eval.json" "$tmp/two_v2.eval.json" || fail "versions 2 and 3 of one table look up differently"
+if "$table" convert "$tmp/two.gbrdf" -o "$tmp/x.gbrdf" --format-version 2 2> "$tmp/err.txt"; then
+  fail "convert accepted --format-version 2"
+fi
+grep -q "format-version" "$tmp/err.txt" || fail "convert's refusal does not name the option"
 for pair in "30,0 150,180" "150,0 120,180" "150,0 30,180"; do
   set -- $pair
   "$table" eval "$tmp/two.gbrdf" --wi "$1" --wo "$2" --json | /usr/bin/python3 -c "

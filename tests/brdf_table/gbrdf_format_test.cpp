@@ -4,13 +4,16 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <random>
 
 #include <gtest/gtest.h>
 
 #include "folio/crc32.h"
+#include "folio/entry_coding.h"
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
 #include "support/analytic_table.h"
+#include "support/dense_grid.h"
 
 namespace folio {
 namespace {
@@ -134,12 +137,17 @@ TableData two_sided_table() {
     return t;
 }
 
-// A two-sided table is version 2: the front exactly as version 1 and the back a whole version-1
-// encoding inside it; a one-sided table stays version 1, byte for byte what a version-1 writer
-// wrote, so version-1 readers keep reading every one-sided file.
+TableData plain(TableData t) {
+    t.layout = GbrdfLayout::Plain;
+    return t;
+}
+
+// Written plain, a two-sided table is version 2: the front exactly as version 1 and the back a
+// whole version-1 encoding inside it; a one-sided table is version 1, byte for byte what a
+// version-1 writer wrote, so version-1 readers keep reading every one-sided file.
 TEST(GbrdfFormat, TwoSidedTablesRoundTripAsVersionTwo) {
-    const TableData t = two_sided_table();
-    const std::vector<uint8_t> one = encode_gbrdf(small_table()), two = encode_gbrdf(t);
+    const TableData t = plain(two_sided_table());
+    const std::vector<uint8_t> one = encode_gbrdf(plain(small_table())), two = encode_gbrdf(t);
     uint32_t version = 0;
     std::memcpy(&version, one.data() + 8, 4);
     EXPECT_EQ(version, 1u);
@@ -159,6 +167,151 @@ TEST(GbrdfFormat, TwoSidedTablesRoundTripAsVersionTwo) {
         EXPECT_NEAR(back.back->reflection.value[i], t.back->reflection.value[i],
                     t.back->reflection.value[i] * LogQuantizer::max_relative_error() * 1.0001 + 1e-9);
     EXPECT_EQ(back.format_version(), 2u);
+    EXPECT_EQ(back.layout, GbrdfLayout::Plain);
+}
+
+void expect_same_entries(const TaggedDome& a, const TaggedDome& b) {
+    EXPECT_EQ(a.dome.split_bits(), b.dome.split_bits());
+    EXPECT_EQ(a.leaf_begin, b.leaf_begin);
+    EXPECT_EQ(a.tag, b.tag);
+    EXPECT_EQ(a.value, b.value);  // bit for bit: the same codes
+    EXPECT_EQ(a.stderr_, b.stderr_);
+}
+
+// Version 3 codes the same 16-bit codes as versions 1 and 2 without loss (entry_coding.h): the
+// decoded table is identical, the file smaller; writing a decoded table again gives the same bytes.
+TEST(GbrdfFormat, VersionThreeIsTheSameTableInFewerBytes) {
+    const TableData translucent = test::capture_translucent(0.5, 0.3, 0.4, {0, 30, 60}, 30000, 4);
+    for (const TableData* t : {&small_table(), &translucent}) {
+        const std::vector<uint8_t> one = encode_gbrdf(plain(*t)), three = encode_gbrdf(*t);
+        const TableData a = decode_gbrdf(one.data(), one.size(), "plain");
+        const TableData b = decode_gbrdf(three.data(), three.size(), "coded");
+        EXPECT_EQ(a.format_version(), t->back ? 2u : 1u);
+        EXPECT_EQ(b.format_version(), 3u);
+        EXPECT_EQ(b.layout, GbrdfLayout::Coded);
+        expect_same_entries(a.reflection, b.reflection);
+        expect_same_entries(a.transmission, b.transmission);
+        ASSERT_EQ(a.back != nullptr, b.back != nullptr);
+        if (a.back) {
+            expect_same_entries(a.back->reflection, b.back->reflection);
+            expect_same_entries(a.back->transmission, b.back->transmission);
+            EXPECT_EQ(b.back->format_version(), 3u);
+        }
+        EXPECT_EQ(b.incidences[1].albedo, a.incidences[1].albedo);
+        EXPECT_LT(three.size(), one.size() * 7 / 10) << one.size() << " plain, " << three.size() << " coded";
+        EXPECT_EQ(encode_gbrdf(b), three);
+        TableData again = b;
+        again.layout = GbrdfLayout::Plain;
+        EXPECT_EQ(encode_gbrdf(again), one);
+    }
+}
+
+// The 24-incidence anisotropic table of folio_table_bench (Lambert + GGX, 100 000 rays per
+// incidence): version 3 is at least 10x smaller than a dense grid at its finest facet size
+// holding the same codes, so the same error (10.3x measured; version 1 is 5.0x).
+TEST(GbrdfFormat, VersionThreeIsTenTimesSmallerThanADenseGrid) {
+    const TableData t =
+        test::capture_analytic({0.3, 0.4, 0.3, 0.12}, {0, 15, 30, 45, 60, 75}, {0, 90, 180, 270}, 100000, 5);
+    const double dense = test::dense_grid_bytes(t);
+    EXPECT_GE(dense / static_cast<double>(encode_gbrdf(t).size()), 10.0);
+    EXPECT_LT(dense / static_cast<double>(encode_gbrdf(plain(t)).size()), 5.5);
+}
+
+// The coder's hard cases: zero and extreme codes, codes that are pure noise (the escape), sparse
+// and dense tags, many incidences and the most wavelengths, leaves of mixed depth.
+TEST(GbrdfFormat, EntryCodingRoundTripsAnyCodes) {
+    std::mt19937_64 gen(11);
+    for (int round = 0; round < 6; ++round) {
+        GeodesicDome dome(1);
+        for (int s = 0; s < 3 * round; ++s)
+            dome.split(dome.leaves()[gen() % dome.leaves().size()]);
+        dome.renumber_leaves_depth_first();
+        const size_t W = round == 5 ? static_cast<size_t>(kMaxWavelengths) : 1 + round,
+                     I = round == 4 ? kGbrdfMaxIncidences : 3 + 7 * round;
+        EntryCodes e;
+        e.leaf_begin.push_back(0);
+        for (int32_t l = 0; l < dome.leaf_count(); ++l) {
+            const double density = round == 4 ? 0.002 : (l % 5 == 0 ? 0.0 : 0.8);
+            for (size_t k = 0; k < I; ++k)
+                if (std::uniform_real_distribution<double>(0, 1)(gen) < density)
+                    e.tag.push_back(static_cast<uint16_t>(k));
+            e.leaf_begin.push_back(static_cast<uint32_t>(e.tag.size()));
+        }
+        for (size_t i = 0; i < e.tag.size() * W; ++i) {
+            const uint64_t r = gen();
+            const uint16_t extreme[4] = {0, 1, 65535, 32768};
+            e.value.push_back(round == 0   ? extreme[r % 4]
+                              : round == 1 ? static_cast<uint16_t>(r)
+                                           : static_cast<uint16_t>(30000 + r % 200));
+            e.stderr_.push_back(round == 2 ? static_cast<uint16_t>(r >> 16)
+                                           : static_cast<uint16_t>(e.value.back() / 2));
+        }
+        const std::vector<uint8_t> coded = encode_entry_codes(e, W, I, dome);
+        const EntryCodes back = decode_entry_codes(coded.data(), coded.size(), dome, e.tag.size(), W, I, "t");
+        EXPECT_EQ(back.leaf_begin, e.leaf_begin) << round;
+        EXPECT_EQ(back.tag, e.tag) << round;
+        EXPECT_EQ(back.value, e.value) << round;
+        EXPECT_EQ(back.stderr_, e.stderr_) << round;
+        // No code costs more than 42 bits, even pure noise.
+        EXPECT_LE(coded.size() * 8, 42 * (dome.leaf_count() + e.tag.size() * (1 + 2 * W)) + 8) << round;
+    }
+}
+
+TEST(GbrdfFormat, MalformedCodedInputsAreClearErrors) {
+    const std::vector<uint8_t> good = encode_gbrdf(small_table());
+    const TableData& t = small_table();
+    // The reflection dome's stream: its u32 length right after the split bits.
+    const size_t split_at = 68 + t.name.size() + 8 * t.wavelength_count() +
+                            t.incidences.size() * (24 + 16 * t.wavelength_count());
+    const size_t length_at = split_at + (t.reflection.dome.split_bits().size() + 7) / 8;
+    uint32_t length = 0;
+    std::memcpy(&length, good.data() + length_at, 4);
+    ASSERT_EQ(length_at + 4 + length + 4, good.size());
+    {  // a stream that claims to run past the file
+        std::vector<uint8_t> b = good;
+        const uint32_t huge = 0x7FFFFFFFu;
+        std::memcpy(b.data() + length_at, &huge, 4);
+        fix_crc(b);
+        EXPECT_NE(error_of(b).find("truncated"), std::string::npos) << error_of(b);
+    }
+    {  // a stream too short for the entries the header names: refused before allocating
+        std::vector<uint8_t> b = good;
+        const uint32_t few = 3;
+        std::memcpy(b.data() + length_at, &few, 4);
+        fix_crc(b);
+        EXPECT_NE(error_of(b).find("cannot hold"), std::string::npos) << error_of(b);
+    }
+    {  // a stream shorter than its codes, and one with bytes left over
+        std::vector<uint8_t> b = good;
+        const uint32_t shorter = length - 1;
+        std::memcpy(b.data() + length_at, &shorter, 4);
+        fix_crc(b);
+        EXPECT_NE(error_of(b).find("entry stream"), std::string::npos) << error_of(b);
+        std::vector<uint8_t> c(good.begin(), good.end() - 4);
+        c.push_back(0);
+        c.insert(c.end(), 4, 0);
+        const uint32_t longer = length + 1;
+        std::memcpy(c.data() + length_at, &longer, 4);
+        fix_crc(c);
+        EXPECT_NE(error_of(c).find("bytes left over"), std::string::npos) << error_of(c);
+    }
+    {  // bytes after the last dome
+        std::vector<uint8_t> b(good.begin(), good.end() - 4);
+        b.push_back(7);
+        b.insert(b.end(), 4, 0);
+        fix_crc(b);
+        EXPECT_NE(error_of(b).find("the domes end at byte"), std::string::npos) << error_of(b);
+    }
+    {  // every single-byte corruption of the stream, checksum made right: an error or a table
+        int errors = 0;
+        for (size_t i = length_at + 4; i + 4 < good.size(); ++i) {
+            std::vector<uint8_t> b = good;
+            b[i] = static_cast<uint8_t>(b[i] ^ 0x24);
+            fix_crc(b);
+            errors += error_of(b).empty() ? 0 : 1;
+        }
+        EXPECT_GT(errors, 0);
+    }
 }
 
 TEST(GbrdfFormat, MalformedTwoSidedInputsAreClearErrors) {

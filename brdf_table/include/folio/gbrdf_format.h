@@ -18,7 +18,11 @@
 //     complete version-1 encoding (its own header, domes and checksum) in the frame of the sheet
 //     turned over (conventions.h, flip_side), with the front's wavelengths and polarisation
 //   u32 CRC-32 of all the bytes before it.
-// A one-sided table is written as version 1, so readers of version 1 keep reading it.
+// Version 3 is versions 1 and 2 with each dome's u16 entries per leaf, tags, value codes and stderr
+// codes replaced by u32 B and B bytes of their lossless coding (entry_coding.h); the back side
+// (flag bit 3) is then a complete one-sided version-3 encoding. Its decoded table is bit for bit
+// the version-1/2 table. TableData::layout chooses: Coded (version 3, the default) or Plain
+// (version 1, or 2 with a back side, for readers of those versions).
 // A value is the BRDF (1/sr, no cosine) averaged over the leaf facet, in the specular-aligned
 // frame of its incidence tag (frame.h); its stderr is the Monte Carlo standard error.
 #include <cstdint>
@@ -32,7 +36,7 @@
 
 namespace folio {
 
-inline constexpr uint32_t kGbrdfVersion = 2;  ///< the newest this code reads and writes
+inline constexpr uint32_t kGbrdfVersion = 3;  ///< the newest this code reads and writes
 inline constexpr uint32_t kGbrdfMaxIncidences = 4096;
 inline constexpr int kGbrdfMaxDepth = 10;
 
@@ -55,6 +59,10 @@ struct TaggedDome {
     int64_t find(int32_t leaf, uint16_t incidence) const;
 };
 
+/// How a file stores each dome's entries: as fixed-size arrays (versions 1 and 2) or coded
+/// (version 3, entry_coding.h: the same codes in fewer bytes).
+enum class GbrdfLayout { Plain, Coded };
+
 struct TableData {
     std::string name;
     uint64_t seed = 0;
@@ -70,9 +78,12 @@ struct TableData {
     /// the frame of the sheet turned over; null for a one-sided table. Never has a back itself.
     std::shared_ptr<const TableData> back;
 
+    /// What the table is written as (a decoded table: what it was read from).
+    GbrdfLayout layout = GbrdfLayout::Coded;
+
     size_t wavelength_count() const { return wavelengths_nm.size(); }
-    /// The format version this table is written in: 2 with a back side, else 1.
-    uint32_t format_version() const { return back ? 2u : 1u; }
+    /// The format version this table is written in: 3 coded, else 2 with a back side, else 1.
+    uint32_t format_version() const { return layout == GbrdfLayout::Coded ? 3u : back ? 2u : 1u; }
 };
 
 /// Serialises (validating as the reader would); throws folio::Error on impossible content.
