@@ -16,6 +16,12 @@ Vec3 rotate_z(const Vec3& w, double c, double s) {
     return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
 }
 
+/// The variable the interpolation across theta is a cubic in: 1 - sqrt(cos theta) (brdf_table.h,
+/// "Why 1 - sqrt(cos theta)"), 0 at normal incidence, 1 at the horizon, increasing.
+double theta_knot(double theta) {
+    return 1 - std::sqrt(std::max(0.0, std::cos(theta)));
+}
+
 }  // namespace
 
 BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup lookup) : m_data(std::move(data)) {
@@ -32,6 +38,7 @@ BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup looku
     for (double t : m_thetas) {
         m_theta_sin.push_back(std::sin(t));
         m_theta_cos.push_back(std::cos(t));
+        m_theta_knot.push_back(theta_knot(t));
     }
     std::sort(m_phis.begin(), m_phis.end());
     for (double p : m_phis) {
@@ -136,7 +143,7 @@ BrdfTable::Query BrdfTable::query(const Vec3& wi) const {
         i1 =
             static_cast<size_t>(std::upper_bound(m_thetas.begin(), m_thetas.end(), theta) - m_thetas.begin());
         i0 = i1 - 1;
-        t = (theta - m_thetas[i0]) / (m_thetas[i1] - m_thetas[i0]);
+        t = (theta_knot(theta) - m_theta_knot[i0]) / (m_theta_knot[i1] - m_theta_knot[i0]);
     }
     // Bracket phi, periodic over [0, 2 pi).
     size_t j0 = 0, j1 = 0;
@@ -383,17 +390,17 @@ double hermite(double t, double y0, double y1, double m0, double m1) {
 
 /// The sampled incidences across theta that the interpolation at one phi column uses: [0] before
 /// the bracket, [1] and [2] its ends, [3] after it; the bracket's width h and the widths before
-/// and after it.
+/// and after it, in the interpolation's variable (theta_knot).
 struct ThetaNodes {
     uint16_t incidence[4] = {0, 0, 0, 0};
     bool bracket = false;  // false: a sampled (or clamped) theta, node [1] alone
     bool prev = false, next = false;
-    bool normal_start = false;  // the bracket starts at normal incidence
     double h = 1, hp = 0, hn = 0;
 };
 
-/// The nodes of the bracket [i0, i1] of `thetas` at phi column j (grid: incidence of (i, j)).
-ThetaNodes theta_nodes(size_t i0, size_t i1, size_t j, const std::vector<double>& thetas, size_t phis,
+/// The nodes of the bracket [i0, i1] of the sampled thetas at phi column j (knots: their
+/// theta_knot; grid: incidence of (i, j)).
+ThetaNodes theta_nodes(size_t i0, size_t i1, size_t j, const std::vector<double>& knots, size_t phis,
                        const std::vector<int32_t>& grid) {
     const auto incidence = [&](size_t i) { return static_cast<uint16_t>(grid[i * phis + j]); };
     ThetaNodes n;
@@ -401,37 +408,31 @@ ThetaNodes theta_nodes(size_t i0, size_t i1, size_t j, const std::vector<double>
     if (i0 == i1) return n;
     n.bracket = true;
     n.incidence[2] = incidence(i1);
-    n.h = thetas[i1] - thetas[i0];
-    n.normal_start = !(thetas[i0] > 0);
+    n.h = knots[i1] - knots[i0];
     if (i0 > 0) {
         n.prev = true;
-        n.hp = thetas[i0] - thetas[i0 - 1];
+        n.hp = knots[i0] - knots[i0 - 1];
         n.incidence[0] = incidence(i0 - 1);
     }
-    if (i1 + 1 < thetas.size()) {
+    if (i1 + 1 < knots.size()) {
         n.next = true;
-        n.hn = thetas[i1 + 1] - thetas[i1];
+        n.hn = knots[i1 + 1] - knots[i1];
         n.incidence[3] = incidence(i1 + 1);
     }
     return n;
 }
 
-/// The monotone cubic at t in [0, 1] through yp (if prev), y0, y1, yn (if next). Interior knots
-/// take Fritsch-Carlson slopes; normal incidence is a knot of zero slope (a sheet is the same
-/// under a half turn -- fibres are lines, not arrows -- so f is even in theta through the pole);
-/// other ends the limited three-point slope, or the secant when there is a single interval.
+/// The monotone cubic at t in [0, 1] through yp (if prev), y0, y1, yn (if next), in the variable
+/// theta_knot. Interior knots take Fritsch-Carlson slopes, the ends the limited three-point
+/// slope, or the secant when there is a single interval. (Normal incidence needs no condition of
+/// its own: f is even in theta through the pole -- a sheet is the same under a half turn, fibres
+/// are lines, not arrows -- and so is theta_knot, ~theta^2 / 4 there, in which f has a finite
+/// slope.)
 double monotone_cubic(const ThetaNodes& s, double t, const double y[4]) {
     const double dm = (y[2] - y[1]) / s.h;
     const double dp = s.prev ? (y[1] - y[0]) / s.hp : dm, dn = s.next ? (y[3] - y[2]) / s.hn : dm;
-    double m0 = 0, m1 = 0;
-    if (s.prev)
-        m0 = monotone_slope(s.hp, dp, s.h, dm);
-    else if (!s.normal_start)
-        m0 = s.next ? end_slope(s.h, dm, s.hn, dn) : dm;
-    if (s.next)
-        m1 = monotone_slope(s.h, dm, s.hn, dn);
-    else
-        m1 = s.prev ? end_slope(s.h, dm, s.hp, dp) : dm;
+    const double m0 = s.prev ? monotone_slope(s.hp, dp, s.h, dm) : s.next ? end_slope(s.h, dm, s.hn, dn) : dm;
+    const double m1 = s.next ? monotone_slope(s.h, dm, s.hn, dn) : s.prev ? end_slope(s.h, dm, s.hp, dp) : dm;
     return hermite(t, y[1], y[2], m0 * s.h, m1 * s.h);
 }
 
@@ -459,7 +460,7 @@ bool BrdfTable::share_a_leaf(const Query& q, const SlotPoints& p, const Query& r
         int count = 0;
         for (int c = 0; c < 2; ++c) {
             if (!(x.wphi[c] > 0)) continue;
-            const ThetaNodes n = theta_nodes(x.i0, x.i1, x.j[c], m_thetas, m_phis.size(), m_grid);
+            const ThetaNodes n = theta_nodes(x.i0, x.i1, x.j[c], m_theta_knot, m_phis.size(), m_grid);
             for (int k = 0; k < 4; ++k) {
                 const bool used =
                     k == 1 || (n.bracket && (k == 2 || (k == 0 && n.prev) || (k == 3 && n.next)));
@@ -482,7 +483,7 @@ void BrdfTable::interpolate(const Query& q, const DomeReconstruction& r, const S
     double node[4][kMaxWavelengths];
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
-        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_theta_knot, m_phis.size(), m_grid);
         node_spectra(n, r, p.p[c], node);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {
@@ -551,7 +552,7 @@ Spectrum BrdfTable::stderr_at(const Query& q, const DomeReconstruction& r, const
     // derivatives of the (data-dependent) monotone cubic taken by central differences.
     for (int c = 0; c < 2; ++c) {
         if (!(q.wphi[c] > 0)) continue;
-        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_thetas, m_phis.size(), m_grid);
+        const ThetaNodes n = theta_nodes(q.i0, q.i1, q.j[c], m_theta_knot, m_phis.size(), m_grid);
         if (n.bracket) node_spectra(n, r, p.p[c], node);
         for (size_t l = 0; l < W; ++l) {
             if (!n.bracket) {

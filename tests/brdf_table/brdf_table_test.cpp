@@ -158,8 +158,9 @@ TableData synthetic_table(const std::string& name, const std::vector<double>& th
 
 // A table whose every facet holds g(theta_i) = 1 - R(theta_i), the diffuse share of a clear
 // n = 1.5 slab: across theta the table must follow Fresnel's convex fall towards grazing
-// (the linear blend is 7.7 % low at 70 deg between 60 and 80), never overshoot, and stay exact
-// at the sampled incidences.
+// (the linear blend is 8 % low at 70 deg between 60 and 80), never overshoot, and stay exact
+// at the sampled incidences. The cubic in 1 - sqrt(cos theta) misses g by at most 0.9 % (at
+// 0.25 deg steps; the test allows 1 %), the same cubic in theta by 4.5 %.
 TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
     const std::vector<double> thetas = {0, 30, 60, 80};
     const auto g = [](double theta_deg) {
@@ -175,14 +176,13 @@ TEST(BrdfTable, InterpolationAcrossThetaFollowsAConvexFresnelFall) {
         EXPECT_LE(f, previous + 1e-12) << "not monotone at " << theta;  // g falls: so must f
         previous = f;
     }
-    for (double theta : {15.0, 45.0, 70.0}) {
+    for (double theta = 0.25; theta < 80; theta += 0.25) {
         const double f = t.f(direction_deg(theta, 0), wo)[0];
-        EXPECT_NEAR(f, g(theta), 0.03 * g(theta)) << theta;
+        EXPECT_NEAR(f, g(theta), 0.01 * g(theta)) << theta;
     }
-    // The linear blend at 70 deg, for the record: beyond the 3 %.
+    // The linear blend at 70 deg, for the record: beyond 3 %.
     EXPECT_GT(std::fabs(0.5 * (g(60) + g(80)) - g(70)), 0.03 * g(70));
-    // Nearer the last sampled theta the end slope is an estimate from the data alone (-4.5 % at
-    // 75 deg); still nearer the truth than the linear blend everywhere between 60 and 80.
+    // Nearer the truth than the linear blend everywhere between 60 and 80.
     for (double theta = 61; theta < 80; theta += 1) {
         const double f = t.f(direction_deg(theta, 0), wo)[0];
         const double linear = g(60) + (theta - 60) / 20 * (g(80) - g(60));

@@ -173,9 +173,12 @@ TEST(RglExport, ALambertianSheetSurvivesWithinOneAndAHalfPercentRms) {
     const double albedo = 0.8;
     const BrdfTable table = lambertian(albedo);
     Rng rng(4);
-    for (int k = 0; k < 100; ++k) {  // the premise: the table is Lambertian
+    // The premise: the table is Lambertian, to 0.2 % (between sampled incidences, towards 80 deg
+    // exits, the reconstructions of the neighbours differ by up to 0.1 % where the horizon cuts
+    // their facets).
+    for (int k = 0; k < 100; ++k) {
         const Vec3 wi = random_direction(rng, 85), wo = random_direction(rng, 85);
-        ASSERT_NEAR(table.f(wi, wo)[0], albedo * kInvPi, 1e-3 * albedo * kInvPi);
+        ASSERT_NEAR(table.f(wi, wo)[0], albedo * kInvPi, 2e-3 * albedo * kInvPi);
     }
     RglExportOptions o;
     o.resolution = 32;
@@ -238,10 +241,10 @@ TEST(RglExport, TheShippedTablesSurviveAsDocumented) {
         std::vector<Fidelity> bounds;
     } cases[] = {
         {kPaper,
-         {{16, 0.125, 0.033, 0.066, 0.28},
-          {32, 0.092, 0.026, 0.014, 0.16},
-          {64, 0.051, 0.011, 0.0045, 0.13}}},
-        {kInked, {{32, 0.23, 0.04, 0.036, 0.52}, {64, 0.14, 0.018, 0.012, 0.42}}},
+         {{16, 0.125, 0.033, 0.088, 0.28},
+          {32, 0.092, 0.026, 0.017, 0.16},
+          {64, 0.051, 0.011, 0.0065, 0.13}}},
+        {kInked, {{32, 0.23, 0.04, 0.026, 0.52}, {64, 0.14, 0.018, 0.0075, 0.42}}},
     };
     for (const auto& c : cases) {
         const BrdfTable table = BrdfTable::load(c.path);

@@ -89,13 +89,14 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingAlbedoIsOne) {
 
 // The table at 300 000 rays per incidence against the closed form at the query itself, sampled
 // (0/30/60/80) and interpolated (15/45/70) incidences, exits 5-85 deg at 30 deg azimuth steps.
-// The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 10
-// of 1499, at the horizon, where a leaf spans the steep fall-off, and at 70 deg, between the two
-// most grazing incidences) and none beyond 4 sigma + 15 %. The reciprocal lookup: the same
-// bounds, RMS below 5.2 % (measured 5.1 % against 5.3 %, 8 values beyond 4 sigma + 3 %: this grid
-// is weighted to the horizon, exits up to 85 deg, beyond the last sampled theta, where the
-// reciprocal lookup steps aside). The mirror leaf (a delta there; for the reciprocal lookup either pair's)
-// and leaves too few rays reach for a normal error (slivers at the horizon) are left out.
+// The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 7
+// of 1499, at the horizon, where a leaf spans the steep fall-off; 10 with the cubic across theta
+// taken in theta rather than 1 - sqrt(cos theta), brdf_table.h) and none beyond 4 sigma + 15 %.
+// The reciprocal lookup: the same bounds, RMS below 5.2 % (measured 5.1 % against 5.4 %, 4 values
+// beyond 4 sigma + 3 %: this grid is weighted to the horizon, exits up to 85 deg, beyond the last
+// sampled theta, where the reciprocal lookup steps aside). The mirror leaf (a delta there; for the reciprocal
+// lookup either pair's) and leaves too few rays reach for a normal error (slivers at the horizon) are left
+// out.
 struct ClosedFormComparison {
     int checked = 0, outside = 0;
     double rms = 0;
@@ -161,9 +162,10 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
 }
 
 // A quick capture (30 000 rays per incidence, 0/30/60/80 deg) at 10^4 random direction pairs
-// below 80 deg against the closed form at the pair: RMS relative error 4.4 % with the default
-// lookup (the test allows 4.6 %), 3.4 % with the reciprocal one (allowed 3.6 %). The pairs whose
-// lookup holds the mirror spike (a delta there) are left out.
+// below 80 deg against the closed form at the pair: RMS relative error 4.2 % with the default
+// lookup (the test allows 4.4 %), 2.8 % with the reciprocal one (allowed 3 %; 4.4 % and 3.4 % with
+// the cubic across theta in theta itself). The pairs whose lookup holds the mirror spike (a delta
+// there) are left out.
 TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
     m.theta_deg = {0, 30, 60, 80};
@@ -195,8 +197,8 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     std::printf("30 000 rays, %d random pairs below 80 deg: RMS %.2f %% (smooth), %.2f %% (reciprocal)\n", n,
                 100 * rms_smooth, 100 * rms_reciprocal);
     EXPECT_GT(n, 9500);
-    EXPECT_LT(rms_smooth, 0.046);
-    EXPECT_LT(rms_reciprocal, 0.036);
+    EXPECT_LT(rms_smooth, 0.044);
+    EXPECT_LT(rms_reciprocal, 0.03);
 }
 
 TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {

@@ -3,9 +3,10 @@
 //
 // f(wi, wo) interpolates the sampled incidences around wi: across theta by monotone piecewise
 // cubic Hermite interpolation (Fritsch & Carlson 1980, "Monotone piecewise cubic
-// interpolation") through the sampled thetas of each bracketing phi, then linearly across phi
-// (periodic, no seam at 0/360); exact at sampled incidences and continuous in wi. Each sampled
-// incidence's dome is its reconstruction (dome_reconstruction.h: continuous, noise-aware).
+// interpolation") in u = 1 - sqrt(cos theta_i) (below) through the sampled thetas of each
+// bracketing phi, then linearly across phi (periodic, no seam at 0/360); exact at sampled
+// incidences and continuous in wi. Each sampled incidence's dome is its reconstruction
+// (dome_reconstruction.h: continuous, noise-aware).
 //
 // Where each sampled incidence k looks wo up. The mirror peak must stay aligned (the reason for
 // the specular-aligned frame M, frame.h) while what is fixed to the surface -- diffuse light, the
@@ -25,14 +26,21 @@
 // its horizon where it has it, instead of the sheet's axes held still. The transmission dome is
 // warped the same way about the straight-through direction.
 //
-// Why cubic in theta: near grazing a sheet's BRDF changes with theta_i mostly through Fresnel
-// terms, which are strongly convex there. A clear slab's diffuse share 1 - R(theta_i) is 0.911
-// at 60 deg and 0.612 at 80 deg; the linear blend gives 0.762 at 70 deg against the true 0.825
-// (-7.7 %), the monotone cubic -2.5 %. Fritsch-Carlson slopes keep the interpolant between its
-// two bracketing values wherever the data are monotone and flat at their local extrema, so it
-// overshoots nowhere and never turns negative. The linear (bilinear) weights of neighbours()
-// remain what sampling mixes; f_stderr propagates the errors of the nodes the cubic uses, through
-// its own derivatives.
+// Why cubic: near grazing a sheet's BRDF changes with theta_i mostly through Fresnel terms,
+// which are strongly convex there. A clear slab's diffuse share 1 - R(theta_i) is 0.911 at 60 deg
+// and 0.612 at 80 deg; the linear blend gives 0.762 at 70 deg against the true 0.829 (-8 %).
+// Fritsch-Carlson slopes keep the interpolant between its two bracketing values wherever the
+// data are monotone and flat at their local extrema, so it overshoots nowhere and never turns
+// negative.
+// Why 1 - sqrt(cos theta): the cubic is taken in u = 1 - sqrt(cos theta_i), not in theta_i. Fresnel's
+// R and 1 - R (n 1.5), cos theta and a constant plus R are all nearly cubic in u: sampled at
+// 0/30/60/80 deg, the monotone cubic in theta misses 1 - R by up to 4.5 % (at 70-75 deg) and R by
+// 15.6 %, in u by 0.9 % and 5.5 %; at 0/15/.../75 deg by 1.3 % and 6.2 % in theta, 0.3 % and 1.5 %
+// in u. (1 - cos^p theta with p = 0.25 is as good on some grids and worse on others, -ln cos theta
+// worse on most.) u is even in theta through normal incidence, ~theta^2 / 4, so the pole needs no
+// zero-slope condition, and the interpolation stays exact at the sampled thetas. The linear
+// (bilinear, in u and phi) weights of neighbours() remain what sampling mixes; f_stderr
+// propagates the errors of the nodes the cubic uses, through its own derivatives.
 //
 // The table is indexed by the light's incidence and samples exits, as the capture made it:
 // sample_exit(wi) picks neighbour k with probability P_k ~ w_k E_k (E_k the table's albedo of
@@ -59,9 +67,11 @@
 //   f = a f(wi, wo) + b f(wo, wi),  A = cos theta_o / (cos theta_i + cos theta_o),
 //   b = s_o (1 - A s_i),  a = 1 - b.
 // On a clear slab captured at 0/30/60/80 deg this takes the RMS error at random pairs below 80 deg
-// from 4.4 % to 3.4 % at 30 000 rays per incidence, on Lambert + GGX captures from 10.2 % to 6.9 %
+// from 4.2 % to 2.8 % at 30 000 rays per incidence, on Lambert + GGX captures from 10.2 % to 6.9 %
 // (10 incidences, 30 000 rays) and from 3.5 % to 2.7 % (300 000) (folio_table_accuracy; a
-// quarter rather than half the last bracket for the ramp was the better of the two on both).
+// quarter rather than half the last bracket for the ramp was the better of the two on both; a
+// twentieth lowers the slab's 3.4 % of the cubic in theta to 3.1 % but makes a 5.5 % step in the
+// in-plane slice, against 3.2 %).
 // The standard error is the blend's, the two lookups independent unless they read a common
 // (incidence, leaf), as near the retro direction wo = wi, where they are taken as one (over 40
 // seeds the spread is 1.11x the reported error). Sampling still draws from the direct
@@ -250,6 +260,7 @@ class BrdfTable {
     TableData m_data;
     std::vector<double> m_thetas, m_phis;            // distinct sampled values (radians), sorted
     std::vector<double> m_theta_sin, m_theta_cos;    // of m_thetas
+    std::vector<double> m_theta_knot;                // theta_knot of m_thetas: where the cubic interpolates
     std::vector<double> m_phi_sin, m_phi_cos;        // of m_phis
     double m_phi0_cos = 1, m_phi0_sin = 0;           // the stored azimuth of an isotropic table
     std::vector<int32_t> m_grid;                     // incidence index of (theta i, phi j): i * phis + j
