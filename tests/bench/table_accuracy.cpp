@@ -12,7 +12,9 @@
 // ("facets"), continuous over them ("continuous"), noise-aware smoothed and continuous
 // ("smooth", the default), and that blended with the reciprocal pair ("reciprocal") -- before
 // and after, from the same rays.
-//   folio_table_accuracy [--quick]    (--quick: 10x fewer rays, for the smoke test)
+//   folio_table_accuracy [--quick] [--lambert-ggx-csv FILE]
+//     (--quick: 10x fewer rays, for the smoke test; the CSV holds 4.'s rows, one per lookup:
+//     incidences,rays,lookup,rms_rel,capture_seconds -- assets/experiments/table-accuracy plots it)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -144,7 +146,7 @@ void slab_random_pairs(const BrdfTable& t, int64_t rays) {
         static_cast<long long>(rays), e.n, name_of(t.lookup()), 100 * e.rms(), 100 * e.max_rel, e.outside);
 }
 
-void lambert_ggx(bool quick) {
+void lambert_ggx(bool quick, std::FILE* csv) {
     std::printf("\n4. Lambert + GGX capture against the analytic BRDF, 10^4 random pairs below 80 deg\n");
     std::printf("   incidences  rays/incidence  RMS rel: facets  continuous  smooth    capture s\n");
     const test::AnalyticBrdf brdf;
@@ -152,7 +154,7 @@ void lambert_ggx(bool quick) {
         std::vector<double> thetas;
         for (int k = 0; k < count; ++k)
             thetas.push_back(80.0 * k / (count - 1));
-        for (int64_t rays : {int64_t(30000), int64_t(300000)}) {
+        for (int64_t rays : {int64_t(30000), int64_t(100000), int64_t(300000), int64_t(1000000)}) {
             const int64_t r = quick ? rays / 10 : rays;
             const auto t0 = std::chrono::steady_clock::now();
             const TableData data = test::capture_analytic(brdf, thetas, {0}, r, 11);
@@ -174,6 +176,9 @@ void lambert_ggx(bool quick) {
                     ++n;
                 }
                 std::printf("  %6.2f %%  ", 100 * std::sqrt(sum / n));
+                if (csv)
+                    std::fprintf(csv, "%d,%lld,%s,%.6f,%.4f\n", count, static_cast<long long>(r),
+                                 name_of(lookup), std::sqrt(sum / n), secs);
             }
             std::printf("  %.2f\n", secs);
         }
@@ -184,7 +189,23 @@ void lambert_ggx(bool quick) {
 }  // namespace folio
 
 int main(int argc, char** argv) {
-    const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+    bool quick = false;
+    std::FILE* csv = nullptr;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--quick") == 0) {
+            quick = true;
+        } else if (std::strcmp(argv[i], "--lambert-ggx-csv") == 0 && i + 1 < argc) {
+            csv = std::fopen(argv[++i], "w");
+            if (!csv) {
+                std::fprintf(stderr, "folio_table_accuracy: cannot write %s\n", argv[i]);
+                return 1;
+            }
+            std::fprintf(csv, "incidences,rays,lookup,rms_rel,capture_seconds\n");
+        } else {
+            std::fprintf(stderr, "usage: folio_table_accuracy [--quick] [--lambert-ggx-csv FILE]\n");
+            return 2;
+        }
+    }
     const int64_t rays = quick ? 100000 : 1000000, quick_rays = quick ? 3000 : 30000;
     const folio::TableData slab = folio::slab_capture(rays), quick_slab = folio::slab_capture(quick_rays);
     for (folio::TableLookup lookup : folio::kLookups) {
@@ -193,6 +214,7 @@ int main(int argc, char** argv) {
         folio::slab_slice_steps(t);
         folio::slab_random_pairs(folio::BrdfTable(quick_slab, "slab", lookup), quick_rays);
     }
-    folio::lambert_ggx(quick);
+    folio::lambert_ggx(quick, csv);
+    if (csv) std::fclose(csv);
     return 0;
 }
