@@ -29,6 +29,7 @@
 #include "folio/run/simulate.h"
 #include "folio/theory/clear_slab.h"
 #include "support/analytic_table.h"
+#include "support/slab_slice.h"
 
 namespace folio {
 namespace {
@@ -66,14 +67,7 @@ double closed_form(const Vec3& wi, const Vec3& wo) {
     return kSlab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
 }
 
-// The facet that holds the query's mirror direction: there the table holds the spike (for the
-// reciprocal lookup, the facet of either pair).
-bool in_mirror_facet(const BrdfTable& t, const Vec3& wi, const Vec3& wo) {
-    const GeodesicDome& dome = t.data().reflection.dome;
-    const int32_t mirror = dome.locate({0, 0, 1});
-    if (dome.locate(t.dome_direction(wi, wo)) == mirror) return true;
-    return t.lookup() == TableLookup::Reciprocal && dome.locate(t.dome_direction(wo, wi)) == mirror;
-}
+using test::in_mirror_facet;
 
 struct Errors {
     double max_rel = 0, sum_rel2 = 0;
@@ -114,20 +108,8 @@ void slab_slice_steps(const BrdfTable& t) {
     std::printf("\n2. in-plane slice at theta_i 45 deg, 0.5 deg steps, %s: largest step beyond the closed "
                 "form's\n",
                 name_of(t.lookup()));
-    const Vec3 wi = direction_deg(45, 0);
-    double worst = 0, at = 0;
-    for (double e = -85; e < 85; e += 0.5) {
-        const Vec3 a = in_plane_exit_direction(0, e), b = in_plane_exit_direction(0, e + 0.5);
-        if (in_mirror_facet(t, wi, a) || in_mirror_facet(t, wi, b)) continue;
-        const double fa = t.f(wi, a)[0], fb = t.f(wi, b)[0];
-        const double ca = closed_form(wi, a), cb = closed_form(wi, b);
-        const double step = std::fabs(fb - fa) / ca - std::fabs(cb - ca) / ca;
-        if (step > worst) {
-            worst = step;
-            at = e;
-        }
-    }
-    std::printf("   %.1f %% (between exits %.1f and %.1f deg)\n", 100 * worst, at, at + 0.5);
+    const test::SliceStep s = test::largest_slice_step(t, 45, kSlab);
+    std::printf("   %.1f %% (between exits %.1f and %.1f deg)\n", 100 * s.step, s.at_deg, s.at_deg + 0.5);
 }
 
 void slab_random_pairs(const BrdfTable& t, int64_t rays) {

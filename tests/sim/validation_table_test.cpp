@@ -11,22 +11,28 @@
 #include "folio/table_check.h"
 #include "folio/theory/clear_slab.h"
 #include "support/models.h"
+#include "support/slab_slice.h"
 
 namespace folio {
 namespace {
 
 const theory::ClearSlabOnWhite kSlab(1.5);
 
+/// The slab captured at 0/30/60/80 deg (a grazing incidence, where interpolation across theta is
+/// hardest) with `rays` rays per incidence.
+TableData slab_capture(int64_t rays) {
+    ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
+    m.theta_deg = {0, 30, 60, 80};
+    SimOptions o;
+    o.rays = rays;
+    o.threads = 2;
+    o.capture_table = true;
+    return *simulate(m, o).table;
+}
+
 const BrdfTable& slab_table() {
     static const BrdfTable table = [] {
-        ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
-        m.theta_deg = {0, 30, 60, 80};  // a grazing incidence, where interpolation across theta is hardest
-        SimOptions o;
-        o.rays = 300000;
-        o.threads = 2;
-        o.capture_table = true;
-        const Report r = simulate(m, o);
-        const std::vector<uint8_t> bytes = encode_gbrdf(*r.table);
+        const std::vector<uint8_t> bytes = encode_gbrdf(slab_capture(300000));
         return BrdfTable(decode_gbrdf(bytes.data(), bytes.size(), "slab"));
     }();
     return table;
@@ -167,13 +173,7 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
 // the cubic across theta in theta itself). The pairs whose lookup holds the mirror spike (a delta
 // there) are left out.
 TEST(ValidationTable, QuickCaptureAtRandomPairs) {
-    ModelSpec m = load_model(std::string(FOLIO_SOURCE_DIR) + "/assets/models/slab-on-white.model.json");
-    m.theta_deg = {0, 30, 60, 80};
-    SimOptions o;
-    o.rays = 30000;
-    o.threads = 2;
-    o.capture_table = true;
-    const TableData d = *simulate(m, o).table;
+    const TableData d = slab_capture(30000);
     const BrdfTable smooth(d, "slab"), reciprocal(d, "slab", TableLookup::Reciprocal);
     const GeodesicDome& dome = d.reflection.dome;
     const int32_t mirror = dome.locate({0, 0, 1});
@@ -199,6 +199,26 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     EXPECT_GT(n, 9500);
     EXPECT_LT(rms_smooth, 0.044);
     EXPECT_LT(rms_reciprocal, 0.03);
+}
+
+// The in-plane slice at theta_i 45 deg (interpolated between 30 and 60), exits 0.5 deg apart, of
+// the slab captured as folio_table_accuracy captures it (0/30/60/80 deg, 10^6 rays per
+// incidence): beyond the closed form's own change f steps by at most 3.2 % with the default
+// lookup (the test allows 3.5 %) and 3.9 % with the reciprocal one (allowed 4.2 %), where the
+// stored facet averages, constant over each facet, jump by 27 % at a facet edge.
+TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
+    const TableData d = slab_capture(1000000);
+    const struct {
+        TableLookup lookup;
+        double bound;
+    } cases[] = {{TableLookup::Smooth, 0.035}, {TableLookup::Reciprocal, 0.042}};
+    for (const auto& c : cases) {
+        const test::SliceStep s = test::largest_slice_step(BrdfTable(d, "slab", c.lookup), 45, kSlab);
+        std::printf("largest step %.2f %% (exits %.1f to %.1f deg)\n", 100 * s.step, s.at_deg,
+                    s.at_deg + 0.5);
+        EXPECT_LT(s.step, c.bound) << s.at_deg;
+    }
+    EXPECT_GT(test::largest_slice_step(BrdfTable(d, "slab", TableLookup::Facets), 45, kSlab).step, 0.15);
 }
 
 TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {
