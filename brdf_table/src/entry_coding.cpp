@@ -352,12 +352,10 @@ struct Neighbourhood {
 
 }  // namespace
 
-std::vector<uint8_t> encode_entry_codes(const EntryCodes& e, size_t W, size_t incidences,
-                                        const GeodesicDome& dome) {
+std::vector<uint8_t> encode_entry_codes(EntryCodes e, size_t W, size_t incidences, const GeodesicDome& dome) {
     Encoder c;
-    EntryCodes copy = e;  // traverse's arrays are in-out for the decoder
     const Neighbourhood n(dome);
-    traverse(c, copy, e.leaf_begin.size() - 1, e.tag.size(), W, incidences, n.earlier, n.depth);
+    traverse(c, e, e.leaf_begin.size() - 1, e.tag.size(), W, incidences, n.earlier, n.depth);
     return std::move(c.out.bytes);
 }
 

@@ -109,25 +109,23 @@ void put_dome(Writer& w, const TaggedDome& d, size_t W, size_t incidences, Gbrdf
     for (size_t i = 0; i < bits.size(); ++i)
         if (bits[i]) packed[i / 8] = static_cast<uint8_t>(packed[i / 8] | (1u << (i % 8)));
     w.bytes.insert(w.bytes.end(), packed.begin(), packed.end());
-    EntryCodes codes;
-    codes.leaf_begin = d.leaf_begin;
-    codes.tag = d.tag;
-    codes.value = codes_of(d.value);
-    codes.stderr_ = codes_of(d.stderr_);
+    std::vector<uint16_t> value = codes_of(d.value), error = codes_of(d.stderr_);
     if (layout == GbrdfLayout::Coded) {
-        const std::vector<uint8_t> coded = encode_entry_codes(codes, W, incidences, d.dome);
+        const std::vector<uint8_t> coded = encode_entry_codes(
+            {d.leaf_begin, d.tag, std::move(value), std::move(error)}, W, incidences, d.dome);
         w.put<uint32_t>(static_cast<uint32_t>(coded.size()));
         w.bytes.insert(w.bytes.end(), coded.begin(), coded.end());
         return;
     }
     for (int32_t l = 0; l < d.dome.leaf_count(); ++l)
         w.put<uint16_t>(static_cast<uint16_t>(d.leaf_begin[l + 1] - d.leaf_begin[l]));
-    for (uint16_t t : codes.tag)
-        w.put<uint16_t>(t);
-    for (uint16_t c : codes.value)
-        w.put<uint16_t>(c);
-    for (uint16_t c : codes.stderr_)
-        w.put<uint16_t>(c);
+    const auto put_codes = [&](const std::vector<uint16_t>& codes) {
+        for (uint16_t c : codes)
+            w.put<uint16_t>(c);
+    };
+    put_codes(d.tag);
+    put_codes(value);
+    put_codes(error);
 }
 
 TaggedDome get_dome(Reader& r, uint32_t nodes, uint32_t leaves, uint32_t entries, size_t W, size_t incidences,
@@ -199,10 +197,6 @@ int64_t TaggedDome::find(int32_t leaf, uint16_t incidence) const {
 
 namespace {
 
-uint32_t version_of(GbrdfLayout layout, bool has_back) {
-    return layout == GbrdfLayout::Coded ? 3u : has_back ? 2u : 1u;
-}
-
 std::vector<uint8_t> encode(const TableData& t, GbrdfLayout layout) {
     const size_t W = t.wavelength_count();
     const std::string where = t.name.empty() ? "table" : t.name;
@@ -237,7 +231,7 @@ std::vector<uint8_t> encode(const TableData& t, GbrdfLayout layout) {
 
     Writer w;
     w.bytes.insert(w.bytes.end(), kMagic, kMagic + 8);
-    w.put<uint32_t>(version_of(layout, t.back != nullptr));
+    w.put<uint32_t>(gbrdf_version(layout, t.back != nullptr));
     w.put<uint32_t>((t.isotropic ? 1u : 0u) | (t.has_transmission ? 2u : 0u) |
                     (t.isotropy_assumed ? 4u : 0u) | (t.back ? 8u : 0u) |
                     (polarization_code(t.polarization) << 8));

@@ -64,9 +64,9 @@ struct EntryCodes {
 };
 
 /// The coded stream of e, the entries of `dome`'s leaves (W wavelengths, tags below
-/// `incidences`; e consistent, as the writer checks first).
-std::vector<uint8_t> encode_entry_codes(const EntryCodes& e, size_t W, size_t incidences,
-                                        const GeodesicDome& dome);
+/// `incidences`; e consistent, as the writer checks first). By value: the traversal it shares
+/// with the reader works on the arrays in place.
+std::vector<uint8_t> encode_entry_codes(EntryCodes e, size_t W, size_t incidences, const GeodesicDome& dome);
 
 /// Decodes `bytes` bytes of a stream for the leaves of `dome` holding `entries` entries; a stream that
 /// does not decode to exactly that (truncated, a count, tag or code out of range, bytes left

@@ -63,6 +63,11 @@ struct TaggedDome {
 /// (version 3, entry_coding.h: the same codes in fewer bytes).
 enum class GbrdfLayout { Plain, Coded };
 
+/// The version a table of that layout is written as: 3 coded, else 2 with a back side, else 1.
+inline uint32_t gbrdf_version(GbrdfLayout layout, bool has_back) {
+    return layout == GbrdfLayout::Coded ? 3u : has_back ? 2u : 1u;
+}
+
 struct TableData {
     std::string name;
     uint64_t seed = 0;
@@ -82,8 +87,8 @@ struct TableData {
     GbrdfLayout layout = GbrdfLayout::Coded;
 
     size_t wavelength_count() const { return wavelengths_nm.size(); }
-    /// The format version this table is written in: 3 coded, else 2 with a back side, else 1.
-    uint32_t format_version() const { return layout == GbrdfLayout::Coded ? 3u : back ? 2u : 1u; }
+    /// The format version this table is written in (gbrdf_version).
+    uint32_t format_version() const { return gbrdf_version(layout, back != nullptr); }
 };
 
 /// Serialises (validating as the reader would); throws folio::Error on impossible content.
