@@ -14,6 +14,7 @@ add_library(folio_table STATIC
   src/table_merge.cpp
   src/table_check.cpp
   src/table_bsdf.cpp
+  src/baked_table.cpp
   src/rgl/tensor_file.cpp
   src/rgl/bilinear_warp.cpp
   src/rgl/rgl_bsdf.cpp
@@ -22,6 +23,8 @@ add_library(folio_table STATIC
   src/lobes/fit_model.cpp
   src/lobes/gltf_pbr.cpp)
 target_include_directories(folio_table PUBLIC include)
+# The baked lookup never reads errno: sqrt without its errno check is a single instruction there.
+set_source_files_properties(src/baked_table.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(folio_table PRIVATE folio_warnings PUBLIC folio_core folio_sanitize)
 
 add_executable(folio-table tools/folio_table_main.cpp)

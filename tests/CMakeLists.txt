@@ -26,6 +26,7 @@ folio_gtest(folio_table_tests unit LIBRARIES folio_table SOURCES
   brdf_table/gbrdf_regression_test.cpp
   brdf_table/lobes_test.cpp
   brdf_table/bsdf_test.cpp
+  brdf_table/baked_table_test.cpp
   brdf_table/running_stats_test.cpp
   brdf_table/table_check_test.cpp
   brdf_table/output_file_test.cpp

@@ -65,12 +65,21 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
                             "-polarised light (light.polarization \"" + to_string(pol) +
                             "\"), which is not reciprocal and cannot be rendered; simulate the model with "
                             "\"polarization\": \"unpolarized\" for rendering");
-            t = std::make_shared<const TableBsdf>(b);
-            wavelengths_of[t.get()] = b->data().wavelengths_nm;
-            if (b->back()) {  // shares ownership of the table that holds it
-                t_back = std::make_shared<const TableBsdf>(std::shared_ptr<const BrdfTable>(b, b->back()));
-                m_two_sided_tables.push_back(path);
+            if (options.exact_table_lookup) {
+                t = std::make_shared<const TableBsdf>(b);
+                if (b->back())  // shares ownership of the table that holds it
+                    t_back =
+                        std::make_shared<const TableBsdf>(std::shared_ptr<const BrdfTable>(b, b->back()));
+            } else {
+                // The bake of both sides (baked_table.h); the back's TableBsdf shares the front's.
+                auto baked = std::make_shared<const BakedTable>(b);
+                m_table_bake_seconds += baked->bake_seconds();
+                m_table_bake_bytes += baked->bytes();
+                t = std::make_shared<const TableBsdf>(baked, baked.get());
+                if (baked->back()) t_back = std::make_shared<const TableBsdf>(baked, baked->back());
             }
+            wavelengths_of[t.get()] = b->data().wavelengths_nm;
+            if (b->back()) m_two_sided_tables.push_back(path);
             if (b->data().has_transmission) ++m_transmitting_tables;
         }
         const Sides sides{t, t_back ? t_back : t};

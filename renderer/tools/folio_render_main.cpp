@@ -103,6 +103,11 @@ int main(int argc, char** argv) {
     app.add_option("--table-sampling", sampling, "table | cosine: how table materials draw directions")
         ->check(CLI::IsMember({"table", "cosine"}))
         ->capture_default_str();
+    std::string lookup = "baked";
+    app.add_option("--table-lookup", lookup,
+                   "baked | table: look tables up on the grid baked at load (fast) or themselves")
+        ->check(CLI::IsMember({"baked", "table"}))
+        ->capture_default_str();
     app.add_option("--env", env, "latitude-longitude OpenEXR environment (replaces the scene's)");
     app.add_option("--env-strength", env_strength, "scale of the environment")->check(CLI::NonNegativeNumber);
     app.add_option("--exposure", exposure, "preview exposure in stops");
@@ -123,6 +128,7 @@ int main(int argc, char** argv) {
         for (const std::string& b : back_binds)
             so.bindings.push_back(parse_binding(b, false, true));
         so.cosine_table_sampling = sampling == "cosine";
+        so.exact_table_lookup = lookup == "table";
         so.wavelengths_nm = wavelengths;
         so.environment_exr = env;
         so.environment_strength = env_strength;
@@ -207,6 +213,9 @@ int main(int argc, char** argv) {
         j["seed"] = seed;
         j["strategy"] = strategy;
         j["table_sampling"] = sampling;
+        j["table_lookup"] = lookup;
+        j["table_bake_seconds"] = scene.table_bake_seconds();
+        j["table_bake_bytes"] = scene.table_bake_bytes();
         j["stopped_by_time_limit"] = r.stopped_by_time_limit;
         j["invalid_samples"] = r.invalid_samples;
         j["colour"] = scene.colour_note();

@@ -28,9 +28,10 @@ const std::string kScene = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/defau
 constexpr int kWidth = 160, kHeight = 107;
 const std::string kDefault = std::string(FOLIO_SOURCE_DIR) + "/assets/scenes/default/";
 
-std::unique_ptr<RenderScene> page(bool tables, bool fits = false) {
+std::unique_ptr<RenderScene> page(bool tables, bool fits = false, bool exact_tables = false) {
     SceneDesc d = load_gltf(kScene);
     RenderSceneOptions o;
+    o.exact_table_lookup = exact_tables;
     if (fits)
         o.bindings.push_back(parse_binding("paper=" + kDefault + "paper.fit.json," + kDefault +
                                                "inked.fit.json," + kDefault + "coverage.png",
@@ -123,6 +124,13 @@ void BM_PageTables(benchmark::State& state) {
         state.counters["rays_over_bare_embree"] = p.rays / p.seconds / g_bare_rays_per_second;
 }
 
+// The page with its tables looked up themselves (--table-lookup table) instead of their bakes.
+void BM_PageExactTables(benchmark::State& state) {
+    const double rate = passes(state, *page(true, false, true)).samples_per_second();
+    state.counters["samples_per_s"] = rate;
+    if (g_table_samples_per_second > 0) state.counters["baked_speedup"] = g_table_samples_per_second / rate;
+}
+
 void BM_PageFits(benchmark::State& state) {
     const double rate = passes(state, *page(true, true)).samples_per_second();
     state.counters["samples_per_s"] = rate;
@@ -190,6 +198,12 @@ const TableBsdf& paper_table() {
     static const TableBsdf t(std::make_shared<const BrdfTable>(BrdfTable::load(kDefault + "paper.gbrdf")));
     return t;
 }
+// The same table baked, as folio-render looks it up (baked_table.h).
+const TableBsdf& paper_baked() {
+    static const auto baked = std::make_shared<const BakedTable>(paper_table().table_ptr());
+    static const TableBsdf t(baked, baked.get());
+    return t;
+}
 const FitModel& paper_fit() {
     static const FitModel m(fit::read_fit(kDefault + "paper.fit.json"));
     return m;
@@ -220,11 +234,17 @@ struct EvalSample {
 void BM_TableF(benchmark::State& s) {
     evaluate<EvalF>(s, paper_table());
 }
+void BM_BakedTableF(benchmark::State& s) {
+    evaluate<EvalF>(s, paper_baked());
+}
 void BM_FitF(benchmark::State& s) {
     evaluate<EvalF>(s, paper_fit());
 }
 void BM_TableSample(benchmark::State& s) {
     evaluate<EvalSample>(s, paper_table());
+}
+void BM_BakedTableSample(benchmark::State& s) {
+    evaluate<EvalSample>(s, paper_baked());
 }
 void BM_FitSample(benchmark::State& s) {
     evaluate<EvalSample>(s, paper_fit());
@@ -234,10 +254,13 @@ BENCHMARK(BM_PageBareEmbree)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTransmissionCost)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageLambert)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageTables)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PageExactTables)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PageFits)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TableF);
+BENCHMARK(BM_BakedTableF);
 BENCHMARK(BM_FitF);
 BENCHMARK(BM_TableSample);
+BENCHMARK(BM_BakedTableSample);
 BENCHMARK(BM_FitSample);
 
 }  // namespace

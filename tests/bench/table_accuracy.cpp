@@ -11,7 +11,8 @@
 // looked up the four ways a table can reconstruct (TableLookup): the stored leaf averages
 // ("facets"), continuous over them ("continuous"), noise-aware smoothed and continuous
 // ("smooth", the default), and that blended with the reciprocal pair ("reciprocal") -- before
-// and after, from the same rays.
+// and after, from the same rays -- and the default and reciprocal lookups baked onto the grid a
+// renderer looks up (baked_table.h; "smooth-baked", "reciprocal-baked").
 //   folio_table_accuracy [--quick] [--lambert-ggx-csv FILE]
 //     (--quick: 10x fewer rays, for the smoke test; the CSV holds 4.'s rows, one per lookup:
 //     incidences,rays,lookup,rms_rel,capture_seconds -- assets/experiments/table-accuracy plots it)
@@ -20,8 +21,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "folio/baked_table.h"
 #include "folio/brdf_table.h"
 #include "folio/conventions.h"
 #include "folio/model/model_spec.h"
@@ -84,9 +88,18 @@ struct Errors {
     double rms() const { return n ? std::sqrt(sum_rel2 / n) : 0.0; }
 };
 
-void slab_at_incidences(const BrdfTable& t) {
+/// The lookup measured: the table's own, or (baked not null) its bake for renderers.
+struct Lookup {
+    const BrdfTable& t;
+    const BakedTable* baked = nullptr;
+    double f(const Vec3& wi, const Vec3& wo) const { return baked ? baked->f(wi, wo)[0] : t.f(wi, wo)[0]; }
+    std::string name() const { return std::string(name_of(t.lookup())) + (baked ? ", baked" : ""); }
+};
+
+void slab_at_incidences(const Lookup& L) {
+    const BrdfTable& t = L.t;
     std::printf("\n1. slab diffuse against the closed form at the query (exits 0-85 deg, 5 deg steps), %s\n",
-                name_of(t.lookup()));
+                L.name().c_str());
     std::printf("   theta_i   kind          points  RMS rel   max rel   outside 4sigma+3%%\n");
     for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {
         const bool sampled = theta_i == 0 || theta_i == 30 || theta_i == 60 || theta_i == 80;
@@ -96,7 +109,7 @@ void slab_at_incidences(const BrdfTable& t) {
             for (double theta_o = 0; theta_o <= 85; theta_o += 5) {
                 const Vec3 wo = direction_deg(theta_o, phi_o);
                 if (in_mirror_facet(t, wi, wo)) continue;
-                e.add(t.f(wi, wo)[0], t.f_stderr(wi, wo)[0], closed_form(wi, wo), wo);
+                e.add(L.f(wi, wo), t.f_stderr(wi, wo)[0], closed_form(wi, wo), wo);
             }
         std::printf("   %5.1f     %-12s  %4d    %6.2f %%  %6.2f %%  %2d      worst at exit (%.0f, %.0f)\n",
                     theta_i, sampled ? "sampled" : "interpolated", e.n, 100 * e.rms(), 100 * e.max_rel,
@@ -104,15 +117,16 @@ void slab_at_incidences(const BrdfTable& t) {
     }
 }
 
-void slab_slice_steps(const BrdfTable& t) {
+void slab_slice_steps(const Lookup& L) {
     std::printf("\n2. in-plane slice at theta_i 45 deg, 0.5 deg steps, %s: largest step beyond the closed "
                 "form's\n",
-                name_of(t.lookup()));
-    const test::SliceStep s = test::largest_slice_step(t, 45, kSlab);
+                L.name().c_str());
+    const test::SliceStep s = test::largest_slice_step(L.t, 45, kSlab, L.baked);
     std::printf("   %.1f %% (between exits %.1f and %.1f deg)\n", 100 * s.step, s.at_deg, s.at_deg + 0.5);
 }
 
-void slab_random_pairs(const BrdfTable& t, int64_t rays) {
+void slab_random_pairs(const Lookup& L, int64_t rays) {
+    const BrdfTable& t = L.t;
     Rng rng(5, 1);
     Errors e;
     for (int i = 0; i < 10000; ++i) {
@@ -120,17 +134,18 @@ void slab_random_pairs(const BrdfTable& t, int64_t rays) {
         const double cos_o = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
         const Vec3 wo = spherical_direction(std::acos(cos_o), 2 * kPi * rng.uniform());
         if (in_mirror_facet(t, wi, wo)) continue;
-        e.add(t.f(wi, wo)[0], t.f_stderr(wi, wo)[0], closed_form(wi, wo));
+        e.add(L.f(wi, wo), t.f_stderr(wi, wo)[0], closed_form(wi, wo));
     }
     std::printf(
         "\n3. slab at %lld rays per incidence, %d random pairs below 80 deg, %s: RMS rel %.2f %%, max "
         "%.1f %%, outside 4sigma+3%% %d\n",
-        static_cast<long long>(rays), e.n, name_of(t.lookup()), 100 * e.rms(), 100 * e.max_rel, e.outside);
+        static_cast<long long>(rays), e.n, L.name().c_str(), 100 * e.rms(), 100 * e.max_rel, e.outside);
 }
 
 void lambert_ggx(bool quick, std::FILE* csv) {
     std::printf("\n4. Lambert + GGX capture against the analytic BRDF, 10^4 random pairs below 80 deg\n");
-    std::printf("   incidences  rays/incidence  RMS rel: facets  continuous  smooth    capture s\n");
+    std::printf("   incidences  rays/incidence  RMS rel: facets  continuous  smooth  reciprocal  smooth "
+                "baked  reciprocal baked  capture s\n");
     const test::AnalyticBrdf brdf;
     for (int count : {3, 5, 7, 10}) {
         std::vector<double> thetas;
@@ -142,8 +157,13 @@ void lambert_ggx(bool quick, std::FILE* csv) {
             const TableData data = test::capture_analytic(brdf, thetas, {0}, r, 11);
             const double secs = seconds_since(t0);
             std::printf("   %2d           %7lld        ", count, static_cast<long long>(r));
-            for (TableLookup lookup : kLookups) {
-                const BrdfTable t(data, "lambert-ggx", lookup);
+            for (int column = 0; column < 6; ++column) {
+                // The four lookups, then the default and the reciprocal one baked (baked_table.h).
+                const TableLookup lookup = column < 4 ? kLookups[column] : kLookups[column - 2];
+                const auto t = std::make_shared<const BrdfTable>(data, "lambert-ggx", lookup);
+                std::unique_ptr<BakedTable> baked;
+                if (column >= 4) baked = std::make_unique<BakedTable>(t);
+                const Lookup L{*t, baked.get()};
                 Rng rng(9, 2);
                 double sum = 0;
                 int n = 0;
@@ -153,14 +173,14 @@ void lambert_ggx(bool quick, std::FILE* csv) {
                     const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
                     const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
                     const double truth = brdf.f(wi, wo);
-                    const double rel = (t.f(wi, wo)[0] - truth) / truth;
+                    const double rel = (L.f(wi, wo) - truth) / truth;
                     sum += rel * rel;
                     ++n;
                 }
                 std::printf("  %6.2f %%  ", 100 * std::sqrt(sum / n));
                 if (csv)
-                    std::fprintf(csv, "%d,%lld,%s,%.6f,%.4f\n", count, static_cast<long long>(r),
-                                 name_of(lookup), std::sqrt(sum / n), secs);
+                    std::fprintf(csv, "%d,%lld,%s%s,%.6f,%.4f\n", count, static_cast<long long>(r),
+                                 name_of(lookup), baked ? "-baked" : "", std::sqrt(sum / n), secs);
             }
             std::printf("  %.2f\n", secs);
         }
@@ -192,9 +212,20 @@ int main(int argc, char** argv) {
     const folio::TableData slab = folio::slab_capture(rays), quick_slab = folio::slab_capture(quick_rays);
     for (folio::TableLookup lookup : folio::kLookups) {
         const folio::BrdfTable t(slab, "slab", lookup);
-        folio::slab_at_incidences(t);
-        folio::slab_slice_steps(t);
-        folio::slab_random_pairs(folio::BrdfTable(quick_slab, "slab", lookup), quick_rays);
+        folio::slab_at_incidences({t});
+        folio::slab_slice_steps({t});
+        folio::slab_random_pairs({folio::BrdfTable(quick_slab, "slab", lookup)}, quick_rays);
+    }
+    // What a renderer looks up: the default and the reciprocal lookup baked (baked_table.h).
+    for (folio::TableLookup lookup : {folio::TableLookup::Smooth, folio::TableLookup::Reciprocal}) {
+        const auto t = std::make_shared<const folio::BrdfTable>(slab, "slab", lookup);
+        const auto q = std::make_shared<const folio::BrdfTable>(quick_slab, "slab", lookup);
+        const folio::BakedTable bt(t), bq(q);
+        std::printf("\nbaked: %.1f MB, %.2f s, %.2f %% of the cells answered by the table\n",
+                    static_cast<double>(bt.bytes()) / 1e6, bt.bake_seconds(), 100 * bt.table_share());
+        folio::slab_at_incidences({*t, &bt});
+        folio::slab_slice_steps({*t, &bt});
+        folio::slab_random_pairs({*q, &bq}, quick_rays);
     }
     folio::lambert_ggx(quick, csv);
     if (csv) std::fclose(csv);

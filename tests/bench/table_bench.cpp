@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "folio/baked_table.h"
 #include "folio/brdf_table.h"
 #include "folio/lobes/ggx.h"
 #include "folio/model/model_spec.h"
@@ -115,6 +116,44 @@ void BM_TableSampleF(benchmark::State& state) {
 // incidences and an exit grid as fine as the table's finest facet everywhere, storing the same
 // 16-bit value and 16-bit error per wavelength (support/dense_grid.h; the ratio is asserted by
 // GbrdfFormat.VersionThreeIsTenTimesSmallerThanADenseGrid), as written (version 3) and plain.
+// The same table baked for a renderer (baked_table.h): f and sampling against GGX, the bake's
+// time and memory, and its deviation from the table it bakes over the same queries.
+const BakedTable& baked() {
+    static const BakedTable b(std::make_shared<const BrdfTable>(table().data(), "bench"));
+    return b;
+}
+
+void BM_BakedF(benchmark::State& state) {
+    const BakedTable& b = baked();
+    const Queries& q = queries();
+    const double ns = time_ns_per_call(state, [&](int i) {
+        const Spectrum f = b.f(q.wi[i], q.wo[i]);
+        benchmark::DoNotOptimize(f[0]);
+    });
+    state.counters["ns_per_call"] = ns;
+    if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
+    state.counters["bake_s"] = b.bake_seconds();
+    state.counters["bake_MB"] = static_cast<double>(b.bytes()) / 1e6;
+    state.counters["table_cells"] = b.table_share();
+    double d2 = 0, r2 = 0;
+    for (size_t i = 0; i < q.wi.size(); ++i) {
+        const double exact = table().f(q.wi[i], q.wo[i])[0], fast = b.f(q.wi[i], q.wo[i])[0];
+        d2 += (fast - exact) * (fast - exact);
+        r2 += exact * exact;
+    }
+    state.counters["rms_vs_table"] = std::sqrt(d2 / r2);
+}
+
+void BM_BakedSampleF(benchmark::State& state) {
+    const BakedTable& b = baked();
+    const Queries& q = queries();
+    const double ns = time_ns_per_call(state, [&](int i) {
+        benchmark::DoNotOptimize(b.sample_scatter(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]));
+    });
+    state.counters["ns_per_call"] = ns;
+    if (g_ggx_sample_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_sample_ns;
+}
+
 void BM_TableBytesAgainstDenseGrid(benchmark::State& state) {
     const TableData& d = table().data();
     TableData plain = d;
@@ -165,8 +204,10 @@ void BM_AdaptiveCapture(benchmark::State& state) {
 BENCHMARK(BM_GgxF);
 BENCHMARK(BM_GgxSampleF);
 BENCHMARK(BM_TableF);
+BENCHMARK(BM_BakedF);
 BENCHMARK(BM_TableFReciprocal);
 BENCHMARK(BM_TableSampleF);
+BENCHMARK(BM_BakedSampleF);
 BENCHMARK(BM_TableBytesAgainstDenseGrid)->Iterations(3);
 BENCHMARK(BM_AdaptiveCapture)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "folio/baked_table.h"
 #include "folio/brdf_table.h"
 #include "folio/rng.h"
 #include "folio/spherical_polygon.h"
@@ -108,7 +109,7 @@ struct ClosedFormComparison {
     double rms = 0;
 };
 
-ClosedFormComparison compare_with_closed_form(const BrdfTable& t) {
+ClosedFormComparison compare_with_closed_form(const BrdfTable& t, const BakedTable* baked = nullptr) {
     ClosedFormComparison c;
     double worst = 0, sum_rel2 = 0, beyond = 0;
     const int32_t mirror = t.data().reflection.dome.locate({0, 0, 1});
@@ -125,7 +126,7 @@ ClosedFormComparison compare_with_closed_form(const BrdfTable& t) {
                     if (t.lookup() == TableLookup::Reciprocal &&
                         t.data().reflection.dome.locate(t.dome_direction(wo, wi)) == mirror)
                         continue;
-                    const double f = t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
+                    const double f = baked ? baked->f(wi, wo)[0] : t.f(wi, wo)[0], s = t.f_stderr(wi, wo)[0];
                     const double point =
                         kSlab.diffuse_brdf(radians(theta_i), radians(theta_o), Polarization::Unpolarized);
                     ++c.checked;
@@ -167,18 +168,35 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
     EXPECT_LT(c.rms, 0.052);
 }
 
+// What a renderer looks up, the bake of either lookup (baked_table.h), against the same closed
+// form at the same points with the table's own errors: the same bounds (measured: RMS 4.8 % and
+// 4.6 %, 5 and 2 values beyond 4 sigma + 3 %, against the tables' 5.4 % and 5.1 %, 7 and 4).
+TEST(ValidationTable, BakedLookupMatchesTheClosedForm) {
+    for (TableLookup lookup : {TableLookup::Smooth, TableLookup::Reciprocal}) {
+        const auto t = std::make_shared<const BrdfTable>(slab_table().data(), "slab", lookup);
+        const BakedTable b(t);
+        const ClosedFormComparison c = compare_with_closed_form(*t, &b);
+        EXPECT_GT(c.checked, 1300);
+        EXPECT_LE(c.outside, c.checked / 100);
+        EXPECT_LT(c.rms, lookup == TableLookup::Smooth ? 0.06 : 0.052);
+    }
+}
+
 // A quick capture (30 000 rays per incidence, 0/30/60/80 deg) at 10^4 random direction pairs
 // below 80 deg against the closed form at the pair: RMS relative error 4.2 % with the default
 // lookup (the test allows 4.4 %), 2.8 % with the reciprocal one (allowed 3 %; 4.4 % and 3.4 % with
-// the cubic across theta in theta itself). The pairs whose lookup holds the mirror spike (a delta
-// there) are left out.
+// the cubic across theta in theta itself); baked (baked_table.h) 3.9 % and 2.7 % (allowed 4.2 %
+// and 3 %). The pairs whose lookup holds the mirror spike (a delta there) are left out.
 TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     const TableData d = slab_capture(30000);
-    const BrdfTable smooth(d, "slab"), reciprocal(d, "slab", TableLookup::Reciprocal);
+    const auto smooth_table = std::make_shared<const BrdfTable>(d, "slab");
+    const auto reciprocal_table = std::make_shared<const BrdfTable>(d, "slab", TableLookup::Reciprocal);
+    const BrdfTable &smooth = *smooth_table, &reciprocal = *reciprocal_table;
+    const BakedTable smooth_baked(smooth_table), reciprocal_baked(reciprocal_table);
     const GeodesicDome& dome = d.reflection.dome;
     const int32_t mirror = dome.locate({0, 0, 1});
     Rng rng(5, 1);
-    double sum_smooth = 0, sum_reciprocal = 0;
+    double sum_smooth = 0, sum_reciprocal = 0, sum_smooth_baked = 0, sum_reciprocal_baked = 0;
     int n = 0;
     for (int i = 0; i < 10000; ++i) {
         const Vec3 wi = direction_deg(80 * rng.uniform(), 360 * rng.uniform());
@@ -191,6 +209,10 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
         const double a = (smooth.f(wi, wo)[0] - truth) / truth, b = (reciprocal.f(wi, wo)[0] - truth) / truth;
         sum_smooth += a * a;
         sum_reciprocal += b * b;
+        const double c = (smooth_baked.f(wi, wo)[0] - truth) / truth;
+        const double e = (reciprocal_baked.f(wi, wo)[0] - truth) / truth;
+        sum_smooth_baked += c * c;
+        sum_reciprocal_baked += e * e;
         ++n;
     }
     const double rms_smooth = std::sqrt(sum_smooth / n), rms_reciprocal = std::sqrt(sum_reciprocal / n);
@@ -199,13 +221,20 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     EXPECT_GT(n, 9500);
     EXPECT_LT(rms_smooth, 0.044);
     EXPECT_LT(rms_reciprocal, 0.03);
+    const double baked_smooth = std::sqrt(sum_smooth_baked / n),
+                 baked_reciprocal = std::sqrt(sum_reciprocal_baked / n);
+    std::printf("baked: RMS %.2f %% (smooth), %.2f %% (reciprocal)\n", 100 * baked_smooth,
+                100 * baked_reciprocal);
+    EXPECT_LT(baked_smooth, 0.042);
+    EXPECT_LT(baked_reciprocal, 0.03);
 }
 
 // The in-plane slice at theta_i 45 deg (interpolated between 30 and 60), exits 0.5 deg apart, of
 // the slab captured as folio_table_accuracy captures it (0/30/60/80 deg, 10^6 rays per
 // incidence): beyond the closed form's own change f steps by at most 3.2 % with the default
 // lookup (the test allows 3.5 %) and 3.9 % with the reciprocal one (allowed 4.2 %), where the
-// stored facet averages, constant over each facet, jump by 27 % at a facet edge.
+// stored facet averages, constant over each facet, jump by 27 % at a facet edge. Their bakes
+// (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.4 % (allowed 3 %).
 TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
     const TableData d = slab_capture(1000000);
     const struct {
@@ -217,6 +246,14 @@ TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
         std::printf("largest step %.2f %% (exits %.1f to %.1f deg)\n", 100 * s.step, s.at_deg,
                     s.at_deg + 0.5);
         EXPECT_LT(s.step, c.bound) << s.at_deg;
+    }
+    for (const auto& c : cases) {
+        const auto t = std::make_shared<const BrdfTable>(d, "slab", c.lookup);
+        const BakedTable b(t);
+        const test::SliceStep s = test::largest_slice_step(*t, 45, kSlab, &b);
+        std::printf("baked: largest step %.2f %% (exits %.1f to %.1f deg)\n", 100 * s.step, s.at_deg,
+                    s.at_deg + 0.5);
+        EXPECT_LT(s.step, 0.03) << s.at_deg;
     }
     EXPECT_GT(test::largest_slice_step(BrdfTable(d, "slab", TableLookup::Facets), 45, kSlab).step, 0.15);
 }

@@ -6,6 +6,7 @@
 // in the closed form) is left out.
 #include <cmath>
 
+#include "folio/baked_table.h"
 #include "folio/brdf_table.h"
 #include "folio/conventions.h"
 #include "folio/theory/clear_slab.h"
@@ -26,9 +27,10 @@ struct SliceStep {
     double at_deg = 0;  ///< its exit a (deg; + mirror side), b = a + 0.5
 };
 
-/// The largest step of the slice at theta_i (deg, phi_i 0) over exits -85 ... 85 deg.
+/// The largest step of the slice at theta_i (deg, phi_i 0) over exits -85 ... 85 deg, of the
+/// table's lookup or (baked not null) of its bake.
 inline SliceStep largest_slice_step(const BrdfTable& t, double theta_i_deg,
-                                    const theory::ClearSlabOnWhite& slab) {
+                                    const theory::ClearSlabOnWhite& slab, const BakedTable* baked = nullptr) {
     const Vec3 wi = direction_deg(theta_i_deg, 0);
     const auto truth = [&](const Vec3& wo) {
         return slab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
@@ -37,7 +39,8 @@ inline SliceStep largest_slice_step(const BrdfTable& t, double theta_i_deg,
     for (double e = -85; e < 85; e += 0.5) {
         const Vec3 a = in_plane_exit_direction(0, e), b = in_plane_exit_direction(0, e + 0.5);
         if (in_mirror_facet(t, wi, a) || in_mirror_facet(t, wi, b)) continue;
-        const double fa = t.f(wi, a)[0], fb = t.f(wi, b)[0], ca = truth(a), cb = truth(b);
+        const double fa = baked ? baked->f(wi, a)[0] : t.f(wi, a)[0];
+        const double fb = baked ? baked->f(wi, b)[0] : t.f(wi, b)[0], ca = truth(a), cb = truth(b);
         const double step = std::fabs(fb - fa) / ca - std::fabs(cb - ca) / ca;
         if (step > worst.step) worst = {step, e};
     }

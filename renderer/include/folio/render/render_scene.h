@@ -36,6 +36,7 @@ struct RenderSceneOptions {
     bool default_bindings = true;        ///< honour materials' extras.folio_bind
     std::vector<double> wavelengths_nm;  ///< spectral channels when no table or fit sets them (comparisons)
     bool cosine_table_sampling = false;  ///< sample tables by the cosine instead of their own distribution
+    bool exact_table_lookup = false;     ///< look tables up themselves instead of their bakes (baked_table.h)
     std::string environment_exr;         ///< overrides the scene's environment when set
     double environment_strength = 1;
 };
@@ -60,6 +61,9 @@ class RenderScene {
     /// Bound tables with a back side, and how many transmit.
     const std::vector<std::string>& two_sided_tables() const { return m_two_sided_tables; }
     int transmitting_tables() const { return m_transmitting_tables; }
+    /// What baking the bound tables took (0 under RenderSceneOptions::exact_table_lookup).
+    double table_bake_seconds() const { return m_table_bake_seconds; }
+    size_t table_bake_bytes() const { return m_table_bake_bytes; }
 
   private:
     SceneDesc m_desc;
@@ -67,6 +71,8 @@ class RenderScene {
     std::string m_colour_note;
     std::vector<std::string> m_loaded_tables, m_two_sided_tables;
     int m_transmitting_tables = 0;
+    double m_table_bake_seconds = 0;
+    size_t m_table_bake_bytes = 0;
     int m_table_materials = 0, m_fit_materials = 0;
     std::vector<std::unique_ptr<Material>> m_materials;  // per glTF material, then the default
     std::unique_ptr<Accel> m_accel;
