@@ -55,7 +55,11 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
             wavelengths_of[m.get()] = m->params().wavelengths_nm;
             t = m;
         } else {
-            auto b = std::make_shared<const BrdfTable>(BrdfTable::load(path));
+            // Baked, the table is looked up reciprocally (brdf_table.h, TableLookup::Reciprocal:
+            // each value blended with the swapped pair's, the more accurate lookup): its second
+            // lookup costs only at the bake, and sampling draws the bake of the blend itself.
+            auto b = std::make_shared<const BrdfTable>(BrdfTable::load(
+                path, options.exact_table_lookup ? TableLookup::Smooth : TableLookup::Reciprocal));
             // A table of s or p light is not a BRDF of the sheet: it is not reciprocal (light
             // arriving from wo would not be s or p with respect to wi's plane), and a renderer's
             // light is unpolarised.

@@ -22,6 +22,12 @@ std::shared_ptr<const BrdfTable> anisotropic_table() {
     return t;
 }
 
+/// Its bake at the default resolution (baked once: the tests share it).
+const BakedTable& anisotropic_baked() {
+    static const BakedTable b(anisotropic_table(), {}, 2);
+    return b;
+}
+
 /// A unit direction from (theta, phi) in degrees, below the sheet for theta > 90.
 Vec3 dir(double theta, double phi) {
     return direction_deg(theta, phi);
@@ -32,7 +38,7 @@ Vec3 dir(double theta, double phi) {
 TEST(BakedTable, IsTheTableAtItsNodes) {
     const auto t = anisotropic_table();
     const BakeResolution res;
-    const BakedTable b(t, res, 2);
+    const BakedTable& b = anisotropic_baked();
     for (double theta_i : {0.0, 30.0, 60.0})
         for (double phi_i : {90.0, 180.0}) {
             const double ti = radians(theta_i), pi = radians(phi_i);
@@ -77,9 +83,10 @@ TEST(BakedTable, IsAsCloseToTheTruthAsTheTable) {
         test::AnalyticBrdf brdf;
         const char* name;
     };
+    const BakedTable iso_baked(iso_table, {}, 2);
     for (const Case& c :
          {Case{anisotropic_table(), aniso, "anisotropic"}, Case{iso_table, iso, "isotropic"}}) {
-        const BakedTable b(c.table, {}, 2);
+        const BakedTable& b = c.table == iso_table ? iso_baked : anisotropic_baked();
         Rng rng(9, 2);
         double table2 = 0, baked2 = 0, between2 = 0;
         int n = 0;
@@ -157,7 +164,7 @@ TEST(BakedTable, SamplesItsOwnDensity) {
                 << "theta " << theta;
         }
     // The glossy anisotropic table: every sample's pdf and f are eval's.
-    const BakedTable g(anisotropic_table(), {}, 2);
+    const BakedTable& g = anisotropic_baked();
     Rng rng(4, 5);
     int drawn = 0;
     for (int i = 0; i < 20000; ++i) {
@@ -177,7 +184,7 @@ TEST(BakedTable, SamplesItsOwnDensity) {
 TEST(BakedTable, IsFiniteEverywhere) {
     const TableData d = test::capture_translucent(0.5, 0.3, 0.2, {0, 30, 60, 80}, 20000, 2);
     const BakedTable b(std::make_shared<const BrdfTable>(d), {}, 2);
-    const BakedTable g(anisotropic_table(), {}, 2);
+    const BakedTable& g = anisotropic_baked();
     const Vec3 dirs[] = {{0, 0, 1},
                          {0, 0, -1},
                          {1, 0, 0},

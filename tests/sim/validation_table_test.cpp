@@ -169,8 +169,8 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
 }
 
 // What a renderer looks up, the bake of either lookup (baked_table.h), against the same closed
-// form at the same points with the table's own errors: the same bounds (measured: RMS 4.8 % and
-// 4.6 %, 5 and 2 values beyond 4 sigma + 3 %, against the tables' 5.4 % and 5.1 %, 7 and 4).
+// form at the same points with the table's own errors: the same bounds (measured: RMS 4.9 % and
+// 4.7 %, 6 and 3 values beyond 4 sigma + 3 %, against the tables' 5.4 % and 5.1 %, 7 and 4).
 TEST(ValidationTable, BakedLookupMatchesTheClosedForm) {
     for (TableLookup lookup : {TableLookup::Smooth, TableLookup::Reciprocal}) {
         const auto t = std::make_shared<const BrdfTable>(slab_table().data(), "slab", lookup);
@@ -234,7 +234,7 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
 // incidence): beyond the closed form's own change f steps by at most 3.2 % with the default
 // lookup (the test allows 3.5 %) and 3.9 % with the reciprocal one (allowed 4.2 %), where the
 // stored facet averages, constant over each facet, jump by 27 % at a facet edge. Their bakes
-// (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.4 % (allowed 3 %).
+// (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.5 % (allowed 3 %).
 TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
     const TableData d = slab_capture(1000000);
     const struct {
