@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "folio/conventions.h"
 #include "folio/error.h"
 
 namespace folio {
@@ -560,6 +561,12 @@ Spectrum BakedTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     out.n = m_W;
     part_value(wi, wo, l, 1, out);
     return out;
+}
+
+Spectrum BakedTable::bsdf(const Vec3& wi, const Vec3& wo) const {
+    if (wi.z > 0) return wo.z > 0 ? f(wi, wo) : f_transmission(wi, wo);
+    if (!m_back || !(wi.z < 0)) return Spectrum(m_W);
+    return m_back->bsdf(flip_side(wi), flip_side(wo));
 }
 
 double BakedTable::transmitted_share(const Vec3& wi) const {

@@ -6,11 +6,13 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "folio/baked_table.h"
 #include "folio/brdf_table.h"
 #include "folio/error.h"
 #include "folio/log_quantizer.h"
@@ -246,13 +248,38 @@ int info(const std::string& path, bool json) {
     return 0;
 }
 
+/// The table looked up as `lookup` names it; "baked": its reciprocal lookup baked, what
+/// folio-render looks up (baked_table.h).
+struct LookedUp {
+    std::shared_ptr<const folio::BrdfTable> table;
+    std::unique_ptr<folio::BakedTable> baked;
+    LookedUp(const std::string& path, const std::string& lookup)
+        : table(std::make_shared<const folio::BrdfTable>(folio::BrdfTable::load(
+              path, lookup == "baked" ? folio::TableLookup::Reciprocal : lookup_of(lookup)))) {
+        if (lookup == "baked") baked = std::make_unique<folio::BakedTable>(table);
+    }
+    folio::Spectrum bsdf(const folio::Vec3& wi, const folio::Vec3& wo) const {
+        return baked ? baked->bsdf(wi, wo) : table->bsdf(wi, wo);
+    }
+    static folio::TableLookup lookup_of(const std::string& name) {
+        static const std::map<std::string, folio::TableLookup> lookups = {
+            {"smooth", folio::TableLookup::Smooth},
+            {"continuous", folio::TableLookup::Continuous},
+            {"facets", folio::TableLookup::Facets},
+            {"reciprocal", folio::TableLookup::Reciprocal}};
+        return lookups.at(name);
+    }
+};
+
 int eval(const std::string& path, const std::string& wi_text, const std::string& wo_text, bool json,
-         folio::TableLookup lookup) {
+         const std::string& lookup) {
     if (folio::file_is_tensor_file(path)) return rgl_eval(path, wi_text, wo_text, json);
-    const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
+    const LookedUp looked(path, lookup);
+    const folio::BrdfTable& table = *looked.table;
     const folio::Vec3 wi = parse_direction(wi_text, "--wi"), wo = parse_direction(wo_text, "--wo");
     require_part(table, path, wi, wo);
-    const std::vector<double> f = table.bsdf(wi, wo).to_vector(), s = table.bsdf_stderr(wi, wo).to_vector();
+    // The standard error is the table's own (the bake's values are the table's, interpolated).
+    const std::vector<double> f = looked.bsdf(wi, wo).to_vector(), s = table.bsdf_stderr(wi, wo).to_vector();
     if (json) {
         std::cout << Json{{"brdf", f}, {"brdf_stderr", s}}.dump() << "\n";
     } else {
@@ -263,9 +290,10 @@ int eval(const std::string& path, const std::string& wi_text, const std::string&
 }
 
 int slice(const std::string& path, const std::string& wi_text, double step, const std::string& out_path,
-          folio::TableLookup lookup, bool transmitted) {
+          const std::string& lookup, bool transmitted) {
     if (!(step > 0 && step <= 90)) throw folio::Error("--step must lie in (0, 90] degrees");
-    const folio::BrdfTable table = folio::BrdfTable::load(path, lookup);
+    const LookedUp looked(path, lookup);
+    const folio::BrdfTable& table = *looked.table;
     const folio::Vec3 wi = parse_direction(wi_text, "--wi");
     // The exits on the light's side (reflection) or, transmitted, on the other: the same in-plane
     // curve through the sheet, exit angles measured from the normal on that side.
@@ -284,7 +312,7 @@ int slice(const std::string& path, const std::string& wi_text, double step, cons
         const double e = std::clamp(exit, -89.9999, 89.9999);
         folio::Vec3 wo = folio::in_plane_exit_direction(phi_i, e);
         if (lower) wo.z = -wo.z;
-        const std::vector<double> f = table.bsdf(wi, wo).to_vector();
+        const std::vector<double> f = looked.bsdf(wi, wo).to_vector();
         csv << exit;
         for (double v : f)
             csv << "," << v;
@@ -437,15 +465,10 @@ int main(int argc, char** argv) {
     bool json = false;
     double step = 1.0;
     std::string lookup_name = "smooth";
-    const std::map<std::string, folio::TableLookup> lookups = {
-        {"smooth", folio::TableLookup::Smooth},
-        {"continuous", folio::TableLookup::Continuous},
-        {"facets", folio::TableLookup::Facets},
-        {"reciprocal", folio::TableLookup::Reciprocal}};
     const char* lookup_help =
         "smooth (default: noise-aware, continuous), reciprocal (smooth, each value blended with the "
-        "swapped pair's by reciprocity), continuous (over the stored averages) or facets (the stored "
-        "averages)";
+        "swapped pair's by reciprocity), baked (reciprocal, baked on folio-render's grid: what the "
+        "renderer looks up), continuous (over the stored averages) or facets (the stored averages)";
 
     CLI::App* c_info = app.add_subcommand("info", "header, facets, incidences and albedos");
     c_info->add_option("file", file, "table (.gbrdf) or RGL file (.bsdf)")->required();
@@ -458,7 +481,7 @@ int main(int argc, char** argv) {
         ->required();
     c_eval->add_flag("--json", json, "as JSON");
     c_eval->add_option("--lookup", lookup_name, lookup_help)
-        ->check(CLI::IsMember({"smooth", "reciprocal", "continuous", "facets"}));
+        ->check(CLI::IsMember({"smooth", "reciprocal", "baked", "continuous", "facets"}));
     CLI::App* c_slice = app.add_subcommand("slice", "the in-plane curve, exit angle -90..90 deg, as CSV");
     c_slice->add_option("file", file, "table (.gbrdf)")->required();
     c_slice->add_option("--wi", wi, "towards the light: THETA,PHI (deg)")->required();
@@ -467,7 +490,7 @@ int main(int argc, char** argv) {
     bool transmitted = false;
     c_slice->add_flag("--transmitted", transmitted, "the exits on the far side of the sheet (transmission)");
     c_slice->add_option("--lookup", lookup_name, lookup_help)
-        ->check(CLI::IsMember({"smooth", "reciprocal", "continuous", "facets"}));
+        ->check(CLI::IsMember({"smooth", "reciprocal", "baked", "continuous", "facets"}));
     CLI::App* c_check = app.add_subcommand("check", "energy, finite values, reciprocity; exit 1 on failure");
     c_check->add_option("file", file, "table (.gbrdf)")->required();
     CLI::App* c_merge = app.add_subcommand(
@@ -507,9 +530,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({1, 3}));
     return folio::tool_main("folio-table", app, argc, argv, [&] {
         if (c_info->parsed()) return info(file, json);
-        const folio::TableLookup lookup = lookups.at(lookup_name);
-        if (c_eval->parsed()) return eval(file, wi, wo, json, lookup);
-        if (c_slice->parsed()) return slice(file, wi, step, out, lookup, transmitted);
+        if (c_eval->parsed()) return eval(file, wi, wo, json, lookup_name);
+        if (c_slice->parsed()) return slice(file, wi, step, out, lookup_name, transmitted);
         if (c_check->parsed()) return check(file);
         if (c_merge->parsed()) return merge(merge_files, out, merge_report);
         if (c_export->parsed()) return export_rgl(file, out, rgl, pairs, json);

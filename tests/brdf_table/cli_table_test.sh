@@ -52,6 +52,20 @@ v = lambda n: json.load(open(f"{sys.argv[1]}/{n}.json"))["brdf"][0]
 assert abs(v("r1") - v("r2")) <= 1e-9 * v("r1"), (v("r1"), v("r2"))
 assert abs(v("s1") - v("s2")) > 1e-4 * v("s1"), (v("s1"), v("s2"))
 PY
+# --lookup baked: what folio-render looks up, the reciprocal lookup on its grid: within a few per
+# cent of the reciprocal lookup itself, and equal to it at a sampled incidence and the mirror.
+"$table" eval "$tmp/a.gbrdf" --wi 20,0 --wo 35,100 --json --lookup baked > "$tmp/b1.json" || fail "eval --lookup baked"
+"$table" eval "$tmp/a.gbrdf" --wi 30,0 --wo 30,180 --json --lookup baked > "$tmp/b2.json" || fail "eval --lookup baked (mirror)"
+"$table" eval "$tmp/a.gbrdf" --wi 30,0 --wo 30,180 --json --lookup reciprocal > "$tmp/r3.json" || fail "eval --lookup reciprocal (mirror)"
+"$table" slice "$tmp/a.gbrdf" --wi 30,0 --step 5 --lookup baked -o "$tmp/slice_baked.csv" || fail "slice --lookup baked"
+/usr/bin/python3 - "$tmp" <<'PY' || fail "eval --lookup baked follows the reciprocal lookup"
+import csv, json, math, sys
+v = lambda n: json.load(open(f"{sys.argv[1]}/{n}.json"))["brdf"][0]
+assert abs(v("b1") - v("r1")) <= 0.05 * v("r1"), (v("b1"), v("r1"))
+assert abs(v("b2") - v("r3")) <= 1e-5 * v("r3"), (v("b2"), v("r3"))
+rows = list(csv.DictReader(open(f"{sys.argv[1]}/slice_baked.csv")))
+assert len(rows) == 37 and all(math.isfinite(float(r["brdf_550"])) for r in rows), rows[:3]
+PY
 "$table" check "$tmp/a.gbrdf" > "$tmp/check.txt" || fail "check of a good table: $(cat "$tmp/check.txt")"
 "$table" merge "$tmp/a.gbrdf" "$tmp/b.gbrdf" -o "$tmp/m.gbrdf" > /dev/null || fail "merge"
 "$table" info "$tmp/m.gbrdf" --json | /usr/bin/python3 -c "import json,sys; d=json.load(sys.stdin); assert d['incidences'][0]['rays']==40000, d['incidences'][0]" || fail "merged ray count"
@@ -155,7 +169,7 @@ sed 's/"wavelengths_nm": \[550\]/"wavelengths_nm": [600]/' "$model" > "$tmp/othe
 expect 1 "cannot merge tables of different models: the wavelengths differ" merge "$tmp/a.gbrdf" "$tmp/c.gbrdf" -o "$tmp/x.gbrdf"
 expect 1 "one is two-sided" merge "$tmp/a.gbrdf" "$tmp/two.gbrdf" -o "$tmp/x.gbrdf"
 expect 2 "" eval "$tmp/a.gbrdf"
-expect 2 "--lookup: nearest not in {smooth,reciprocal,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
+expect 2 "--lookup: nearest not in {smooth,reciprocal,baked,continuous,facets}" eval "$tmp/a.gbrdf" --wi 30,0 --wo 10,0 --lookup nearest
 expect 1 "--resolution 2: expected 4..256" export "$tmp/a.gbrdf" -o "$tmp/x.bsdf" --resolution 2
 expect 1 "reflects only" eval "$tmp/a.bsdf" --wi 30,0 --wo 120,0
 head -c 200 "$tmp/a.bsdf" > "$tmp/cut.bsdf"

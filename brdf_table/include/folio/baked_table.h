@@ -93,6 +93,9 @@ class BakedTable {
     std::optional<ExitSample> sample_scatter(const Vec3& wi, double uc, double u1, double u2,
                                              bool* transmitted = nullptr) const;
 
+    /// The sheet's whole BSDF (1/sr, no cosine) in the front's frame, as BrdfTable::bsdf: front
+    /// reflection and transmission for wi above, the back's for wi below (0 without a back).
+    Spectrum bsdf(const Vec3& wi, const Vec3& wo) const;
     /// The back side's bake (light from below, in the frame of the sheet turned over), or null.
     const BakedTable* back() const { return m_back.get(); }
     /// The angle (rad) from the pole of ring node i of `rings`: quadratic in i near the pole,
