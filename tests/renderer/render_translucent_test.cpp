@@ -38,7 +38,9 @@ TEST(RenderTranslucent, WhiteFurnaceSeesReflectionAndTransmission) {
             const double expected = side.incidences[3].albedo[0] + side.incidences[3].transmittance[0];
             const double expected_err =
                 std::hypot(side.incidences[3].albedo_stderr[0], side.incidences[3].transmittance_stderr[0]);
-            if (k.r_back < 0) EXPECT_NEAR(expected, 1.0, 1e-9);  // every ray leaves on one side or the other
+            if (k.r_back < 0) {
+                EXPECT_NEAR(expected, 1.0, 1e-9);  // every ray leaves on one side or the other
+            }
             test::GltfBuilder b;
             const int m = b.material("paper", {1, 1, 1}, 0.0, 1.0);
             b.mesh("page", test::quad_xz(4, 4), m);
@@ -188,7 +190,7 @@ TEST(RenderTranslucent, BackPrintShowsThroughMoreWhenLitFromBehind) {
         for (int y = 4; y < 28; ++y)
             for (int x = 2; x < 30; ++x) {
                 if (x >= 14 && x < 18) continue;  // the print's edge
-                side[x < 16 ? 0 : 1] += r.image.pixel(x, y)[1];
+                side[x < 16 ? 0 : 1] += static_cast<double>(r.image.pixel(x, y)[1]);
             }
         contrast[behind] = 1 - side[0] / side[1];
         std::printf("lit from %s: left %.4f right %.4f, contrast %.3f\n", behind ? "behind" : "the front",
