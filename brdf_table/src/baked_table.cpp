@@ -525,11 +525,8 @@ double BakedTable::density(const Lookup& l, int part) const {
     return d / total * pseudo_angle_rate(l.v.x, l.v.y);
 }
 
-BsdfEval BakedTable::eval_part(const Vec3& wi, const Vec3& wo, int part) const {
+BsdfEval BakedTable::eval_at(const Vec3& wi, const Frame& frame, Lookup l, const Vec3& wo, int part) const {
     BsdfEval e{Spectrum(m_W), 0};
-    Lookup l;
-    const Frame frame = frame_of(wi);
-    incidence(wi, frame, l);
     l.v = dome_direction(frame, wo, part);
     locate(l);
     part_value(wi, wo, l, part, e.f);
@@ -537,30 +534,26 @@ BsdfEval BakedTable::eval_part(const Vec3& wi, const Vec3& wo, int part) const {
     return e;
 }
 
-Spectrum BakedTable::f(const Vec3& wi, const Vec3& wo) const {
-    if (!(wi.z > 0) || !(wo.z > 0)) return Spectrum(m_W);
+Spectrum BakedTable::part_f(const Vec3& wi, const Vec3& wo, int part) const {
     Lookup l;
     const Frame frame = frame_of(wi);
     incidence(wi, frame, l);
-    l.v = dome_direction(frame, wo, 0);
+    l.v = dome_direction(frame, wo, part);
     locate(l);
     Spectrum out;  // value() writes all W
     out.n = m_W;
-    part_value(wi, wo, l, 0, out);
+    part_value(wi, wo, l, part, out);
     return out;
+}
+
+Spectrum BakedTable::f(const Vec3& wi, const Vec3& wo) const {
+    if (!(wi.z > 0) || !(wo.z > 0)) return Spectrum(m_W);
+    return part_f(wi, wo, 0);
 }
 
 Spectrum BakedTable::f_transmission(const Vec3& wi, const Vec3& wo) const {
     if (!m_transmits || !(wi.z > 0) || !(wo.z < 0)) return Spectrum(m_W);
-    Lookup l;
-    const Frame frame = frame_of(wi);
-    incidence(wi, frame, l);
-    l.v = dome_direction(frame, wo, 1);
-    locate(l);
-    Spectrum out;
-    out.n = m_W;
-    part_value(wi, wo, l, 1, out);
-    return out;
+    return part_f(wi, wo, 1);
 }
 
 Spectrum BakedTable::bsdf(const Vec3& wi, const Vec3& wo) const {
@@ -569,30 +562,35 @@ Spectrum BakedTable::bsdf(const Vec3& wi, const Vec3& wo) const {
     return m_back->bsdf(flip_side(wi), flip_side(wo));
 }
 
+double BakedTable::share_of(const Lookup& l) const {
+    if (!m_transmits) return 0;
+    const double r = mixture_energy(l, 0), t = mixture_energy(l, 1);
+    return r + t > 0 ? t / (r + t) : 0.0;
+}
+
 double BakedTable::transmitted_share(const Vec3& wi) const {
     if (!m_transmits || !(wi.z > 0)) return 0;
     Lookup l;
     incidence(wi, frame_of(wi), l);
-    const double r = mixture_energy(l, 0), t = mixture_energy(l, 1);
-    return r + t > 0 ? t / (r + t) : 0.0;
+    return share_of(l);
 }
 
 BsdfEval BakedTable::scatter_eval(const Vec3& wi, const Vec3& wo) const {
     if (!(wi.z > 0) || wo.z == 0 || (wo.z < 0 && !m_transmits)) return {Spectrum(m_W), 0};
     const int part = wo.z > 0 ? 0 : 1;
-    BsdfEval e = eval_part(wi, wo, part);
+    Lookup l;
+    const Frame frame = frame_of(wi);
+    incidence(wi, frame, l);  // once, for the value, its density and the transmitted share
+    BsdfEval e = eval_at(wi, frame, l, wo, part);
     if (m_transmits) {
-        const double share = transmitted_share(wi);
+        const double share = share_of(l);
         e.pdf *= part == 1 ? share : 1 - share;
     }
     return e;
 }
 
-std::optional<ExitSample> BakedTable::sample_part(const Vec3& wi, int part, double uc, double u1,
-                                                  double u2) const {
-    Lookup l;
-    const Frame frame = frame_of(wi);
-    incidence(wi, frame, l);
+std::optional<ExitSample> BakedTable::sample_part(const Vec3& wi, const Frame& frame, const Lookup& l,
+                                                  int part, double uc, double u1, double u2) const {
     const double total = mixture_energy(l, part);
     if (!(total > 0)) return std::nullopt;
     const Part& P = m_part[part];
@@ -620,7 +618,7 @@ std::optional<ExitSample> BakedTable::sample_part(const Vec3& wi, int part, doub
     const double sr = std::sqrt(std::max(0.0, 1 - z * z));
     const Vec3 wo = normalize(sheet_direction(frame, Vec3{sr * ax, sr * ay, z}, part));
     if (part == 0 ? !(wo.z > 0) : !(wo.z < 0)) return std::nullopt;
-    const BsdfEval e = eval_part(wi, wo, part);
+    const BsdfEval e = eval_at(wi, frame, l, wo, part);
     if (!(e.pdf > 0)) return std::nullopt;
     return ExitSample{e.f, wo, e.pdf};
 }
@@ -629,14 +627,18 @@ std::optional<ExitSample> BakedTable::sample_scatter(const Vec3& wi, double uc, 
                                                      bool* transmitted) const {
     if (transmitted) *transmitted = false;
     if (!(wi.z > 0)) return std::nullopt;
-    const double share = transmitted_share(wi);
+    Lookup l;
+    const Frame frame = frame_of(wi);
+    incidence(wi, frame, l);  // once, for the share, the draw and the drawn exit's value
+    const double share = share_of(l);
     if (share > 0 && uc < share) {
         if (transmitted) *transmitted = true;
-        std::optional<ExitSample> s = sample_part(wi, 1, uc / share, u1, u2);
+        std::optional<ExitSample> s = sample_part(wi, frame, l, 1, uc / share, u1, u2);
         if (s) s->pdf *= share;
         return s;
     }
-    std::optional<ExitSample> s = sample_part(wi, 0, share > 0 ? (uc - share) / (1 - share) : uc, u1, u2);
+    std::optional<ExitSample> s =
+        sample_part(wi, frame, l, 0, share > 0 ? (uc - share) / (1 - share) : uc, u1, u2);
     if (s) s->pdf *= 1 - share;
     return s;
 }

@@ -81,8 +81,8 @@ void BM_GgxSampleF(benchmark::State& state) {
     state.counters["ns_per_call"] = g_ggx_sample_ns;
 }
 
-// f of table t over the queries, and its ratio to GGX's f in the same run.
-void time_table_f(benchmark::State& state, const BrdfTable& t) {
+// f of table t (a BrdfTable or its bake) over the queries, and its ratio to GGX's f in the same run.
+template <class Table> void time_table_f(benchmark::State& state, const Table& t) {
     const Queries& q = queries();
     const double ns = time_ns_per_call(state, [&](int i) {
         const Spectrum f = t.f(q.wi[i], q.wo[i]);
@@ -102,14 +102,17 @@ void BM_TableFReciprocal(benchmark::State& state) {
     time_table_f(state, t);
 }
 
+// Sampling over the queries by draw(i), and its ratio to GGX's sampling in the same run.
+template <class Draw> void time_sampling(benchmark::State& state, Draw&& draw) {
+    const double ns = time_ns_per_call(state, [&](int i) { benchmark::DoNotOptimize(draw(i)); });
+    state.counters["ns_per_call"] = ns;
+    if (g_ggx_sample_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_sample_ns;
+}
+
 void BM_TableSampleF(benchmark::State& state) {
     const BrdfTable& t = table();
     const Queries& q = queries();
-    const double ns = time_ns_per_call(state, [&](int i) {
-        benchmark::DoNotOptimize(t.sample_exit(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]));
-    });
-    state.counters["ns_per_call"] = ns;
-    if (g_ggx_sample_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_sample_ns;
+    time_sampling(state, [&](int i) { return t.sample_exit(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]); });
 }
 
 // Bytes of the table against a dense (theta_i, phi_i, theta_o, phi_o) grid with the same
@@ -126,12 +129,7 @@ const BakedTable& baked() {
 void BM_BakedF(benchmark::State& state) {
     const BakedTable& b = baked();
     const Queries& q = queries();
-    const double ns = time_ns_per_call(state, [&](int i) {
-        const Spectrum f = b.f(q.wi[i], q.wo[i]);
-        benchmark::DoNotOptimize(f[0]);
-    });
-    state.counters["ns_per_call"] = ns;
-    if (g_ggx_f_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_f_ns;
+    time_table_f(state, b);
     state.counters["bake_s"] = b.bake_seconds();
     state.counters["bake_MB"] = static_cast<double>(b.bytes()) / 1e6;
     state.counters["table_cells"] = b.table_share();
@@ -147,11 +145,7 @@ void BM_BakedF(benchmark::State& state) {
 void BM_BakedSampleF(benchmark::State& state) {
     const BakedTable& b = baked();
     const Queries& q = queries();
-    const double ns = time_ns_per_call(state, [&](int i) {
-        benchmark::DoNotOptimize(b.sample_scatter(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]));
-    });
-    state.counters["ns_per_call"] = ns;
-    if (g_ggx_sample_ns > 0) state.counters["ratio_to_ggx"] = ns / g_ggx_sample_ns;
+    time_sampling(state, [&](int i) { return b.sample_scatter(q.wi[i], q.u[i][0], q.u[i][1], q.u[i][2]); });
 }
 
 void BM_TableBytesAgainstDenseGrid(benchmark::State& state) {

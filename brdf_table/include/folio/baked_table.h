@@ -146,8 +146,15 @@ class BakedTable {
     double density(const Lookup& l, int part) const;
     /// sum_g w_g E_g of part.
     double mixture_energy(const Lookup& l, int part) const;
-    BsdfEval eval_part(const Vec3& wi, const Vec3& wo, int part) const;
-    std::optional<ExitSample> sample_part(const Vec3& wi, int part, double uc, double u1, double u2) const;
+    /// f and density of part at the exit wo, for the incidence wi already in l (frame, grids).
+    BsdfEval eval_at(const Vec3& wi, const Frame& frame, Lookup l, const Vec3& wo, int part) const;
+    /// f of part at (wi, wo), both on their sides.
+    Spectrum part_f(const Vec3& wi, const Vec3& wo, int part) const;
+    /// T / (R + T) of the incidence in l.
+    double share_of(const Lookup& l) const;
+    /// Draws an exit of part for the incidence in l.
+    std::optional<ExitSample> sample_part(const Vec3& wi, const Frame& frame, const Lookup& l, int part,
+                                          double uc, double u1, double u2) const;
 
     size_t node(size_t grid, size_t ring, size_t azimuth) const {
         return ((grid * static_cast<size_t>(m_res.rings) + ring) * static_cast<size_t>(m_res.azimuths) +
