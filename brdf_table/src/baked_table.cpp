@@ -16,11 +16,11 @@ namespace folio {
 
 namespace {
 
+constexpr double kBelowFour = 4.0 - 4.0 * std::numeric_limits<double>::epsilon();
+
 /// The pseudo-angle of (x, y) in [0, 4): y / (|x| + |y|) in the first quadrant, 1 + |x| / (|x| +
 /// |y|) in the second, 2 + |y| / ... in the third, 3 + x / ... in the fourth; increasing with the
 /// azimuth, 0 along +x, and 0 for the zero vector.
-constexpr double kBelowFour = 4.0 - 4.0 * std::numeric_limits<double>::epsilon();
-
 double pseudo_angle(double x, double y) {
     // On |x| + |y| = 1 the first quadrant's p = y = 1 - x and the second's 1 - x; the third's
     // 2 - y = 3 + x and the fourth's 3 + x: one choice on the sign of y.
@@ -281,13 +281,15 @@ void BakedTable::bake(int threads) {
         P.alias_probability.assign(grids * C, 1.0f);
         P.alias.assign(grids * C, 0);
     }
-    // Per azimuth cell: its span of azimuth (rad) and of p.
-    std::vector<double> span(A);
+    // Per cell: its solid angle, the span of cos rho times that of the azimuth (rad); and the span of p.
+    std::vector<double> omega(C);
     for (size_t k = 0; k < A; ++k) {
         const size_t k1 = (k + 1) % A;
-        double d = std::atan2(m_azimuth_y[k1], m_azimuth_x[k1]) - std::atan2(m_azimuth_y[k], m_azimuth_x[k]);
-        if (d <= 0) d += 2 * kPi;
-        span[k] = d;
+        double span =
+            std::atan2(m_azimuth_y[k1], m_azimuth_x[k1]) - std::atan2(m_azimuth_y[k], m_azimuth_x[k]);
+        if (span <= 0) span += 2 * kPi;
+        for (size_t i = 0; i + 1 < R; ++i)
+            omega[i * A + k] = (m_ring_z[i] - m_ring_z[i + 1]) * span;
     }
     const double dp = 4.0 / static_cast<double>(A);
     std::atomic<size_t> next{0};
@@ -337,8 +339,7 @@ void BakedTable::bake(int threads) {
                     fbar /= 4.0 * static_cast<double>(W);
                     const double cosine = 0.25 * (cos_at[i * A + k] + cos_at[i * A + k1] +
                                                   cos_at[(i + 1) * A + k] + cos_at[(i + 1) * A + k1]);
-                    const double omega = (m_ring_z[i] - m_ring_z[i + 1]) * span[k];
-                    weight[i * A + k] = fbar * cosine * omega;
+                    weight[i * A + k] = fbar * cosine * omega[i * A + k];
                     energy += weight[i * A + k];
                 }
             P.energy[g] = energy;
@@ -385,13 +386,14 @@ void BakedTable::bake(int threads) {
                     v = -v;
                     ++count;
                 }
-            std::lock_guard<std::mutex> lock(mark_mutex);
-            P.marked += count;
+            {
+                const std::lock_guard<std::mutex> lock(mark_mutex);  // the count alone, not the rest
+                P.marked += count;
+            }
             for (size_t i = 0; i + 1 < R; ++i)
                 for (size_t k = 0; k < A; ++k) {
                     const size_t c = i * A + k;
-                    const double omega = (m_ring_z[i] - m_ring_z[i + 1]) * span[k];
-                    const double uniform = omega / (4 * kPi);
+                    const double uniform = omega[c] / (4 * kPi);
                     weight[c] = energy > 0
                                     ? (1 - kUniformShare) * weight[c] / energy + kUniformShare * uniform
                                     : uniform;
