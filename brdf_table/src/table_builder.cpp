@@ -72,6 +72,15 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
     const double min_final_rays = 4.0 / (target * target);
     const double scale = static_cast<double>(m_main_rays) / static_cast<double>(m_pilot_rays);
     const double chi2_threshold = 3.0 + 3.0 * std::sqrt(6.0);
+    const double band_cos = std::sin(radians(kHorizonBandDeg));  // cos theta at the band's edge
+    const auto at_horizon = [&](const GeodesicDome::Node& n, size_t k) {
+        double lowest = 1, highest = -1;
+        for (const Vec3& c : n.v) {
+            lowest = std::min(lowest, dot(c, normals[k]));
+            highest = std::max(highest, dot(c, normals[k]));
+        }
+        return n.depth <= m_settings.base_depth && lowest < band_cos && highest > 0;
+    };
 
     // Pilot exits per leaf of the base dome.
     std::vector<std::vector<uint32_t>> in_leaf(static_cast<size_t>(dome.leaf_count()));
@@ -123,7 +132,7 @@ void TableBuilder::refine_dome(GeodesicDome& dome, std::vector<Pilot>& pilots, b
                 chi2 += (Ec[c] - expected) * (Ec[c] - expected) / variance;
                 rel_dev = std::max(rel_dev, std::fabs(Ec[c] / Op[c] - f) / f);
             }
-            split = chi2 > chi2_threshold && rel_dev > target;
+            split = (chi2 > chi2_threshold && rel_dev > target) || at_horizon(n, k);
         }
         if (!split) continue;
         dome.split(node);

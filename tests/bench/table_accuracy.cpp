@@ -13,8 +13,9 @@
 // ("smooth", the default), and that blended with the reciprocal pair ("reciprocal") -- before
 // and after, from the same rays -- and the default and reciprocal lookups baked onto the grid a
 // renderer looks up (baked_table.h; "smooth-baked", "reciprocal-baked").
-//   folio_table_accuracy [--quick] [--lambert-ggx-csv FILE]
-//     (--quick: 10x fewer rays, for the smoke test; the CSV holds 4.'s rows, one per lookup:
+//   folio_table_accuracy [--quick] [--outliers] [--slab-only] [--lambert-ggx-csv FILE]
+//     (--quick: 10x fewer rays, for the smoke test; --outliers: 1. lists each value beyond
+//     4 sigma + 3 %; --slab-only: 1.-3. alone; the CSV holds 4.'s rows, one per lookup:
 //     incidences,rays,lookup,rms_rel,capture_seconds -- assets/experiments/table-accuracy plots it)
 #include <algorithm>
 #include <chrono>
@@ -39,6 +40,7 @@ namespace folio {
 namespace {
 
 const theory::ClearSlabOnWhite kSlab(1.5);
+bool g_list_outliers = false;  // --outliers: section 1 lists each value beyond 4 sigma + 3 %
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -76,10 +78,8 @@ using test::in_mirror_facet;
 struct Errors {
     double max_rel = 0, sum_rel2 = 0;
     int n = 0, outside = 0;  // outside: beyond 4 sigma + 3 %
-    Vec3 worst;              // the exit of the largest relative error
-    void add(double f, double sigma, double truth, const Vec3& wo = {}) {
+    void add(double f, double sigma, double truth) {
         const double rel = std::fabs(f - truth) / truth;
-        if (rel > max_rel) worst = wo;
         max_rel = std::max(max_rel, rel);
         sum_rel2 += rel * rel;
         ++n;
@@ -103,14 +103,15 @@ void slab_at_incidences(const Lookup& L) {
     std::printf("   theta_i   kind          points  RMS rel   max rel   outside 4sigma+3%%\n");
     for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {
         const bool sampled = theta_i == 0 || theta_i == 30 || theta_i == 60 || theta_i == 80;
-        Errors e;
-        const Vec3 wi = direction_deg(theta_i, 0);
-        for (double phi_o : {0.0, 90.0, 180.0})
-            for (double theta_o = 0; theta_o <= 85; theta_o += 5) {
-                const Vec3 wo = direction_deg(theta_o, phi_o);
-                if (in_mirror_facet(t, wi, wo)) continue;
-                e.add(L.f(wi, wo), t.f_stderr(wi, wo)[0], closed_form(wi, wo), wo);
-            }
+        const auto list = [&](const Vec3& wo, double f, double sigma, double truth) {
+            if (g_list_outliers)
+                std::printf(
+                    "     outside: theta_i %.0f exit (%.0f, %.0f): %.5f, closed form %.5f (%+.1f %%), "
+                    "sigma %.2f %%\n",
+                    theta_i, degrees(theta_of(wo)), degrees(phi_of(wo)), f, truth, 100 * (f - truth) / truth,
+                    100 * sigma / truth);
+        };
+        const test::ExitGridErrors e = test::exit_grid(t, theta_i, kSlab, L.baked, list);
         std::printf("   %5.1f     %-12s  %4d    %6.2f %%  %6.2f %%  %2d      worst at exit (%.0f, %.0f)\n",
                     theta_i, sampled ? "sampled" : "interpolated", e.n, 100 * e.rms(), 100 * e.max_rel,
                     e.outside, degrees(theta_of(e.worst)), degrees(phi_of(e.worst)));
@@ -191,11 +192,15 @@ void lambert_ggx(bool quick, std::FILE* csv) {
 }  // namespace folio
 
 int main(int argc, char** argv) {
-    bool quick = false;
+    bool quick = false, slab_only = false;
     std::FILE* csv = nullptr;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--quick") == 0) {
             quick = true;
+        } else if (std::strcmp(argv[i], "--outliers") == 0) {
+            folio::g_list_outliers = true;
+        } else if (std::strcmp(argv[i], "--slab-only") == 0) {
+            slab_only = true;
         } else if (std::strcmp(argv[i], "--lambert-ggx-csv") == 0 && i + 1 < argc) {
             csv = std::fopen(argv[++i], "w");
             if (!csv) {
@@ -204,7 +209,8 @@ int main(int argc, char** argv) {
             }
             std::fprintf(csv, "incidences,rays,lookup,rms_rel,capture_seconds\n");
         } else {
-            std::fprintf(stderr, "usage: folio_table_accuracy [--quick] [--lambert-ggx-csv FILE]\n");
+            std::fprintf(stderr, "usage: folio_table_accuracy [--quick] [--outliers] [--slab-only] "
+                                 "[--lambert-ggx-csv FILE]\n");
             return 2;
         }
     }
@@ -227,7 +233,7 @@ int main(int argc, char** argv) {
         folio::slab_slice_steps({*t, &bt});
         folio::slab_random_pairs({*q, &bq}, quick_rays);
     }
-    folio::lambert_ggx(quick, csv);
+    if (!slab_only) folio::lambert_ggx(quick, csv);
     if (csv) std::fclose(csv);
     return 0;
 }

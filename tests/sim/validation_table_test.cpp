@@ -31,6 +31,12 @@ TableData slab_capture(int64_t rays) {
     return *simulate(m, o).table;
 }
 
+/// The slab as folio_table_accuracy captures it, 10^6 rays per incidence (once for the tests).
+const TableData& slab_million() {
+    static const TableData data = slab_capture(1000000);
+    return data;
+}
+
 const BrdfTable& slab_table() {
     static const BrdfTable table = [] {
         const std::vector<uint8_t> bytes = encode_gbrdf(slab_capture(300000));
@@ -96,12 +102,11 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingAlbedoIsOne) {
 
 // The table at 300 000 rays per incidence against the closed form at the query itself, sampled
 // (0/30/60/80) and interpolated (15/45/70) incidences, exits 5-85 deg at 30 deg azimuth steps.
-// The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 7
-// of 1499, at the horizon, where a leaf spans the steep fall-off; 10 with the cubic across theta
-// taken in theta rather than 1 - sqrt(cos theta), brdf_table.h) and none beyond 4 sigma + 15 %.
-// The reciprocal lookup: the same bounds, RMS below 5.2 % (measured 5.1 % against 5.4 %, 4 values
-// beyond 4 sigma + 3 %: this grid is weighted to the horizon, exits up to 85 deg, beyond the last
-// sampled theta, where the reciprocal lookup steps aside). The mirror leaf (a delta there; for the reciprocal
+// The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 6
+// of 1496, RMS 5.3 %, at 65-85 deg exits and mostly at phi_i 140; 7 of 1499 before the horizon
+// band of table_builder.h refined) and none beyond 4 sigma + 15 % (measured 4 sigma + 12.4 %).
+// The reciprocal lookup: the same bounds, RMS below 5.2 % (measured 5.1 %, 3 values beyond
+// 4 sigma + 3 %; 4 before the band). The mirror leaf (a delta there; for the reciprocal
 // lookup either pair's) and leaves too few rays reach for a normal error (slivers at the horizon) are left
 // out.
 struct ClosedFormComparison {
@@ -169,8 +174,8 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
 }
 
 // What a renderer looks up, the bake of either lookup (baked_table.h), against the same closed
-// form at the same points with the table's own errors: the same bounds (measured: RMS 4.9 % and
-// 4.7 %, 6 and 3 values beyond 4 sigma + 3 %, against the tables' 5.4 % and 5.1 %, 7 and 4).
+// form at the same points with the table's own errors: the same bounds (measured: RMS 4.8 % and
+// 4.6 %, 5 and 2 values beyond 4 sigma + 3 %, against the tables' 5.3 % and 5.1 %, 6 and 3).
 TEST(ValidationTable, BakedLookupMatchesTheClosedForm) {
     for (TableLookup lookup : {TableLookup::Smooth, TableLookup::Reciprocal}) {
         const auto t = std::make_shared<const BrdfTable>(slab_table().data(), "slab", lookup);
@@ -231,16 +236,19 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
 
 // The in-plane slice at theta_i 45 deg (interpolated between 30 and 60), exits 0.5 deg apart, of
 // the slab captured as folio_table_accuracy captures it (0/30/60/80 deg, 10^6 rays per
-// incidence): beyond the closed form's own change f steps by at most 3.2 % with the default
-// lookup (the test allows 3.5 %) and 3.9 % with the reciprocal one (allowed 4.2 %), where the
+// incidence): beyond the closed form's own change f steps by at most 4.5 % with the default
+// lookup (the test allows 5 %) and 3.8 % with the reciprocal one (allowed 4.2 %), where the
 // stored facet averages, constant over each facet, jump by 27 % at a facet edge. Their bakes
-// (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.5 % (allowed 3 %).
+// (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.1 % (allowed 3 %).
+// Both are continuous; what steps is the slope, and the default lookup's largest (at 74 deg) is
+// the noise of the horizon band's finer facets (table_builder.h), twice the error of a base facet:
+// 3.2 % before that band refined.
 TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
-    const TableData d = slab_capture(1000000);
+    const TableData& d = slab_million();
     const struct {
         TableLookup lookup;
         double bound;
-    } cases[] = {{TableLookup::Smooth, 0.035}, {TableLookup::Reciprocal, 0.042}};
+    } cases[] = {{TableLookup::Smooth, 0.05}, {TableLookup::Reciprocal, 0.042}};
     for (const auto& c : cases) {
         const test::SliceStep s = test::largest_slice_step(BrdfTable(d, "slab", c.lookup), 45, kSlab);
         std::printf("largest step %.2f %% (exits %.1f to %.1f deg)\n", 100 * s.step, s.at_deg,
@@ -256,6 +264,31 @@ TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
         EXPECT_LT(s.step, 0.03) << s.at_deg;
     }
     EXPECT_GT(test::largest_slice_step(BrdfTable(d, "slab", TableLookup::Facets), 45, kSlab).step, 0.15);
+}
+
+// At 10^6 rays per incidence every value of the exit grid (exits 0-85 deg in 5 deg steps, in the
+// plane of incidence on both sides and across it) at the sampled (0/30/60/80) and interpolated
+// (15/45/70) incidences lies within 4 sigma + 3 % of the closed form at the query, for the
+// default and the reciprocal lookups and their bakes: 369 values each, none outside (before the
+// horizon band of table_builder.h refined, 1-10 per lookup, exits of 80-85 deg).
+TEST(ValidationTable, EveryExitWithinFourSigmaAtAMillionRays) {
+    for (TableLookup lookup : {TableLookup::Smooth, TableLookup::Reciprocal}) {
+        const auto t = std::make_shared<const BrdfTable>(slab_million(), "slab", lookup);
+        const BakedTable b(t);
+        for (const BakedTable* baked : {static_cast<const BakedTable*>(nullptr), &b}) {
+            int values = 0;
+            for (double theta_i : {0.0, 30.0, 60.0, 80.0, 15.0, 45.0, 70.0}) {
+                const auto report = [&](const Vec3& wo, double f, double sigma, double truth) {
+                    ADD_FAILURE() << "lookup " << static_cast<int>(lookup) << (baked ? " baked" : "")
+                                  << ", theta_i " << theta_i << ", exit (" << degrees(theta_of(wo)) << ", "
+                                  << degrees(phi_of(wo)) << "): " << f << " +- " << sigma << ", closed form "
+                                  << truth;
+                };
+                values += test::exit_grid(*t, theta_i, kSlab, baked, report).n;
+            }
+            EXPECT_GE(values, 365);
+        }
+    }
 }
 
 TEST(ValidationTable, MirrorSpikeHoldsTheFresnelReflectance) {

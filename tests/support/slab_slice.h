@@ -1,10 +1,11 @@
 #pragma once
-// A table of the clear slab (n 1.5) on the white backing against its closed form along an
-// in-plane slice: the largest step of f between exits 0.5 deg apart beyond the closed form's own
-// change there (a reconstruction constant over each facet jumps at every facet edge; a
-// continuous one changes only as the truth does). The facet holding the mirror spike (a delta
-// in the closed form) is left out.
+// A table of the clear slab (n 1.5) on the white backing against its closed form at the query
+// itself: on a grid of exits at one incidence (exit_grid), and along an in-plane slice: the largest step of f
+// between exits 0.5 deg apart beyond the closed form's own change there (a reconstruction constant over each
+// facet jumps at every facet edge; a continuous one changes only as the truth does). The facet holding the
+// mirror spike (a delta in the closed form) is left out.
 #include <cmath>
+#include <functional>
 
 #include "folio/baked_table.h"
 #include "folio/brdf_table.h"
@@ -45,6 +46,43 @@ inline SliceStep largest_slice_step(const BrdfTable& t, double theta_i_deg,
         if (step > worst.step) worst = {step, e};
     }
     return worst;
+}
+
+/// The grid of exits at one incidence against the closed form there: theta_o 0-85 deg in 5 deg
+/// steps at phi_o 0, 90 and 180 deg (the plane of incidence on both sides and across it), the
+/// mirror facet left out; a value is outside when it lies beyond 4 sigma + 3 % of the closed form,
+/// sigma the table's own standard error there.
+struct ExitGridErrors {
+    int n = 0, outside = 0;
+    double max_rel = 0, sum_rel2 = 0;
+    Vec3 worst;  ///< the exit of the largest relative error
+    double rms() const { return n ? std::sqrt(sum_rel2 / n) : 0.0; }
+};
+
+/// `outside` (if given) is called with each value outside: the exit, f, sigma and the closed form.
+inline ExitGridErrors
+exit_grid(const BrdfTable& t, double theta_i_deg, const theory::ClearSlabOnWhite& slab,
+          const BakedTable* baked = nullptr,
+          const std::function<void(const Vec3&, double, double, double)>& outside = {}) {
+    ExitGridErrors e;
+    const Vec3 wi = direction_deg(theta_i_deg, 0);
+    for (double phi_o : {0.0, 90.0, 180.0})
+        for (double theta_o = 0; theta_o <= 85; theta_o += 5) {
+            const Vec3 wo = direction_deg(theta_o, phi_o);
+            if (in_mirror_facet(t, wi, wo)) continue;
+            const double f = baked ? baked->f(wi, wo)[0] : t.f(wi, wo)[0], sigma = t.f_stderr(wi, wo)[0];
+            const double truth = slab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
+            const double rel = std::fabs(f - truth) / truth;
+            if (rel > e.max_rel) e.worst = wo;
+            e.max_rel = std::max(e.max_rel, rel);
+            e.sum_rel2 += rel * rel;
+            ++e.n;
+            if (std::fabs(f - truth) > 4 * sigma + 0.03 * truth) {
+                ++e.outside;
+                if (outside) outside(wo, f, sigma, truth);
+            }
+        }
+    return e;
 }
 
 }  // namespace folio::test

@@ -11,7 +11,15 @@
 //  - the children's BRDF differs from the leaf's by more than capture.target_rel_error, and
 //  - the main pass will put at least 4 / target_rel_error^2 rays into it (so each child can be
 //    known to the target),
-// until capture.max_depth.
+// until capture.max_depth. And next to each incidence's horizon, where every sheet's BRDF
+// changes fastest (Fresnel transmission at a smooth interface and shadowing at a rough one both
+// fall to zero there), a leaf of the base depth with a corner within kHorizonBandDeg of k's
+// horizon and one above it splits once more when the main pass puts that many rays into it,
+// whatever the pilot's chi^2: the fall-off is a curvature the continuous reconstruction, linear
+// over a leaf, cannot follow across a base leaf (16-18 deg), and the pilot, a tenth of the rays,
+// sees it as noise. Measured on the clear slab at 10^6 rays per incidence (folio_table_accuracy):
+// the leaves go from 362 to 740, and exits at 80-85 deg beyond 4 sigma + 3 % of the closed form
+// from 1-3 per lookup to none. A quick capture is unchanged: its horizon leaves are not resolved.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,6 +30,9 @@
 #include "folio/running_stats.h"
 
 namespace folio {
+
+/// The band next to each incidence's horizon that refines a level beyond the base (degrees).
+constexpr double kHorizonBandDeg = 20;
 
 struct CaptureSettings {
     int max_depth = 5;
