@@ -123,7 +123,10 @@ void slab_slice_steps(const Lookup& L) {
                 "form's\n",
                 L.name().c_str());
     const test::SliceStep s = test::largest_slice_step(L.t, 45, kSlab, L.baked);
-    std::printf("   %.1f %% (between exits %.1f and %.1f deg)\n", 100 * s.step, s.at_deg, s.at_deg + 0.5);
+    std::printf("   %.1f %% (between exits %.1f and %.1f deg)", 100 * s.step, s.at_deg, s.at_deg + 0.5);
+    // A continuous slice's steps shrink with the spacing, a jump's do not.
+    const test::SliceStep fine = test::largest_slice_step(L.t, 45, kSlab, L.baked, 0.05);
+    std::printf("; at 0.05 deg spacing %.2f %% (at %.2f deg)\n", 100 * fine.step, fine.at_deg);
 }
 
 void slab_random_pairs(const Lookup& L, int64_t rays) {

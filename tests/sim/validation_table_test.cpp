@@ -240,9 +240,9 @@ TEST(ValidationTable, QuickCaptureAtRandomPairs) {
 // lookup (the test allows 5 %) and 3.8 % with the reciprocal one (allowed 4.2 %), where the
 // stored facet averages, constant over each facet, jump by 27 % at a facet edge. Their bakes
 // (baked_table.h), bilinear in cells a few tenths of a degree to 2 deg wide, step by 2.1 % (allowed 3 %).
-// Both are continuous; what steps is the slope, and the default lookup's largest (at 74 deg) is
-// the noise of the horizon band's finer facets (table_builder.h), twice the error of a base facet:
-// 3.2 % before that band refined.
+// Both are continuous (below: the steps shrink with the spacing); what steps is the slope, and
+// the default lookup's largest (at 74 deg) is the noise of the horizon band's finer facets
+// (table_builder.h), twice the error of a base facet: 3.2 % before that band refined.
 TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
     const TableData& d = slab_million();
     const struct {
@@ -264,6 +264,19 @@ TEST(ValidationTable, InPlaneSliceHasNoStepsBeyondTheClosedForms) {
         EXPECT_LT(s.step, 0.03) << s.at_deg;
     }
     EXPECT_GT(test::largest_slice_step(BrdfTable(d, "slab", TableLookup::Facets), 45, kSlab).step, 0.15);
+    // What steps is the slope, not the value: between exits 0.05 deg apart the largest step
+    // shrinks to 0.72 % (default) and 0.49 % (reciprocal; the test allows 1 %), a tenth of the
+    // spacing giving a sixth to an eighth of the step, while the stored facet averages' jump
+    // stays (39.7 %; allowed > 15 %).
+    for (const auto& c : cases) {
+        const double fine =
+            test::largest_slice_step(BrdfTable(d, "slab", c.lookup), 45, kSlab, nullptr, 0.05).step;
+        std::printf("at 0.05 deg spacing: largest step %.2f %%\n", 100 * fine);
+        EXPECT_LT(fine, 0.01);
+    }
+    EXPECT_GT(
+        test::largest_slice_step(BrdfTable(d, "slab", TableLookup::Facets), 45, kSlab, nullptr, 0.05).step,
+        0.15);
 }
 
 // At 10^6 rays per incidence every value of the exit grid (exits 0-85 deg in 5 deg steps, in the

@@ -25,20 +25,24 @@ inline bool in_mirror_facet(const BrdfTable& t, const Vec3& wi, const Vec3& wo) 
 
 struct SliceStep {
     double step = 0;    ///< the largest |f(b) - f(a)| / c(a) - |c(b) - c(a)| / c(a)
-    double at_deg = 0;  ///< its exit a (deg; + mirror side), b = a + 0.5
+    double at_deg = 0;  ///< its exit a (deg; + mirror side), b = a + the spacing
 };
 
-/// The largest step of the slice at theta_i (deg, phi_i 0) over exits -85 ... 85 deg, of the
-/// table's lookup or (baked not null) of its bake.
+/// The largest step of the slice at theta_i (deg, phi_i 0) over exits -85 ... 85 deg, between
+/// exits spacing_deg apart, of the table's lookup or (baked not null) of its bake. Of a continuous
+/// reconstruction it shrinks with the spacing; a jump stays.
 inline SliceStep largest_slice_step(const BrdfTable& t, double theta_i_deg,
-                                    const theory::ClearSlabOnWhite& slab, const BakedTable* baked = nullptr) {
+                                    const theory::ClearSlabOnWhite& slab, const BakedTable* baked = nullptr,
+                                    double spacing_deg = 0.5) {
     const Vec3 wi = direction_deg(theta_i_deg, 0);
     const auto truth = [&](const Vec3& wo) {
         return slab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
     };
     SliceStep worst;
-    for (double e = -85; e < 85; e += 0.5) {
-        const Vec3 a = in_plane_exit_direction(0, e), b = in_plane_exit_direction(0, e + 0.5);
+    const int steps = static_cast<int>(std::lround(170 / spacing_deg));
+    for (int i = 0; i < steps; ++i) {
+        const double e = -85 + 170.0 * i / steps;
+        const Vec3 a = in_plane_exit_direction(0, e), b = in_plane_exit_direction(0, e + spacing_deg);
         if (in_mirror_facet(t, wi, a) || in_mirror_facet(t, wi, b)) continue;
         const double fa = baked ? baked->f(wi, a)[0] : t.f(wi, a)[0];
         const double fb = baked ? baked->f(wi, b)[0] : t.f(wi, b)[0], ca = truth(a), cb = truth(b);
