@@ -71,6 +71,51 @@ TEST(BakedTable, IsTheTableAtItsNodes) {
         }
 }
 
+/// The RMS relative difference of f from ref (two functions of (wi, wo)) at 10^4 random pairs, wi
+/// below 75 deg and wo below 80 deg.
+template <class R, class F> double rms_relative(const R& ref, const F& f) {
+    Rng rng(9, 2);
+    double sum = 0;
+    const int n = 10000;
+    for (int i = 0; i < n; ++i) {
+        const double ci = std::cos(radians(75.0)) + (1 - std::cos(radians(75.0))) * rng.uniform();
+        const double co = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
+        const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
+        const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
+        const double truth = ref(wi, wo), rel = (f(wi, wo) - truth) / truth;
+        sum += rel * rel;
+    }
+    return std::sqrt(sum / n);
+}
+
+// A renderer bakes the lookup its bake follows best (lookup_to_bake): of an isotropic table the
+// reciprocal one, whose bake is the closer to the truth (5 incidences, 30 000 rays: measured
+// 5.9 % against the smooth one's 8.2 % RMS); of an anisotropic one the smooth one, since the
+// reciprocal blend's swapped lookup does not follow the bake's weights across the sampled
+// azimuths (31.1 % against 31.5 %; the reciprocal table itself 28.6 %).
+TEST(BakedTable, BakesTheLookupItCanFollow) {
+    const test::AnalyticBrdf aniso{0.3, 0.4, 0.3, 0.12}, iso{};
+    const TableData iso_data = test::capture_analytic(iso, {0, 20, 40, 60, 80}, {0}, 30000, 11);
+    const TableData& aniso_data = anisotropic_table()->data();
+    EXPECT_EQ(lookup_to_bake(iso_data), TableLookup::Reciprocal);
+    EXPECT_EQ(lookup_to_bake(aniso_data), TableLookup::Smooth);
+    for (const TableData* d : {&iso_data, &aniso_data}) {
+        const test::AnalyticBrdf& brdf = d == &iso_data ? iso : aniso;
+        double baked_rms[2];
+        for (int i = 0; i < 2; ++i) {
+            const auto t = std::make_shared<const BrdfTable>(
+                *d, "table", i == 0 ? TableLookup::Smooth : TableLookup::Reciprocal);
+            const BakedTable b(t, {}, 2);
+            baked_rms[i] = rms_relative([&](const Vec3& wi, const Vec3& wo) { return brdf.f(wi, wo); },
+                                        [&](const Vec3& wi, const Vec3& wo) { return b.f(wi, wo)[0]; });
+        }
+        std::printf("%s: baked smooth %.4f, baked reciprocal %.4f\n",
+                    d == &iso_data ? "isotropic" : "anisotropic", baked_rms[0], baked_rms[1]);
+        const int chosen = lookup_to_bake(*d) == TableLookup::Smooth ? 0 : 1;
+        EXPECT_LT(baked_rms[chosen], baked_rms[1 - chosen]);
+    }
+}
+
 // Against the analytic BRDF the bake is as good as the table it bakes, at random pairs (the
 // grid's bilinear cells even smooth some of the facets' noise): within 5 % (relative) of the
 // table's own RMS error, isotropic and anisotropic.
@@ -87,25 +132,14 @@ TEST(BakedTable, IsAsCloseToTheTruthAsTheTable) {
     for (const Case& c :
          {Case{anisotropic_table(), aniso, "anisotropic"}, Case{iso_table, iso, "isotropic"}}) {
         const BakedTable& b = c.table == iso_table ? iso_baked : anisotropic_baked();
-        Rng rng(9, 2);
-        double table2 = 0, baked2 = 0, between2 = 0;
-        int n = 0;
-        for (int i = 0; i < 10000; ++i) {
-            const double ci = std::cos(radians(75.0)) + (1 - std::cos(radians(75.0))) * rng.uniform();
-            const double co = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();
-            const Vec3 wi = spherical_direction(std::acos(ci), 2 * kPi * rng.uniform());
-            const Vec3 wo = spherical_direction(std::acos(co), 2 * kPi * rng.uniform());
-            const double truth = c.brdf.f(wi, wo), ft = c.table->f(wi, wo)[0], fb = b.f(wi, wo)[0];
-            table2 += (ft - truth) * (ft - truth) / (truth * truth);
-            baked2 += (fb - truth) * (fb - truth) / (truth * truth);
-            between2 += (fb - ft) * (fb - ft) / (ft * ft);
-            ++n;
-        }
-        const double table_rms = std::sqrt(table2 / n), baked_rms = std::sqrt(baked2 / n);
+        const auto truth = [&](const Vec3& wi, const Vec3& wo) { return c.brdf.f(wi, wo); };
+        const auto table = [&](const Vec3& wi, const Vec3& wo) { return c.table->f(wi, wo)[0]; };
+        const auto baked = [&](const Vec3& wi, const Vec3& wo) { return b.f(wi, wo)[0]; };
+        const double table_rms = rms_relative(truth, table), baked_rms = rms_relative(truth, baked);
         EXPECT_LT(baked_rms, 1.05 * table_rms)
             << c.name << ": table " << table_rms << ", baked " << baked_rms;
         // The two differ by what the grid cannot follow inside a facet, well below either's error.
-        EXPECT_LT(std::sqrt(between2 / n), 0.6 * table_rms) << c.name;
+        EXPECT_LT(rms_relative(table, baked), 0.6 * table_rms) << c.name;
     }
 }
 

@@ -64,6 +64,17 @@
 
 namespace folio {
 
+/// The lookup of a table that its bake should tabulate: the reciprocal one (brdf_table.h) of an
+/// isotropic table, the closer to the truth, whose second lookup costs only at the bake; the
+/// smooth one of an anisotropic table. There the blend's swapped lookup f(wo, wi) reads wo's
+/// azimuth, so at a fixed exit in the frame turned with phi_i it does not follow the bake's
+/// linear weights between the sampled azimuths: on a Lambert + GGX table of 6 thetas x 4
+/// azimuths the reciprocal lookup's 28.6 % RMS against the analytic BRDF became 31.5 % baked,
+/// worse than the smooth lookup's bake, 31.1 % (BakedTable.BakesTheLookupItCanFollow).
+inline TableLookup lookup_to_bake(const TableData& data) {
+    return data.isotropic ? TableLookup::Reciprocal : TableLookup::Smooth;
+}
+
 /// The grid a BakedTable tabulates on.
 struct BakeResolution {
     int thetas = 32;     ///< nodes in theta_i at the finest spacing (plus the sampled thetas), >= 2
