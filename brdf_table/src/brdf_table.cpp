@@ -5,6 +5,7 @@
 #include <map>
 
 #include "folio/error.h"
+#include "folio/rng.h"
 #include "folio/sampling.h"
 #include "folio/spherical_polygon.h"
 
@@ -95,6 +96,84 @@ BrdfTable::BrdfTable(TableData data, const std::string& where, TableLookup looku
         m_recip_lo_in = m_thetas[0] > 0 ? 0.5 * (m_thetas[0] + m_thetas[1]) : m_thetas[0];
         m_recip_hi = m_thetas[last];
         m_recip_hi_in = m_thetas[last] - 0.25 * (m_thetas[last] - m_thetas[last - 1]);
+        build_reciprocal_gains();
+    }
+}
+
+void BrdfTable::build_reciprocal_gains() {
+    // brdf_table.h: h_k sum_s h(wo_s) F_R(s) = sum_s F_D(s) over exits drawn from the direct
+    // reconstruction of incidence k, solved by the symmetric fixed point.
+    const size_t I = m_data.incidences.size(), W = m_data.wavelength_count();
+    constexpr int kExits = 4096, kRounds = 30;
+    struct Exit {
+        Neighbour n[4];
+        int count = 0;
+        double blend[kMaxWavelengths];  // F_R(s) before the gains
+    };
+    std::vector<std::vector<Exit>> exits(I);
+    std::vector<double> target(I * W, 0.0);
+    m_recip_gain.assign(I * W, 1.0);
+    m_reciprocal = false;  // the draws and f_D from the direct lookup
+    for (size_t k = 0; k < I; ++k) {
+        const Vec3 wi = direction_deg(m_data.incidences[k].theta_deg, m_data.incidences[k].phi_deg);
+        if (!(wi.z > 0)) continue;
+        Rng rng(0x5eed, k);
+        for (int s = 0; s < kExits; ++s) {
+            // Stratified in the leaf choice (uc), random within.
+            const double uc = (s + rng.uniform()) / kExits, u1 = rng.uniform(), u2 = rng.uniform();
+            const std::optional<ExitSample> x = sample_exit(wi, uc, u1, u2);
+            if (!x || !(x->pdf > 0)) continue;
+            const double weight = x->wo.z / x->pdf / kExits;
+            Exit e;
+            double a = 1, b = 0;
+            reciprocal_weights(wi, x->wo, a, b);
+            Spectrum back(wavelength_count());
+            if (b > 0) {
+                const Query r = query(x->wo);
+                interpolate(r, m_reflection, slot_points(r, wi), back);
+            }
+            for (size_t l = 0; l < W; ++l) {
+                target[k * W + l] += x->f.v[l] * weight;
+                e.blend[l] = (a * x->f.v[l] + b * back.v[l]) * weight;
+            }
+            e.count = neighbours(x->wo, e.n);
+            exits[k].push_back(e);
+        }
+    }
+    m_reciprocal = true;
+    std::vector<double> next(I * W);
+    for (int round = 0; round < kRounds; ++round) {
+        for (size_t k = 0; k < I; ++k)
+            for (size_t l = 0; l < W; ++l) {
+                double integral = 0;
+                for (const Exit& e : exits[k]) {
+                    double h = 0;
+                    for (int c = 0; c < e.count; ++c)
+                        h += e.n[c].weight * m_recip_gain[e.n[c].incidence * W + l];
+                    integral += e.blend[l] * h;
+                }
+                integral *= m_recip_gain[k * W + l];
+                const double t = target[k * W + l];
+                next[k * W + l] = integral > 0 && t > 0 ? m_recip_gain[k * W + l] * std::sqrt(t / integral)
+                                                        : m_recip_gain[k * W + l];
+            }
+        m_recip_gain.swap(next);
+    }
+}
+
+double BrdfTable::reciprocal_gain(const Vec3& w, int l) const {
+    if (!m_reciprocal || l < 0 || l >= wavelength_count()) return 1.0;
+    double h[kMaxWavelengths];
+    reciprocal_gain(query(w), h);
+    return h[l];
+}
+
+void BrdfTable::reciprocal_gain(const Query& q, double* h) const {
+    const size_t W = m_data.wavelength_count();
+    for (size_t l = 0; l < W; ++l) {
+        h[l] = 0;
+        for (int c = 0; c < q.count; ++c)
+            h[l] += q.n[c].weight * m_recip_gain[q.n[c].incidence * W + l];
     }
 }
 
@@ -355,12 +434,18 @@ void BrdfTable::reflection_value(const Query& q, const Vec3& wi, const Vec3& wo,
     if (!m_reciprocal) return;
     double a = 1, b = 0;
     reciprocal_weights(wi, wo, a, b);
-    if (!(b > 0)) return;
     const Query r = query(wo);
-    Spectrum back(wavelength_count());
-    interpolate(r, m_reflection, slot_points(r, wi), back);
+    if (b > 0) {
+        Spectrum back(wavelength_count());
+        interpolate(r, m_reflection, slot_points(r, wi), back);
+        for (int l = 0; l < out.n; ++l)
+            out.v[l] = a * out.v[l] + b * back.v[l];
+    }
+    double hi[kMaxWavelengths], ho[kMaxWavelengths];
+    reciprocal_gain(q, hi);
+    reciprocal_gain(r, ho);
     for (int l = 0; l < out.n; ++l)
-        out.v[l] = a * out.v[l] + b * back.v[l];
+        out.v[l] *= hi[l] * ho[l];
 }
 
 namespace {
@@ -528,17 +613,23 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
     if (!m_reciprocal) return out;
     double a = 1, b = 0;
     reciprocal_weights(wi, wo, a, b);
-    if (!(b > 0)) return out;
-    // var (a x + b y), a + b = 1, x and y independent unless they read a common leaf (then taken
-    // as one: the errors add linearly).
     const Query r = query(wo);
-    const SlotPoints back_at = slot_points(r, wi);
-    const Spectrum back = stderr_at(r, m_reflection, back_at);
-    const bool correlated = share_a_leaf(q, at, r, back_at);
-    for (int l = 0; l < out.n; ++l) {
-        const double x = a * out.v[l], y = b * back.v[l];
-        out.v[l] = correlated ? x + y : std::sqrt(x * x + y * y);
+    if (b > 0) {
+        // var (a x + b y), a + b = 1, x and y independent unless they read a common leaf (then
+        // taken as one: the errors add linearly).
+        const SlotPoints back_at = slot_points(r, wi);
+        const Spectrum back = stderr_at(r, m_reflection, back_at);
+        const bool correlated = share_a_leaf(q, at, r, back_at);
+        for (int l = 0; l < out.n; ++l) {
+            const double x = a * out.v[l], y = b * back.v[l];
+            out.v[l] = correlated ? x + y : std::sqrt(x * x + y * y);
+        }
     }
+    double hi[kMaxWavelengths], ho[kMaxWavelengths];  // the gains scale the error as they scale f
+    reciprocal_gain(q, hi);
+    reciprocal_gain(r, ho);
+    for (int l = 0; l < out.n; ++l)
+        out.v[l] *= hi[l] * ho[l];
     return out;
 }
 

@@ -249,14 +249,13 @@ int info(const std::string& path, bool json) {
 }
 
 /// The table looked up as `lookup` names it; "baked": baked as folio-render bakes it (its reciprocal
-/// lookup, or the smooth one of an anisotropic table; baked_table.h).
+/// lookup; baked_table.h).
 struct LookedUp {
     std::shared_ptr<const folio::BrdfTable> table;
     std::unique_ptr<folio::BakedTable> baked;
-    LookedUp(const std::string& path, const std::string& lookup) {
-        folio::TableData data = folio::read_gbrdf(path);
-        const folio::TableLookup l = lookup == "baked" ? folio::lookup_to_bake(data) : lookup_of(lookup);
-        table = std::make_shared<const folio::BrdfTable>(std::move(data), path, l);
+    LookedUp(const std::string& path, const std::string& lookup)
+        : table(std::make_shared<const folio::BrdfTable>(
+              folio::BrdfTable::load(path, lookup == "baked" ? folio::kBakedLookup : lookup_of(lookup)))) {
         if (lookup == "baked") baked = std::make_unique<folio::BakedTable>(table);
     }
     folio::Spectrum bsdf(const folio::Vec3& wi, const folio::Vec3& wo) const {

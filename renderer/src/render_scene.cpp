@@ -55,11 +55,9 @@ RenderScene::RenderScene(SceneDesc desc, const RenderSceneOptions& options) : m_
             wavelengths_of[m.get()] = m->params().wavelengths_nm;
             t = m;
         } else {
-            // The lookup a bake follows best (baked_table.h: reciprocal for an isotropic table),
-            // baked or, under exact_table_lookup, itself: the same BRDF either way.
-            TableData data = read_gbrdf(path);
-            const TableLookup lookup = lookup_to_bake(data);
-            auto b = std::make_shared<const BrdfTable>(std::move(data), path, lookup);
+            // The lookup a renderer bakes (baked_table.h, the reciprocal one), baked or, under
+            // exact_table_lookup, itself: the same BRDF either way.
+            auto b = std::make_shared<const BrdfTable>(BrdfTable::load(path, kBakedLookup));
             // A table of s or p light is not a BRDF of the sheet: it is not reciprocal (light
             // arriving from wo would not be s or p with respect to wi's plane), and a renderer's
             // light is unpolarised.

@@ -195,11 +195,9 @@ void BM_PageTransmissionCost(benchmark::State& state) {
 // One evaluation of the default paper's table against its fitted lobes (8 wavelengths), both
 // as the renderer sees them (bsdf.h).
 const TableBsdf& paper_table() {
-    static const TableBsdf t([] {
-        TableData d = read_gbrdf(kDefault + "paper.gbrdf");
-        const TableLookup lookup = lookup_to_bake(d);  // the lookup folio-render bakes and looks up
-        return std::make_shared<const BrdfTable>(std::move(d), "paper.gbrdf", lookup);
-    }());
+    // The lookup folio-render bakes and looks up.
+    static const TableBsdf t(
+        std::make_shared<const BrdfTable>(BrdfTable::load(kDefault + "paper.gbrdf", kBakedLookup)));
     return t;
 }
 // The same table baked, as folio-render looks it up (baked_table.h).

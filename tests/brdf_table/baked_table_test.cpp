@@ -88,17 +88,16 @@ template <class R, class F> double rms_relative(const R& ref, const F& f) {
     return std::sqrt(sum / n);
 }
 
-// A renderer bakes the lookup its bake follows best (lookup_to_bake): of an isotropic table the
-// reciprocal one, whose bake is the closer to the truth (5 incidences, 30 000 rays: measured
-// 5.9 % against the smooth one's 8.2 % RMS); of an anisotropic one the smooth one, since the
-// reciprocal blend's swapped lookup does not follow the bake's weights across the sampled
-// azimuths (31.1 % against 31.5 %; the reciprocal table itself 28.6 %).
-TEST(BakedTable, BakesTheLookupItCanFollow) {
+// A renderer bakes the reciprocal lookup (kBakedLookup): of an isotropic table its bake is the
+// closer to the truth (5 incidences, 30 000 rays: measured 5.9 % against the smooth one's 8.2 %
+// RMS); of an anisotropic one it keeps less of the blend's gain, the swapped lookup not following
+// the bake's weights across the sampled azimuths, and is as close as the smooth one's bake
+// (31.0 % against 31.1 %; the test allows 1 % more; the reciprocal table itself 28.2 %).
+TEST(BakedTable, BakesTheReciprocalLookup) {
+    EXPECT_EQ(kBakedLookup, TableLookup::Reciprocal);
     const test::AnalyticBrdf aniso{0.3, 0.4, 0.3, 0.12}, iso{};
     const TableData iso_data = test::capture_analytic(iso, {0, 20, 40, 60, 80}, {0}, 30000, 11);
     const TableData& aniso_data = anisotropic_table()->data();
-    EXPECT_EQ(lookup_to_bake(iso_data), TableLookup::Reciprocal);
-    EXPECT_EQ(lookup_to_bake(aniso_data), TableLookup::Smooth);
     for (const TableData* d : {&iso_data, &aniso_data}) {
         const test::AnalyticBrdf& brdf = d == &iso_data ? iso : aniso;
         double baked_rms[2];
@@ -111,8 +110,7 @@ TEST(BakedTable, BakesTheLookupItCanFollow) {
         }
         std::printf("%s: baked smooth %.4f, baked reciprocal %.4f\n",
                     d == &iso_data ? "isotropic" : "anisotropic", baked_rms[0], baked_rms[1]);
-        const int chosen = lookup_to_bake(*d) == TableLookup::Smooth ? 0 : 1;
-        EXPECT_LT(baked_rms[chosen], baked_rms[1 - chosen]);
+        EXPECT_LT(baked_rms[1], d == &iso_data ? 0.8 * baked_rms[0] : 1.01 * baked_rms[0]);
     }
 }
 

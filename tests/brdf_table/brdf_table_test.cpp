@@ -86,6 +86,37 @@ TEST(BrdfTable, ReproducesTheAnalyticBrdfAtSampledIncidences) {
     }
 }
 
+// The reciprocal lookup keeps each sampled incidence's stored albedo too: its blend alone moved
+// up to 5 % of it (the swapped lookup's interpolation across incidences), and the symmetric gains
+// (brdf_table.h) take it back to the gains' own noise (the test allows 4 sigma of the check's
+// importance sampling + 0.3 %).
+TEST(BrdfTable, ReciprocalLookupKeepsTheStoredAlbedo) {
+    for (const BrdfTable* direct : {&isotropic_table(), &anisotropic_table()}) {
+        const BrdfTable table(direct->data(), "table", TableLookup::Reciprocal);
+        double worst = 0;
+        for (size_t k = 0; k < table.data().incidences.size(); ++k) {
+            const TableIncidence& inc = table.data().incidences[k];
+            const Vec3 wi = direction_deg(inc.theta_deg, inc.phi_deg);
+            std::mt19937_64 gen(100 + k);  // other exits than the gains'
+            std::uniform_real_distribution<double> u(0, 1);
+            double sum = 0, sum2 = 0;
+            const int n = 40000;
+            for (int i = 0; i < n; ++i) {
+                const double uc = u(gen), u1 = u(gen), u2 = u(gen);
+                const std::optional<ExitSample> s = table.sample_exit(wi, uc, u1, u2);
+                if (!s) continue;
+                const double x = s->f[0] * s->wo.z / s->pdf;
+                sum += x;
+                sum2 += x * x;
+            }
+            const double mean = sum / n, err = std::sqrt((sum2 / n - mean * mean) / (n - 1));
+            EXPECT_NEAR(mean, inc.albedo[0], 4 * err + 0.003 * inc.albedo[0]) << "incidence " << k;
+            worst = std::max(worst, std::fabs(mean - inc.albedo[0]) / inc.albedo[0]);
+        }
+        std::printf("reciprocal lookup: albedo within %.2f %% of the stored one\n", 100 * worst);
+    }
+}
+
 TEST(BrdfTable, IntegralOfFCosIsTheStoredAlbedo) {
     for (const BrdfTable* table : {&isotropic_table(), &anisotropic_table()}) {
         for (size_t k = 0; k < table->data().incidences.size(); ++k) {
@@ -323,9 +354,12 @@ TEST(BrdfTable, ReciprocalLookupIsReciprocal) {
                    wo = direction_deg(75 * u(gen), 360 * u(gen));
         const double fo = t.f(wi, wo)[0], back = t.f(wo, wi)[0];
         EXPECT_NEAR(fo, back, 1e-12 * std::max(fo, 1e-300));
-        // Between the two direct lookups, the cosine of each one's exit weighting it.
+        // Between the two direct lookups, the cosine of each one's exit weighting it, times the
+        // gains that keep each sampled incidence's albedo (near 1: within 3 % here).
         const double a = direct.f(wi, wo)[0], b = direct.f(wo, wi)[0];
-        EXPECT_NEAR(fo, (wo.z * a + wi.z * b) / (wi.z + wo.z), 1e-12 * std::max(fo, 1e-300));
+        const double gains = t.reciprocal_gain(wi, 0) * t.reciprocal_gain(wo, 0);
+        EXPECT_NEAR(fo, gains * (wo.z * a + wi.z * b) / (wi.z + wo.z), 1e-12 * std::max(fo, 1e-300));
+        EXPECT_NEAR(gains, 1.0, 0.03);
         if (std::fabs(a - b) > 1e-3 * a) ++differ;
     }
     EXPECT_GT(differ, 1000);  // the direct lookup is not reciprocal by itself
@@ -338,9 +372,11 @@ TEST(BrdfTable, ReciprocalLookupIsReciprocal) {
         EXPECT_DOUBLE_EQ(smp->pdf, direct.exit_pdf(wi, smp->wo));
         EXPECT_DOUBLE_EQ(t.f_and_exit_pdf(wi, smp->wo).f[0], smp->f[0]);
     }
-    // Beyond the last sampled theta the swapped lookup would only repeat it: the direct one alone.
+    // Beyond the last sampled theta the swapped lookup would only repeat it: the direct one alone
+    // (with the gains).
     const Vec3 wi = direction_deg(30, 0), grazing = direction_deg(85, 120);
-    EXPECT_DOUBLE_EQ(t.f(wi, grazing)[0], direct.f(wi, grazing)[0]);
+    EXPECT_DOUBLE_EQ(t.f(wi, grazing)[0],
+                     t.reciprocal_gain(wi, 0) * t.reciprocal_gain(grazing, 0) * direct.f(wi, grazing)[0]);
     // s light: its reciprocal is another channel.
     TableData s_light = direct.data();
     s_light.polarization = Polarization::S;

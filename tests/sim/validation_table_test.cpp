@@ -105,8 +105,8 @@ TEST(ValidationTable, ClearSlabOnWhiteBackingAlbedoIsOne) {
 // The default lookup: RMS below 6 %, at most 1 % of the values beyond 4 sigma + 3 % (measured: 6
 // of 1496, RMS 5.3 %, at 65-85 deg exits and mostly at phi_i 140; 7 of 1499 before the horizon
 // band of table_builder.h refined) and none beyond 4 sigma + 15 % (measured 4 sigma + 12.4 %).
-// The reciprocal lookup: the same bounds, RMS below 5.2 % (measured 5.1 %, 3 values beyond
-// 4 sigma + 3 %; 4 before the band). The mirror leaf (a delta there; for the reciprocal
+// The reciprocal lookup: the same bounds, RMS below 5.2 % (measured 5.1 %, 4 values beyond
+// 4 sigma + 3 %). The mirror leaf (a delta there; for the reciprocal
 // lookup either pair's) and leaves too few rays reach for a normal error (slivers at the horizon) are left
 // out.
 struct ClosedFormComparison {
@@ -175,7 +175,7 @@ TEST(ValidationTable, ReciprocalLookupMatchesTheClosedForm) {
 
 // What a renderer looks up, the bake of either lookup (baked_table.h), against the same closed
 // form at the same points with the table's own errors: the same bounds (measured: RMS 4.8 % and
-// 4.6 %, 5 and 2 values beyond 4 sigma + 3 %, against the tables' 5.3 % and 5.1 %, 6 and 3).
+// 4.6 %, 5 and 3 values beyond 4 sigma + 3 %, against the tables' 5.3 % and 5.1 %, 6 and 4).
 TEST(ValidationTable, BakedLookupMatchesTheClosedForm) {
     for (TableLookup lookup : {TableLookup::Smooth, TableLookup::Reciprocal}) {
         const auto t = std::make_shared<const BrdfTable>(slab_table().data(), "slab", lookup);
@@ -189,8 +189,8 @@ TEST(ValidationTable, BakedLookupMatchesTheClosedForm) {
 
 // A quick capture (30 000 rays per incidence, 0/30/60/80 deg) at 10^4 random direction pairs
 // below 80 deg against the closed form at the pair: RMS relative error 4.2 % with the default
-// lookup (the test allows 4.4 %), 2.8 % with the reciprocal one (allowed 3 %; 4.4 % and 3.4 % with
-// the cubic across theta in theta itself); baked (baked_table.h) 3.9 % and 2.7 % (allowed 4.2 %
+// lookup (the test allows 4.4 %), 2.7 % with the reciprocal one (allowed 3 %; 4.4 % and 3.4 % with
+// the cubic across theta in theta itself); baked (baked_table.h) 3.9 % and 2.6 % (allowed 4.2 %
 // and 3 %). The pairs whose lookup holds the mirror spike (a delta there) are left out.
 TEST(ValidationTable, QuickCaptureAtRandomPairs) {
     const TableData d = slab_capture(30000);

@@ -64,16 +64,13 @@
 
 namespace folio {
 
-/// The lookup of a table that its bake should tabulate: the reciprocal one (brdf_table.h) of an
-/// isotropic table, the closer to the truth, whose second lookup costs only at the bake; the
-/// smooth one of an anisotropic table. There the blend's swapped lookup f(wo, wi) reads wo's
-/// azimuth, so at a fixed exit in the frame turned with phi_i it does not follow the bake's
-/// linear weights between the sampled azimuths: on a Lambert + GGX table of 6 thetas x 4
-/// azimuths the reciprocal lookup's 28.6 % RMS against the analytic BRDF became 31.5 % baked,
-/// worse than the smooth lookup's bake, 31.1 % (BakedTable.BakesTheLookupItCanFollow).
-inline TableLookup lookup_to_bake(const TableData& data) {
-    return data.isotropic ? TableLookup::Reciprocal : TableLookup::Smooth;
-}
+/// The lookup a renderer bakes: the reciprocal one (brdf_table.h), the closer to the truth, whose
+/// second lookup costs only at the bake. Of an anisotropic table the bake keeps less of what the
+/// blend gains: its swapped lookup f(wo, wi) reads wo's azimuth, which at a fixed exit in the
+/// frame turned with phi_i does not follow the bake's linear weights between the sampled
+/// azimuths (Lambert + GGX, 6 thetas x 4 azimuths: the reciprocal lookup 28.2 % RMS against the
+/// analytic BRDF, its bake 31.0 %, the smooth lookup's bake 31.1 %; BakedTable.BakesTheReciprocalLookup).
+constexpr TableLookup kBakedLookup = TableLookup::Reciprocal;
 
 /// The grid a BakedTable tabulates on.
 struct BakeResolution {

@@ -67,17 +67,30 @@
 //   f = a f(wi, wo) + b f(wo, wi),  A = cos theta_o / (cos theta_i + cos theta_o),
 //   b = s_o (1 - A s_i),  a = 1 - b.
 // On a clear slab captured at 0/30/60/80 deg this takes the RMS error at random pairs below 80 deg
-// from 4.2 % to 2.8 % at 30 000 rays per incidence, on Lambert + GGX captures from 10.2 % to 6.9 %
-// (10 incidences, 30 000 rays) and from 3.5 % to 2.7 % (300 000) (folio_table_accuracy; a
-// quarter rather than half the last bracket for the ramp was the better of the two on both; a
-// twentieth lowers the slab's 3.4 % of the cubic in theta to 3.1 % but makes a 5.5 % step in the
-// in-plane slice, against 3.2 %).
-// The standard error is the blend's, the two lookups independent unless they read a common
+// from 4.2 % to 2.7 % at 30 000 rays per incidence, on Lambert + GGX captures from 10.0 % to 6.6 %
+// (10 incidences, 30 000 rays) and from 3.5 % to 2.6 % (300 000; with the gains below) (folio_table_accuracy;
+// a quarter rather than half the last bracket for the ramp was the better of the two on both; a twentieth
+// lowers the slab's 3.4 % of the cubic in theta to 3.1 % but makes a 5.5 % step in the in-plane slice,
+// against 3.2 %). The standard error is the blend's, the two lookups independent unless they read a common
 // (incidence, leaf), as near the retro direction wo = wi, where they are taken as one (over 40
 // seeds the spread is 1.11x the reported error). Sampling still draws from the direct
 // reconstruction (sample_exit returns the blended f with the direct density), and each lookup
 // costs two. Tables of s or p light are looked up directly: the reciprocal of a polarised
 // channel is another channel.
+// The blend moves energy between exits: the swapped lookup's values at incidences between the
+// sampled ones carry that interpolation's error, which does not average out over the exits (on
+// the demo's paper the albedo at normal incidence came out 2.6 % above the stored one). So the
+// blend is scaled symmetrically, f = h(wi) h(wo) (a f(wi, wo) + b f(wo, wi)), h interpolated
+// across incidences as f is (the query's neighbour weights) from one h_k per sampled incidence
+// and wavelength; the product keeps the blend exactly reciprocal, and the h_k solve
+//   h_k sum_s h(wo_s) F_R(s) = sum_s F_D(s),  F = f cos / pdf,
+// over 4096 exits s drawn from incidence k's direct reconstruction -- both integrals from the
+// same exits, so their ratio's noise largely cancels (f_R / f_D is near 1) -- by the symmetric
+// fixed point h_k <- h_k sqrt(target / integral) (Sinkhorn's balancing, 1964), 30 rounds. Each
+// sampled incidence then keeps the direct lookup's albedo, which is the stored one (the bubble
+// keeps every leaf's average): within 0.1 % on the demo's paper, where the blend alone was 2.6 %
+// above it at normal incidence. Solving them takes 0.2 s for that table (8 wavelengths, both
+// sides, 7 incidences).
 //
 // TableBsdf (table_bsdf.h) presents a table in the convention of bsdf.h.
 #include <cstdint>
@@ -136,6 +149,9 @@ class BrdfTable {
     /// The share of what leaves that is transmitted, T / (R + T), at the incidence wi (the
     /// neighbours' table energies, blended as sampling blends them); 0 without transmission.
     double transmitted_share(const Vec3& wi) const;
+    /// The reciprocal lookup's gain h(w) at wavelength index l (1 under the other lookups): f is
+    /// h(wi) h(wo) times the blend (above).
+    double reciprocal_gain(const Vec3& w, int l) const;
     /// Reflection and transmission as one: f and the density of sample_scatter at an exit wo on
     /// either side (reflection's pdf times 1 - P_T, transmission's times P_T), one lookup.
     BsdfEval scatter_eval(const Vec3& wi, const Vec3& wo) const;
@@ -280,6 +296,10 @@ class BrdfTable {
     std::shared_ptr<const BrdfTable> m_back;  // the back side, or null
     bool m_reciprocal = false;                // TableLookup::Reciprocal on an unpolarised table
     double m_recip_lo = 0, m_recip_lo_in = 0, m_recip_hi_in = 0, m_recip_hi = 0;  // its ramps (radians)
+    std::vector<double> m_recip_gain;  // (incidence, wavelength): h_k, the blend's symmetric gain
+    void build_reciprocal_gains();
+    /// h at incidence (or exit) w per wavelength: the gains of its neighbours, blended.
+    void reciprocal_gain(const Query& q, double* h) const;
 };
 
 }  // namespace folio
