@@ -146,12 +146,8 @@ void BrdfTable::build_reciprocal_gains() {
         for (size_t k = 0; k < I; ++k)
             for (size_t l = 0; l < W; ++l) {
                 double integral = 0;
-                for (const Exit& e : exits[k]) {
-                    double h = 0;
-                    for (int c = 0; c < e.count; ++c)
-                        h += e.n[c].weight * m_recip_gain[e.n[c].incidence * W + l];
-                    integral += e.blend[l] * h;
-                }
+                for (const Exit& e : exits[k])
+                    integral += e.blend[l] * gain_at(e.n, e.count, l);
                 integral *= m_recip_gain[k * W + l];
                 const double t = target[k * W + l];
                 next[k * W + l] = integral > 0 && t > 0 ? m_recip_gain[k * W + l] * std::sqrt(t / integral)
@@ -163,17 +159,22 @@ void BrdfTable::build_reciprocal_gains() {
 
 double BrdfTable::reciprocal_gain(const Vec3& w, int l) const {
     if (!m_reciprocal || l < 0 || l >= wavelength_count()) return 1.0;
-    double h[kMaxWavelengths];
-    reciprocal_gain(query(w), h);
-    return h[l];
+    const Query q = query(w);
+    return gain_at(q.n, q.count, static_cast<size_t>(l));
 }
 
-void BrdfTable::reciprocal_gain(const Query& q, double* h) const {
+double BrdfTable::gain_at(const Neighbour* n, int count, size_t l) const {
     const size_t W = m_data.wavelength_count();
-    for (size_t l = 0; l < W; ++l) {
-        h[l] = 0;
-        for (int c = 0; c < q.count; ++c)
-            h[l] += q.n[c].weight * m_recip_gain[q.n[c].incidence * W + l];
+    double h = 0;
+    for (int c = 0; c < count; ++c)
+        h += n[c].weight * m_recip_gain[n[c].incidence * W + l];
+    return h;
+}
+
+void BrdfTable::apply_reciprocal_gains(const Query& q, const Query& r, Spectrum& out) const {
+    for (int l = 0; l < out.n; ++l) {
+        const size_t w = static_cast<size_t>(l);
+        out.v[l] *= gain_at(q.n, q.count, w) * gain_at(r.n, r.count, w);
     }
 }
 
@@ -441,11 +442,7 @@ void BrdfTable::reflection_value(const Query& q, const Vec3& wi, const Vec3& wo,
         for (int l = 0; l < out.n; ++l)
             out.v[l] = a * out.v[l] + b * back.v[l];
     }
-    double hi[kMaxWavelengths], ho[kMaxWavelengths];
-    reciprocal_gain(q, hi);
-    reciprocal_gain(r, ho);
-    for (int l = 0; l < out.n; ++l)
-        out.v[l] *= hi[l] * ho[l];
+    apply_reciprocal_gains(q, r, out);
 }
 
 namespace {
@@ -625,11 +622,7 @@ Spectrum BrdfTable::f_stderr(const Vec3& wi, const Vec3& wo) const {
             out.v[l] = correlated ? x + y : std::sqrt(x * x + y * y);
         }
     }
-    double hi[kMaxWavelengths], ho[kMaxWavelengths];  // the gains scale the error as they scale f
-    reciprocal_gain(q, hi);
-    reciprocal_gain(r, ho);
-    for (int l = 0; l < out.n; ++l)
-        out.v[l] *= hi[l] * ho[l];
+    apply_reciprocal_gains(q, r, out);  // the gains scale the error as they scale f
     return out;
 }
 

@@ -298,8 +298,10 @@ class BrdfTable {
     double m_recip_lo = 0, m_recip_lo_in = 0, m_recip_hi_in = 0, m_recip_hi = 0;  // its ramps (radians)
     std::vector<double> m_recip_gain;  // (incidence, wavelength): h_k, the blend's symmetric gain
     void build_reciprocal_gains();
-    /// h at incidence (or exit) w per wavelength: the gains of its neighbours, blended.
-    void reciprocal_gain(const Query& q, double* h) const;
+    /// h at wavelength index l of the neighbours n[0, count): their gains, blended.
+    double gain_at(const Neighbour* n, int count, size_t l) const;
+    /// out *= h(q) h(r) per wavelength.
+    void apply_reciprocal_gains(const Query& q, const Query& r, Spectrum& out) const;
 };
 
 }  // namespace folio
