@@ -75,19 +75,6 @@ double closed_form(const Vec3& wi, const Vec3& wo) {
 
 using test::in_mirror_facet;
 
-struct Errors {
-    double max_rel = 0, sum_rel2 = 0;
-    int n = 0, outside = 0;  // outside: beyond 4 sigma + 3 %
-    void add(double f, double sigma, double truth) {
-        const double rel = std::fabs(f - truth) / truth;
-        max_rel = std::max(max_rel, rel);
-        sum_rel2 += rel * rel;
-        ++n;
-        if (std::fabs(f - truth) > 4 * sigma + 0.03 * truth) ++outside;
-    }
-    double rms() const { return n ? std::sqrt(sum_rel2 / n) : 0.0; }
-};
-
 /// The lookup measured: the table's own, or (baked not null) its bake for renderers.
 struct Lookup {
     const BrdfTable& t;
@@ -111,7 +98,7 @@ void slab_at_incidences(const Lookup& L) {
                     theta_i, degrees(theta_of(wo)), degrees(phi_of(wo)), f, truth, 100 * (f - truth) / truth,
                     100 * sigma / truth);
         };
-        const test::ExitGridErrors e = test::exit_grid(t, theta_i, kSlab, L.baked, list);
+        const test::ClosedFormErrors e = test::exit_grid(t, theta_i, kSlab, L.baked, list);
         std::printf("   %5.1f     %-12s  %4d    %6.2f %%  %6.2f %%  %2d      worst at exit (%.0f, %.0f)\n",
                     theta_i, sampled ? "sampled" : "interpolated", e.n, 100 * e.rms(), 100 * e.max_rel,
                     e.outside, degrees(theta_of(e.worst)), degrees(phi_of(e.worst)));
@@ -132,7 +119,7 @@ void slab_slice_steps(const Lookup& L) {
 void slab_random_pairs(const Lookup& L, int64_t rays) {
     const BrdfTable& t = L.t;
     Rng rng(5, 1);
-    Errors e;
+    test::ClosedFormErrors e;
     for (int i = 0; i < 10000; ++i) {
         const Vec3 wi = direction_deg(80 * rng.uniform(), 360 * rng.uniform());
         const double cos_o = std::cos(radians(80.0)) + (1 - std::cos(radians(80.0))) * rng.uniform();

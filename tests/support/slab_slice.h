@@ -4,6 +4,7 @@
 // between exits 0.5 deg apart beyond the closed form's own change there (a reconstruction constant over each
 // facet jumps at every facet edge; a continuous one changes only as the truth does). The facet holding the
 // mirror spike (a delta in the closed form) is left out.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -52,23 +53,36 @@ inline SliceStep largest_slice_step(const BrdfTable& t, double theta_i_deg,
     return worst;
 }
 
-/// The grid of exits at one incidence against the closed form there: theta_o 0-85 deg in 5 deg
-/// steps at phi_o 0, 90 and 180 deg (the plane of incidence on both sides and across it), the
-/// mirror facet left out; a value is outside when it lies beyond 4 sigma + 3 % of the closed form,
-/// sigma the table's own standard error there.
-struct ExitGridErrors {
+/// Values against the closed form: the relative errors, and how many lie outside 4 sigma + 3 %
+/// of it, sigma the table's own standard error there.
+struct ClosedFormErrors {
     int n = 0, outside = 0;
     double max_rel = 0, sum_rel2 = 0;
     Vec3 worst;  ///< the exit of the largest relative error
+    /// Adds f (sigma) against truth at exit wo; returns whether it lies outside.
+    bool add(double f, double sigma, double truth, const Vec3& wo = {}) {
+        const double rel = std::fabs(f - truth) / truth;
+        if (rel > max_rel) worst = wo;
+        max_rel = std::max(max_rel, rel);
+        sum_rel2 += rel * rel;
+        ++n;
+        const bool out = std::fabs(f - truth) > 4 * sigma + 0.03 * truth;
+        outside += out;
+        return out;
+    }
     double rms() const { return n ? std::sqrt(sum_rel2 / n) : 0.0; }
 };
 
+/// The grid of exits at one incidence against the closed form there: theta_o 0-85 deg in 5 deg
+/// steps at phi_o 0, 90 and 180 deg (the plane of incidence on both sides and across it), the
+/// mirror facet left out.
+
 /// `outside` (if given) is called with each value outside: the exit, f, sigma and the closed form.
-inline ExitGridErrors
+inline ClosedFormErrors
 exit_grid(const BrdfTable& t, double theta_i_deg, const theory::ClearSlabOnWhite& slab,
           const BakedTable* baked = nullptr,
           const std::function<void(const Vec3&, double, double, double)>& outside = {}) {
-    ExitGridErrors e;
+    ClosedFormErrors e;
     const Vec3 wi = direction_deg(theta_i_deg, 0);
     for (double phi_o : {0.0, 90.0, 180.0})
         for (double theta_o = 0; theta_o <= 85; theta_o += 5) {
@@ -76,15 +90,7 @@ exit_grid(const BrdfTable& t, double theta_i_deg, const theory::ClearSlabOnWhite
             if (in_mirror_facet(t, wi, wo)) continue;
             const double f = baked ? baked->f(wi, wo)[0] : t.f(wi, wo)[0], sigma = t.f_stderr(wi, wo)[0];
             const double truth = slab.diffuse_brdf(theta_of(wi), theta_of(wo), Polarization::Unpolarized);
-            const double rel = std::fabs(f - truth) / truth;
-            if (rel > e.max_rel) e.worst = wo;
-            e.max_rel = std::max(e.max_rel, rel);
-            e.sum_rel2 += rel * rel;
-            ++e.n;
-            if (std::fabs(f - truth) > 4 * sigma + 0.03 * truth) {
-                ++e.outside;
-                if (outside) outside(wo, f, sigma, truth);
-            }
+            if (e.add(f, sigma, truth, wo) && outside) outside(wo, f, sigma, truth);
         }
     return e;
 }

@@ -18,8 +18,8 @@
 // whatever the pilot's chi^2: the fall-off is a curvature the continuous reconstruction, linear
 // over a leaf, cannot follow across a base leaf (16-18 deg), and the pilot, a tenth of the rays,
 // sees it as noise. Measured on the clear slab at 10^6 rays per incidence (folio_table_accuracy):
-// the leaves go from 362 to 740, and exits at 80-85 deg beyond 4 sigma + 3 % of the closed form
-// from 1-3 per lookup to none. A quick capture is unchanged: its horizon leaves are not resolved.
+// the leaves go from 362 to 755, and exits at 80-85 deg beyond 4 sigma + 3 % of the closed form
+// from 1-10 per lookup to none. A quick capture is unchanged: its horizon leaves are not resolved.
 #include <cstdint>
 #include <string>
 #include <vector>
